@@ -1,0 +1,101 @@
+#include "swarmcare/config/robot_config.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace swarmcare::config {
+
+std::string DefaultRobotConfigPath() { return SWARMCARE_DEFAULT_ROBOT_CONFIG; }
+
+swarmcare::ProximityLayout ProximityLayoutOf(const RobotConfig& c) {
+  if (c.proximity().sensors_size() != kProximitySensorCount)
+    return PaperProximityLayout(c.body().half_track_m());
+  swarmcare::ProximityLayout layout;
+  for (int i = 0; i < kProximitySensorCount; ++i) {
+    const auto& s = c.proximity().sensors(i);
+    layout[i] = {s.x_m(), s.y_m(), s.heading_deg() * std::numbers::pi / 180.0};
+  }
+  return layout;
+}
+
+std::vector<std::string> ValidateRobotConfig(const RobotConfig& c, const std::string& origin) {
+  std::vector<std::string> problems = CheckFieldRules(c, origin);
+  if (!problems.empty()) return problems;  // cross-field checks need sane single values
+  const auto& shape = c.shape();
+  if (!(shape.d_bar_m() < shape.d_max_m()))
+    problems.push_back(Problem(origin, "shape.d_bar_m",
+                               "must be smaller than shape.d_max_m = " +
+                                   std::to_string(shape.d_max_m()) + " (allowed: [0, d_max_m))"));
+  const int n = c.proximity().sensors_size();
+  if (n != 0 && n != kProximitySensorCount)
+    problems.push_back(Problem(origin, "proximity.sensors",
+                               "has " + std::to_string(n) +
+                                   " entries (allowed: 0 for the paper's layout, or exactly 4)"));
+  if (c.proximity().range_min_m() >= c.proximity().range_max_m())
+    problems.push_back(Problem(origin, "proximity.range_min_m",
+                               "must be smaller than proximity.range_max_m"));
+  if (n == kProximitySensorCount) {
+    // The heading stiffness in a corridor comes from the side sensors' lever arm (ERRATA.md).
+    for (int i : {0, 3}) {
+      if (!(c.proximity().sensors(i).x_m() > 0.0))
+        problems.push_back(Problem(origin,
+                                   "proximity.sensors[" + std::to_string(i) + "].x_m",
+                                   "side sensors must be mounted ahead of the axle (allowed: > 0)"));
+    }
+  }
+  if (c.proximity().range_max_m() < shape.d_max_m())
+    problems.push_back(Problem(origin, "proximity.range_max_m",
+                               "is shorter than shape.d_max_m: the shape function would never "
+                               "reach 0 from a measurement (allowed: >= d_max_m)"));
+  return problems;
+}
+
+RobotConfig ParseRobotConfig(const std::string& text, const std::string& origin) {
+  RobotConfig c;
+  ParseText(text, origin, &c);
+  auto problems = ValidateRobotConfig(c, origin);
+  if (!problems.empty()) throw ConfigError(std::move(problems));
+  return c;
+}
+
+RobotConfig LoadRobotConfig(const std::string& path) {
+  RobotConfig c;
+  ParseTextFile(path, &c);
+  auto problems = ValidateRobotConfig(c, path);
+  if (!problems.empty()) throw ConfigError(std::move(problems));
+  return c;
+}
+
+control::ControllerParams ToControllerParams(const RobotConfig& c) {
+  control::ControllerParams p;
+  const auto& b = c.body();
+  p.body = {b.mass_kg(), b.inertia_kgm2(), b.half_track_m(), b.wheel_radius_m(),
+            b.motor_inertia_kgm2(), b.motor_damping_nms_per_rad(), b.motor_gain_nm_per_v()};
+  p.shape = {c.shape().d_bar_m(), c.shape().sigma_m(), c.shape().d_max_m()};
+  const auto& r = c.reference_model();
+  p.reference = {r.c_phi_nms_per_rad(), r.c_v_ns_per_m(), r.alpha1_nm(),
+                 r.alpha2_nm(),         r.beta1_n(),      r.beta2_ns_per_m()};
+  const auto& f = c.following();
+  p.following = {f.k_rho_per_s(), f.k_theta_nm_per_rad(), f.following_distance_m(),
+                 f.heading_blend_radius_m()};
+  p.pi = {c.pi().kp_nms_per_rad(), c.pi().ki_nm_per_rad()};
+  p.limits = {c.limits().max_speed_mps(), c.limits().max_turn_rate_radps(),
+              c.limits().max_voltage_v()};
+  p.proximity = ProximityLayoutOf(c);
+  p.control_period_s = c.pi().control_period_s();
+  return p;
+}
+
+stability::StabilityParams ToStabilityParams(const RobotConfig& c) {
+  const control::ControllerParams cp = ToControllerParams(c);
+  stability::StabilityParams s;
+  s.inertia_kgm2 = cp.body.inertia_kgm2;
+  s.mass_kg = cp.body.mass_kg;
+  s.half_track_m = cp.body.half_track_m;
+  s.reference = cp.reference;
+  s.shape = cp.shape;
+  s.layout = cp.proximity;
+  return s;
+}
+
+}  // namespace swarmcare::config

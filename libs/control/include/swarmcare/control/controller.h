@@ -1,0 +1,63 @@
+// One robot's complete control step (Figure 2 of the paper), run every control period:
+//   obstacle distances d_i → shape function s(d_i) (eq 9-10) → virtual torques/forces (eq 8)
+//   target slot → following law τ_u, F_u (E11)
+//   → reference model step (eq 7) → v_d, φ̇_d (saturated) → wheel references (eq 12)
+//   → wheel PI (eq 11) → wheel voltages.
+// In protective stop the reference is forced to zero (v_d = φ̇_d = 0) so the PI brakes the wheels
+// as hard as the voltage limit allows; the reference model restarts from rest afterwards.
+// Pure: the caller supplies the pose estimate, measured wheel rates and obstacle data, and owns
+// timing; nothing here reads a clock or ground truth.
+#pragma once
+
+#include <array>
+
+#include "swarmcare/control/following_law.h"
+#include "swarmcare/control/params.h"
+#include "swarmcare/control/reference_model.h"
+#include "swarmcare/control/shape_function.h"
+#include "swarmcare/control/virtual_forces.h"
+#include "swarmcare/control/wheel_pi.h"
+
+namespace swarmcare::control {
+
+enum class ControlMode {
+  kFollow,          // follow the target slot, avoiding obstacles
+  kHold,            // no target: avoid obstacles, no pull (τ_u = F_u = 0), the model decays to rest
+  kProtectiveStop,  // brake to standstill
+};
+
+struct ControlInputs {
+  Pose2D pose;                                  // own pose estimate
+  WheelRates measured_wheel_rates;              // from the encoders
+  std::array<double, 4> obstacle_distance_m{};  // d_0..d_3 (eq 8 order); +inf = nothing sensed
+  std::array<double, 2> approach_rate_mps{};    // ḋ_1, ḋ_2 (negative = approaching)
+  FollowTarget target;
+};
+
+struct ControlOutputs {
+  dynamics::WheelVoltages voltages;
+  ReferenceState reference;       // v_d, φ̇_d after this step
+  WheelRates wheel_references;    // eq 12
+  VirtualForces virtual_forces;   // eq 8
+  FollowingInputs following;      // E11
+  std::array<double, 4> shape_values{};
+};
+
+class Controller {
+ public:
+  explicit Controller(const ControllerParams& params);
+
+  ControlOutputs Step(const ControlInputs& inputs, ControlMode mode);
+  void Reset();
+
+  const ControllerParams& params() const { return params_; }
+  const ReferenceState& reference() const { return reference_; }
+
+ private:
+  ControllerParams params_;
+  ShapeFunction shape_;
+  WheelPi pi_;
+  ReferenceState reference_;
+};
+
+}  // namespace swarmcare::control

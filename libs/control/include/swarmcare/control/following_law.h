@@ -1,0 +1,50 @@
+// The following law that supplies τ_u and F_u of eq 7 (ERRATA.md E11; the printed eq 6 is
+// circular). The robot is pulled towards a slot near its target — the rehabilitee for the leader,
+// the leader plus a formation offset for a follower:
+//   ρ    = |slot − robot|,   e_θ = bearing of the slot in the robot frame, wrapped to (−π, π]
+//   Δψ   = target heading − robot heading (wrapped)
+//   below the blend radius the bearing is undefined: e = w·e_θ + (1 − w)·Δψ, w = min(ρ/r_blend, 1)
+//   τ_u  = k_θ·e
+//   v_cmd = clip((v_target·cos Δψ + k_ρ·ρ·cos e_θ)·max(cos e, 0), 0, v_max)
+//   F_u  = C_v·v_cmd
+// With no obstacle, eq 7 then settles at v_d = v_cmd: at the slot (ρ = 0) the robot moves with the
+// target's speed (the C_v·v_target feed-forward leaves no steady lag), behind it it closes in at
+// k_ρ·ρ, ahead of it (cos e_θ < 0) it slows down. This is the law of PARAMETERS.md with the
+// signed along-track error ρ·cos e_θ in place of (ρ − ρ_ref), so that the slot is the equilibrium.
+#pragma once
+
+#include "swarmcare/common/types.h"
+#include "swarmcare/control/params.h"
+
+namespace swarmcare::control {
+
+struct FollowTarget {
+  Vec2 slot;                 // where the robot should be (world frame)
+  double heading_rad = 0.0;  // the target's heading
+  double speed_mps = 0.0;    // the target's speed (feed-forward)
+};
+
+struct FollowingInputs {
+  double tau_u_nm = 0.0;
+  double f_u_n = 0.0;
+  double slot_distance_m = 0.0;   // ρ
+  double slot_bearing_rad = 0.0;  // e_θ
+  double speed_command_mps = 0.0; // v_cmd
+};
+
+FollowingInputs ComputeFollowingInputs(const Pose2D& robot, const FollowTarget& target,
+                                       const FollowingParams& following,
+                                       const ReferenceModelParams& reference,
+                                       const MotionLimits& limits);
+
+// A slot `distance_m` behind a target along its heading (a column follower's default slot).
+Vec2 SlotBehind(const Pose2D& target, double distance_m);
+
+// A slot `distance_m` from the target on the line towards the robot: keeps the distance without
+// needing the target's heading (the leader's slot near a person who may stand still or turn).
+Vec2 SlotOnLineOfSight(Vec2 target, Vec2 robot, double distance_m);
+
+// A slot at `offset` in the target's frame (x forward, y left): formation slots.
+Vec2 SlotAtOffset(const Pose2D& target, Vec2 offset);
+
+}  // namespace swarmcare::control

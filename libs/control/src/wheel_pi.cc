@@ -1,0 +1,45 @@
+#include "swarmcare/control/wheel_pi.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarmcare::control {
+
+WheelRates WheelReferences(double speed_mps, double turn_rate_radps,
+                           const dynamics::BodyParams& body) {
+  const double L = body.half_track_m, R = body.wheel_radius_m;
+  return {(speed_mps + L * turn_rate_radps) / R, (speed_mps - L * turn_rate_radps) / R};
+}
+
+WheelPi::WheelPi(const dynamics::PiGains& gains, double motor_gain_nm_per_v, double max_voltage_v)
+    : gains_(gains), motor_gain_nm_per_v_(motor_gain_nm_per_v), max_voltage_v_(max_voltage_v) {}
+
+void WheelPi::Reset() {
+  integral_right_rad_ = 0.0;
+  integral_left_rad_ = 0.0;
+}
+
+double WheelPi::StepWheel(double error, double* integral, double dt_s) const {
+  const double K = motor_gain_nm_per_v_;
+  const double candidate = *integral + error * dt_s;
+  const double unsaturated = (gains_.kp_nms_per_rad * error + gains_.ki_nm_per_rad * candidate) / K;
+  const bool pushing_further = (unsaturated > max_voltage_v_ && error > 0.0) ||
+                               (unsaturated < -max_voltage_v_ && error < 0.0);
+  if (!pushing_further) *integral = candidate;
+  if (gains_.ki_nm_per_rad > 0.0) {
+    const double integral_limit = max_voltage_v_ * K / gains_.ki_nm_per_rad;
+    *integral = std::clamp(*integral, -integral_limit, integral_limit);
+  }
+  const double volts = (gains_.kp_nms_per_rad * error + gains_.ki_nm_per_rad * *integral) / K;
+  return std::clamp(volts, -max_voltage_v_, max_voltage_v_);
+}
+
+dynamics::WheelVoltages WheelPi::Step(const WheelRates& reference, const WheelRates& measured,
+                                      double dt_s) {
+  dynamics::WheelVoltages v;
+  v.right_v = StepWheel(reference.right_radps - measured.right_radps, &integral_right_rad_, dt_s);
+  v.left_v = StepWheel(reference.left_radps - measured.left_radps, &integral_left_rad_, dt_s);
+  return v;
+}
+
+}  // namespace swarmcare::control
