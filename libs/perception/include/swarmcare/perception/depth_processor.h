@@ -1,0 +1,99 @@
+// DepthSectorProcessor: one Kinect depth frame + the camera's mount on the robot → per-sector
+// nearest obstacle range in the robot's horizontal frame and its approach rate (d_i, ḋ_i of eq 8).
+//
+// Per grid pixel (u, v) with raw depth z (metres, along the optical axis):
+//   p_robot = c + z·R·[(u − cx)/fx, (v − cy)/fy, 1]ᵀ
+// R, c from the CameraMount (yaw, pitch_down; no roll). R·[a, b, 1] = a·R₀ + b·R₁ + R₂ is linear
+// in the column term a and the row term b, so a frame costs a table look-up and three
+// multiply-adds per pixel; the tables are rebuilt only when size, intrinsics or mount change.
+// Pipeline: invalid (0) → skip; flying/speckle test on full-resolution neighbours; back-project;
+// floor / above-robot / beyond-range rejection (PerceptionSettings); sector membership; per-sector
+// range histogram → k-th nearest point → nearest-cluster mean (see PerceptionSettings).
+// Real and simulated frames take exactly this path.
+//
+// Not thread-safe (it keeps the previous stamp and the rate filters). Allocation-free per frame
+// once the geometry tables and the result's vectors have their size.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "swarmcare/common/types.h"
+#include "swarmcare/perception/rate_filter.h"
+#include "swarmcare/perception/settings.h"
+#include "swarmcare/perception/types.h"
+
+namespace swarmcare::perception {
+
+class DepthSectorProcessor {
+ public:
+  // @throws std::invalid_argument naming the field when settings.Validate() fails.
+  explicit DepthSectorProcessor(const PerceptionSettings& settings = {});
+
+  // Processes one frame. Never throws for bad input: a bad frame sets result->error, all sectors
+  // kNoData, and restarts the rate filters (no stale value is carried over). The last accepted
+  // stamp advances for every frame with a finite stamp greater than it, rejected or not.
+  // labels, if given, receives the per-grid-pixel PixelLabel image (CV_8UC1, grid rows × cols).
+  void Process(const DepthFrame& frame, const CameraMount& mount, const EgoMotion& ego,
+               PerceptionResult* result, cv::Mat* labels = nullptr);
+
+  PerceptionResult Process(const DepthFrame& frame, const CameraMount& mount,
+                           const EgoMotion& ego = {});
+
+  // Forget the previous stamp and the rate history (e.g. a new recording starts).
+  void Reset();
+
+  const PerceptionSettings& settings() const { return settings_; }
+
+  // Grid stride used for a frame of this width.
+  int StrideFor(int width_px) const;
+
+ private:
+  struct Geometry;
+  struct Bin {
+    std::uint32_t count;
+    float sum_range_m;
+    float sum_x_m;
+    float sum_y_m;
+  };
+  static constexpr int kSectorNone = 255;
+
+  bool GeometryMatches(const DepthFrame& frame, const CameraMount& mount) const;
+  void RebuildGeometry(const DepthFrame& frame, const CameraMount& mount);
+  template <bool kWithLabels>
+  void Accumulate(const DepthFrame& frame, FrameStats* stats, cv::Mat* labels);
+  void Evaluate(int sector, double stamp_s, const EgoMotion& ego, SectorReading* reading);
+  void RejectFrame(FrameError error, double stamp_s, PerceptionResult* result);
+
+  PerceptionSettings settings_;
+  bool has_stamp_ = false;
+  double last_stamp_s_ = 0.0;
+
+  // Geometry cache (key + tables).
+  bool geometry_valid_ = false;
+  int width_ = 0, height_ = 0;
+  CameraIntrinsics intrinsics_;
+  CameraMount mount_;
+  int stride_ = 1;
+  std::vector<int> grid_cols_u_, grid_rows_v_;
+  std::vector<float> column_term_;         // (u − cx)/fx per grid column
+  std::vector<float> row_ray_;             // per grid row: R₁·b + R₂ (x, y, z)
+  float column_dir_[3] = {0, 0, 0};        // R₀
+  float camera_pos_[3] = {0, 0, 0};
+  std::vector<std::uint8_t> fine_sector_of_pixel_;  // per grid pixel, kSectorNone if outside
+  double fine_first_bearing_rad_ = 0.0, fine_width_rad_ = 0.0;
+  std::array<bool, kProximitySensorCount> proximity_visible_{};
+
+  // Per-sector accumulation: sectors 0..3 proximity, 4.. fine.
+  int sector_count_ = 0;
+  int bin_count_ = 0;
+  std::vector<Bin> bins_;               // sector_count_ × bin_count_
+  std::vector<int> sector_valid_;       // valid grid pixels per sector
+  std::vector<int> sector_obstacle_;    // obstacle grid pixels per sector
+  std::vector<ApproachRateFilter> rate_filters_;
+  std::vector<SectorReading> geometry_readings_;  // origin/bearing/half-angle per sector
+};
+
+}  // namespace swarmcare::perception
