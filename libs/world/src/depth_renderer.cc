@@ -1,0 +1,539 @@
+#include "swarmcare/world/depth_renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "swarmcare/world/geometry.h"
+
+namespace swarmcare::world {
+
+namespace {
+
+using detail::CylinderRecord;
+using detail::FaceRecord;
+using detail::RowBound;
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kHalfPi = std::numbers::pi / 2.0;
+constexpr double kBig = 1e300;
+
+struct Vec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+};
+inline double Dot3(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline Vec3 Horizontal(Vec2 v) { return {v.x, v.y, 0.0}; }
+
+// Camera geometry of one frame, in world coordinates. Pixel ray D = axis + xn·right + yn·down has a
+// unit component along the optical axis, so the ray parameter t of a hit is its depth z.
+struct Camera {
+  Vec3 origin;
+  Vec2 origin_h;
+  double heading_rad = 0.0;
+  double cos_pitch = 1.0, sin_pitch = 0.0;
+  Vec2 forward_h, left_h;
+  Vec3 axis, right, down;
+};
+
+Camera MakeCamera(const Pose2D& robot_pose, const CameraMount& mount) {
+  Camera cam;
+  cam.origin_h = RobotToWorld(robot_pose, {mount.x_m, mount.y_m});
+  cam.origin = {cam.origin_h.x, cam.origin_h.y, mount.z_m};
+  cam.heading_rad = robot_pose.heading_rad + mount.yaw_rad;
+  cam.cos_pitch = std::cos(mount.pitch_down_rad);
+  cam.sin_pitch = std::sin(mount.pitch_down_rad);
+  cam.forward_h = {std::cos(cam.heading_rad), std::sin(cam.heading_rad)};
+  cam.left_h = {-cam.forward_h.y, cam.forward_h.x};
+  const double c = cam.cos_pitch, s = cam.sin_pitch;
+  cam.axis = {c * cam.forward_h.x, c * cam.forward_h.y, -s};
+  cam.right = {-cam.left_h.x, -cam.left_h.y, 0.0};
+  cam.down = {-s * cam.forward_h.x, -s * cam.forward_h.y, -c};
+  return cam;
+}
+
+// Depth in metres → raw millimetre value (0 stays 0 = invalid).
+inline std::uint16_t ToMillimetres(double depth_m) {
+  return static_cast<std::uint16_t>(std::min(65535.0, depth_m * 1000.0 + 0.5));
+}
+
+// Angular interval (relative to the camera heading, lo ≤ hi, width < π) under which a footprint is
+// seen from the camera. Returns 0 if it cannot be seen, 1 for an interval, 2 if the camera is inside
+// a rectangle's footprint (every direction).
+int AngularInterval(const Primitive& p, const Camera& cam, double* lo, double* hi) {
+  auto rel_angle = [&](Vec2 q) {
+    const Vec2 d = q - cam.origin_h;
+    return WrapAngle(std::atan2(d.y, d.x) - cam.heading_rad);
+  };
+  switch (p.shape) {
+    case ShapeType::kCircle: {
+      const double d = Norm(p.a - cam.origin_h);
+      if (d <= p.radius_m) return 0;
+      const double mid = rel_angle(p.a), half = std::asin(p.radius_m / d);
+      *lo = mid - half;
+      *hi = mid + half;
+      return 1;
+    }
+    case ShapeType::kSegment:
+    case ShapeType::kRectangle: {
+      Vec2 corners[4];
+      int n = 2;
+      if (p.shape == ShapeType::kSegment) {
+        corners[0] = p.a;
+        corners[1] = p.b;
+      } else {
+        if (SignedDistance(cam.origin_h, p) <= 0.0) return 2;
+        RectangleCorners(p, corners);
+        n = 4;
+      }
+      const double first = rel_angle(corners[0]);
+      double min_rel = 0.0, max_rel = 0.0;
+      for (int k = 1; k < n; ++k) {
+        const double r = WrapAngle(rel_angle(corners[k]) - first);
+        min_rel = std::min(min_rel, r);
+        max_rel = std::max(max_rel, r);
+      }
+      const double mid = WrapAngle(first + 0.5 * (min_rel + max_rel));
+      const double half = 0.5 * (max_rel - min_rel);
+      *lo = mid - half;
+      *hi = mid + half;
+      return 1;
+    }
+  }
+  return 0;
+}
+
+// Per-frame row/column geometry shared by the face and cylinder setup.
+struct FrameGeometry {
+  double cx = 0.0, fx = 1.0;
+  int width = 0, height = 0;
+  bool azimuth_culling = false;  // every pixel ray points forward horizontally (Df > 0)
+  double df_min = 0.0, df_max = 0.0;
+  double max_horizontal_reach_m = kBig;
+};
+
+// Column range [lo, hi] of an angular interval [d1, d2] (relative to the heading).
+bool ColumnRange(const FrameGeometry& g, double d1, double d2, int* lo, int* hi) {
+  if (!g.azimuth_culling) {
+    *lo = 0;
+    *hi = g.width - 1;
+    return true;
+  }
+  if (d2 <= -kHalfPi || d1 >= kHalfPi) return false;
+  // A pixel's azimuth δ satisfies tan δ = −xn / Df(yn) with Df ∈ [df_min, df_max].
+  double xn_min = -kBig, xn_max = kBig;
+  if (d2 < kHalfPi) xn_min = std::min(-std::tan(d2) * g.df_min, -std::tan(d2) * g.df_max);
+  if (d1 > -kHalfPi) xn_max = std::max(-std::tan(d1) * g.df_min, -std::tan(d1) * g.df_max);
+  const double u_lo = std::max(-1.0, std::floor(g.cx + g.fx * std::max(xn_min, -1e6)) - 1.0);
+  const double u_hi = std::min(static_cast<double>(g.width), std::ceil(g.cx + g.fx * std::min(xn_max, 1e6)) + 1.0);
+  *lo = std::max(0, static_cast<int>(u_lo));
+  *hi = std::min(g.width - 1, static_cast<int>(u_hi));
+  return *lo <= *hi;
+}
+
+// Turns "p0 + p1·xn + q·yn ≤ 0" into a row bound.
+RowBound MakeBound(double p0, double p1, double q) {
+  RowBound b;
+  if (q > 0.0) {
+    b.type = RowBound::Type::kUpper;
+    b.b0 = -p0 / q;
+    b.b1 = -p1 / q;
+  } else if (q < 0.0) {
+    b.type = RowBound::Type::kLower;
+    b.b0 = -p0 / q;
+    b.b1 = -p1 / q;
+  } else {
+    b.type = RowBound::Type::kColumn;
+    b.b0 = p0;
+    b.b1 = p1;
+  }
+  return b;
+}
+
+// Adds the face n·P = d0 (outward normal n) bounded by constraints g_j·P ≤ e_j, if the camera is on
+// its outer side. At a hit, inverse depth = n·D / k with k = d0 − n·O < 0, and each constraint
+// becomes linear in yn after multiplication by the (positive) inverse depth.
+void AddFace(const Camera& cam, Vec3 n, double d0, const Vec3* g, const double* e, int count,
+             int column_lo, int column_hi, std::vector<FaceRecord>* faces) {
+  const double k = d0 - Dot3(n, cam.origin);
+  if (!(k < -1e-12)) return;  // camera on or behind the plane: back face or edge-on
+  FaceRecord f;
+  f.alpha0 = Dot3(n, cam.axis) / k;
+  f.alpha1 = Dot3(n, cam.right) / k;
+  f.beta = Dot3(n, cam.down) / k;
+  f.column_lo = column_lo;
+  f.column_hi = column_hi;
+  // In front of the camera: inverse depth ≥ 1e-9 (depth ≤ 1e9 m).
+  f.bounds[f.bound_count++] = MakeBound(-f.alpha0 + 1e-9, -f.alpha1, -f.beta);
+  for (int j = 0; j < count; ++j) {
+    const double G = Dot3(g[j], cam.origin) - e[j];
+    f.bounds[f.bound_count++] = MakeBound(G * f.alpha0 + Dot3(g[j], cam.axis),
+                                          G * f.alpha1 + Dot3(g[j], cam.right),
+                                          G * f.beta + Dot3(g[j], cam.down));
+  }
+  faces->push_back(f);
+}
+
+// Row interval [v_lo, v_hi] (possibly empty) allowed by a set of bounds in column xn.
+inline void RowInterval(const RowBound* bounds, int count, double xn, double cy, double fy,
+                        int height, int* v_lo, int* v_hi) {
+  double lo = -kBig, hi = kBig;
+  for (int j = 0; j < count; ++j) {
+    const RowBound& b = bounds[j];
+    const double value = b.b0 + b.b1 * xn;
+    switch (b.type) {
+      case RowBound::Type::kUpper: hi = std::min(hi, value); break;
+      case RowBound::Type::kLower: lo = std::max(lo, value); break;
+      case RowBound::Type::kColumn:
+        if (value > 0.0) {
+          *v_lo = 0;
+          *v_hi = -1;
+          return;
+        }
+        break;
+    }
+  }
+  const double r_lo = std::ceil(std::max(cy + fy * std::max(lo, -1e7), -1.0));
+  const double r_hi = std::floor(std::min(cy + fy * std::min(hi, 1e7), static_cast<double>(height)));
+  *v_lo = std::max(0, static_cast<int>(r_lo));
+  *v_hi = std::min(height - 1, static_cast<int>(r_hi));
+}
+
+void AddPrimitive(const Primitive& p, const Camera& cam, const FrameGeometry& geo,
+                  std::vector<FaceRecord>* faces, std::vector<CylinderRecord>* cylinders) {
+  const double h = cam.origin.z;
+  if (std::max(0.0, SignedDistance(cam.origin_h, p)) > geo.max_horizontal_reach_m) return;
+  double d1 = 0.0, d2 = 0.0;
+  const int seen = AngularInterval(p, cam, &d1, &d2);
+  if (seen == 0) return;
+  int col_lo = 0, col_hi = geo.width - 1;
+  if (seen == 1 && !ColumnRange(geo, d1, d2, &col_lo, &col_hi)) return;
+  const Vec3 up{0.0, 0.0, 1.0}, down{0.0, 0.0, -1.0};
+
+  switch (p.shape) {
+    case ShapeType::kSegment: {
+      const Vec2 m2 = (1.0 / Norm(p.b - p.a)) * (p.b - p.a);
+      Vec2 n2{-m2.y, m2.x};
+      double d0 = Dot(n2, p.a);
+      if (Dot(n2, cam.origin_h) < d0) {
+        n2 = -1.0 * n2;
+        d0 = -d0;
+      }
+      const Vec3 m = Horizontal(m2);
+      const Vec3 g[4] = {{-m.x, -m.y, 0.0}, m, down, up};
+      const double e[4] = {-Dot(m2, p.a), Dot(m2, p.b), -p.z_min_m, p.z_max_m};
+      AddFace(cam, Horizontal(n2), d0, g, e, 4, col_lo, col_hi, faces);
+      return;
+    }
+    case ShapeType::kRectangle: {
+      const Vec2 perp{-p.axis.y, p.axis.x};
+      // Outward side normals and the matching half extents / tangents.
+      const Vec2 normals[4] = {p.axis, -1.0 * p.axis, perp, -1.0 * perp};
+      const double offsets[4] = {p.half_length_m, p.half_length_m, p.half_width_m, p.half_width_m};
+      const double tangent_half[4] = {p.half_width_m, p.half_width_m, p.half_length_m,
+                                      p.half_length_m};
+      const Vec3 side_g[4] = {Horizontal(normals[0]), Horizontal(normals[1]),
+                              Horizontal(normals[2]), Horizontal(normals[3])};
+      double side_e[4];
+      for (int k = 0; k < 4; ++k) side_e[k] = Dot(normals[k], p.a) + offsets[k];
+      for (int k = 0; k < 4; ++k) {
+        const Vec2 t2 = k < 2 ? perp : p.axis;
+        const Vec3 t = Horizontal(t2);
+        const Vec3 g[4] = {t, {-t.x, -t.y, 0.0}, down, up};
+        const double e[4] = {Dot(t2, p.a) + tangent_half[k], -Dot(t2, p.a) + tangent_half[k],
+                             -p.z_min_m, p.z_max_m};
+        AddFace(cam, side_g[k], side_e[k], g, e, 4, col_lo, col_hi, faces);
+      }
+      if (h > p.z_max_m) AddFace(cam, up, p.z_max_m, side_g, side_e, 4, col_lo, col_hi, faces);
+      if (h < p.z_min_m) AddFace(cam, down, -p.z_min_m, side_g, side_e, 4, col_lo, col_hi, faces);
+      return;
+    }
+    case ShapeType::kCircle: {
+      CylinderRecord c;
+      const Vec2 rel = cam.origin_h - p.a;
+      c.rel_f = Dot(rel, cam.forward_h);
+      c.rel_l = Dot(rel, cam.left_h);
+      c.c0 = Dot(rel, rel) - p.radius_m * p.radius_m;
+      c.inv_c0 = 1.0 / c.c0;
+      c.radius2 = p.radius_m * p.radius_m;
+      c.z_lo_rel = p.z_min_m - h;
+      c.z_hi_rel = p.z_max_m - h;
+      if (h > p.z_max_m) {
+        c.has_cap = true;
+        c.inv_cap_dz = 1.0 / (p.z_max_m - h);
+      } else if (h < p.z_min_m) {
+        c.has_cap = true;
+        c.inv_cap_dz = 1.0 / (p.z_min_m - h);
+      }
+      c.column_lo = col_lo;
+      c.column_hi = col_hi;
+      if (geo.azimuth_culling) {
+        // tan d1 ≤ −xn/Df ≤ tan d2 with Df = c − s·yn > 0, one margin row each side (the
+        // per-pixel test is exact, the bound only has to contain the hit rows).
+        const double cp = cam.cos_pitch, sp = cam.sin_pitch;
+        if (d1 > -kHalfPi) {
+          const double t1 = std::tan(d1);
+          c.bounds[c.bound_count++] = MakeBound(t1 * cp, 1.0, -t1 * sp);
+        }
+        if (d2 < kHalfPi) {
+          const double t2 = std::tan(d2);
+          c.bounds[c.bound_count++] = MakeBound(-t2 * cp, -1.0, t2 * sp);
+        }
+      }
+      cylinders->push_back(c);
+      return;
+    }
+  }
+}
+
+// The 4096 equiprobable standard-normal quantiles Φ⁻¹((i + ½)/4096), scaled to unit variance.
+const std::array<float, 4096>& GaussianTable() {
+  static const std::array<float, 4096> table = [] {
+    std::array<double, 4096> q{};
+    for (int i = 0; i < 4096; ++i) {
+      const double p = (i + 0.5) / 4096.0;
+      double lo = -10.0, hi = 10.0;  // bisection on Φ(x) = erfc(−x/√2)/2
+      for (int it = 0; it < 80; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (0.5 * std::erfc(-mid / std::numbers::sqrt2) < p ? lo : hi) = mid;
+      }
+      q[i] = 0.5 * (lo + hi);
+    }
+    double sum2 = 0.0;
+    for (double v : q) sum2 += v * v;
+    const double scale = 1.0 / std::sqrt(sum2 / 4096.0);
+    std::array<float, 4096> t{};
+    for (int i = 0; i < 4096; ++i) t[i] = static_cast<float>(q[i] * scale);
+    return t;
+  }();
+  return table;
+}
+
+inline std::uint64_t SplitMix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+void PrepareFrame(const KinectModel& model, const CameraIntrinsics& intr, DepthFrame* out,
+                  double stamp_s) {
+  out->width = model.width;
+  out->height = model.height;
+  out->intrinsics = intr;
+  out->metres_per_unit = 0.001;
+  out->stamp_s = stamp_s;
+  out->data.resize(static_cast<std::size_t>(model.width) * static_cast<std::size_t>(model.height));
+}
+
+}  // namespace
+
+KinectModel KinectQvgaModel() {
+  KinectModel m;
+  m.width = 320;
+  m.height = 240;
+  return m;
+}
+
+void ValidateKinectModel(const KinectModel& m) {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("swarmcare::world::KinectModel: " + what);
+  };
+  if (m.width <= 0 || m.height <= 0 || m.width > 8192 || m.height > 8192)
+    fail("width/height must be in 1..8192");
+  if (!(m.hfov_rad > 0.0 && m.hfov_rad < kPi)) fail("hfov_rad must be in (0, π)");
+  if (!(m.vfov_rad > 0.0 && m.vfov_rad < kPi)) fail("vfov_rad must be in (0, π)");
+  if (!(m.min_range_m > 0.0 && m.min_range_m < m.max_range_m && m.max_range_m < 65.535))
+    fail("ranges must satisfy 0 < min_range_m < max_range_m < 65.535");
+  if (!(m.noise_at_1m_m >= 0.0 && std::isfinite(m.noise_at_1m_m))) fail("noise_at_1m_m must be ≥ 0");
+  if (!(m.speckle_dropout_probability >= 0.0 && m.speckle_dropout_probability <= 1.0))
+    fail("speckle_dropout_probability must be in [0, 1]");
+}
+
+CameraIntrinsics KinectIntrinsics(const KinectModel& model) {
+  CameraIntrinsics k;
+  k.fx_px = 0.5 * model.width / std::tan(0.5 * model.hfov_rad);
+  k.fy_px = 0.5 * model.height / std::tan(0.5 * model.vfov_rad);
+  k.cx_px = 0.5 * (model.width - 1);
+  k.cy_px = 0.5 * (model.height - 1);
+  return k;
+}
+
+DepthRenderer::DepthRenderer(const KinectModel& model, std::uint64_t seed)
+    : model_(model), rng_(seed) {
+  ValidateKinectModel(model_);
+  intrinsics_ = KinectIntrinsics(model_);
+  GaussianTable();  // build the shared constant table up front, not inside the first frame
+}
+
+void DepthRenderer::Render(const Scene& scene, const Pose2D& robot_pose, const CameraMount& mount,
+                           double stamp_s, DepthFrame* out) {
+  RenderInternal(scene, robot_pose, mount, stamp_s, true, out);
+}
+
+void DepthRenderer::RenderNoiseless(const Scene& scene, const Pose2D& robot_pose,
+                                    const CameraMount& mount, double stamp_s, DepthFrame* out) {
+  RenderInternal(scene, robot_pose, mount, stamp_s, false, out);
+}
+
+void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
+                                   const CameraMount& mount, double stamp_s, bool noisy,
+                                   DepthFrame* out) {
+  const int W = model_.width, H = model_.height;
+  PrepareFrame(model_, intrinsics_, out, stamp_s);
+  const Camera cam = MakeCamera(robot_pose, mount);
+  const double h = cam.origin.z;
+  const double cp = cam.cos_pitch, sp = cam.sin_pitch;
+  const double fx = intrinsics_.fx_px, fy = intrinsics_.fy_px;
+  const double cx = intrinsics_.cx_px, cy = intrinsics_.cy_px;
+
+  // Per-row quantities: the ray's component along the horizontal heading (Df), its vertical
+  // component (Dz), and the floor's inverse depth.
+  row_yn_.resize(H);
+  row_df_.resize(H);
+  row_dz_.resize(H);
+  row_floor_inv_depth_.resize(H);
+  column_inv_depth_.resize(H);
+  for (int v = 0; v < H; ++v) {
+    const double yn = (v - cy) / fy;
+    row_yn_[v] = yn;
+    row_df_[v] = cp - yn * sp;
+    row_dz_[v] = -sp - yn * cp;
+    row_floor_inv_depth_[v] = (h > 0.0 && row_dz_[v] < 0.0) ? -row_dz_[v] / h : 0.0;
+  }
+
+  FrameGeometry geo;
+  geo.cx = cx;
+  geo.fx = fx;
+  geo.width = W;
+  geo.height = H;
+  geo.df_min = std::min(row_df_.front(), row_df_.back());
+  geo.df_max = std::max(row_df_.front(), row_df_.back());
+  geo.azimuth_culling = geo.df_min > 1e-6;
+  const double xn_extreme = std::max(std::abs((0 - cx) / fx), std::abs((W - 1 - cx) / fx));
+  // Horizontal distance of a point at depth ≤ max range: t·|D_h| ≤ max_range·max|D_h|.
+  const double dh_max = std::hypot(std::max(std::abs(row_df_.front()), std::abs(row_df_.back())),
+                                   xn_extreme);
+  geo.max_horizontal_reach_m = model_.max_range_m * dh_max + 1e-9;
+
+  faces_.clear();
+  cylinders_.clear();
+  for (const Primitive& p : scene.primitives()) AddPrimitive(p, cam, geo, &faces_, &cylinders_);
+
+  const double inv_min_range = 1.0 / model_.min_range_m;
+  const double inv_max_range = 1.0 / model_.max_range_m;
+  const std::array<float, 4096>& gauss = GaussianTable();
+  const std::uint64_t key = noisy ? rng_() : 0;
+  const double p_drop = model_.speckle_dropout_probability;
+  const std::uint64_t drop_threshold =
+      p_drop >= 1.0 ? (std::uint64_t{1} << 32) : static_cast<std::uint64_t>(p_drop * 4294967296.0);
+  const double sigma_coeff = model_.noise_at_1m_m;  // σ = coeff·z² (z in metres)
+  double* buf = column_inv_depth_.data();
+  std::uint16_t* data = out->data.data();
+
+  for (int u = 0; u < W; ++u) {
+    const double xn = (u - cx) / fx;
+    std::copy(row_floor_inv_depth_.begin(), row_floor_inv_depth_.end(), buf);
+
+    for (const FaceRecord& f : faces_) {
+      if (u < f.column_lo || u > f.column_hi) continue;
+      int v_lo = 0, v_hi = -1;
+      RowInterval(f.bounds, f.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
+      const double a = f.alpha0 + f.alpha1 * xn, b = f.beta;
+      for (int v = v_lo; v <= v_hi; ++v) buf[v] = std::max(buf[v], a + b * row_yn_[v]);
+    }
+
+    const double xn2 = xn * xn;
+    for (const CylinderRecord& c : cylinders_) {
+      if (u < c.column_lo || u > c.column_hi) continue;
+      int v_lo = 0, v_hi = H - 1;
+      if (c.bound_count > 0) {
+        RowInterval(c.bounds, c.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
+        v_lo = std::max(0, v_lo - 1);
+        v_hi = std::min(H - 1, v_hi + 1);
+      }
+      const double rl_xn = c.rel_l * xn;
+      for (int v = v_lo; v <= v_hi; ++v) {
+        const double df = row_df_[v], dz = row_dz_[v];
+        double best = buf[v];
+        // Side: |rel + t·D_h|² = r², entry root as an inverse depth (no division).
+        const double a = df * df + xn2;
+        const double half_b = c.rel_f * df - rl_xn;
+        const double disc = half_b * half_b - a * c.c0;
+        if (disc >= 0.0) {
+          const double inv = (std::sqrt(disc) - half_b) * c.inv_c0;
+          if (inv > 0.0 && dz >= c.z_lo_rel * inv && dz <= c.z_hi_rel * inv) best = std::max(best, inv);
+        }
+        if (c.has_cap) {
+          const double inv = dz * c.inv_cap_dz;
+          const double px = c.rel_f * inv + df, py = c.rel_l * inv - xn;
+          if (inv > 0.0 && px * px + py * py <= c.radius2 * inv * inv) best = std::max(best, inv);
+        }
+        buf[v] = best;
+      }
+    }
+
+    // Inverse depth → millimetres, range gate, noise and dropouts.
+    if (!noisy) {
+      for (int v = 0; v < H; ++v) {
+        const double inv = buf[v];
+        data[v * W + u] = (inv <= inv_min_range && inv >= inv_max_range) ? ToMillimetres(1.0 / inv) : 0;
+      }
+    } else {
+      for (int v = 0; v < H; ++v) {
+        const double inv = buf[v];
+        std::uint16_t value = 0;
+        if (inv <= inv_min_range && inv >= inv_max_range) {
+          const std::uint64_t bits =
+              SplitMix64(key + static_cast<std::uint64_t>(v * W + u + 1) * 0x9E3779B97F4A7C15ULL);
+          if ((bits & 0xFFFFFFFFULL) >= drop_threshold) {
+            const double z = 1.0 / inv;
+            const double noisy_z = z + sigma_coeff * z * z * gauss[bits >> 52];
+            value = ToMillimetres(std::max(noisy_z, 0.001));
+          }
+        }
+        data[v * W + u] = value;
+      }
+    }
+  }
+}
+
+void RenderPerPixelReference(const Scene& scene, const KinectModel& model, const Pose2D& robot_pose,
+                             const CameraMount& mount, double stamp_s, DepthFrame* out) {
+  ValidateKinectModel(model);
+  const CameraIntrinsics intr = KinectIntrinsics(model);
+  PrepareFrame(model, intr, out, stamp_s);
+  const Camera cam = MakeCamera(robot_pose, mount);
+  const double h = cam.origin.z;
+  for (int v = 0; v < model.height; ++v) {
+    for (int u = 0; u < model.width; ++u) {
+      const double xn = (u - intr.cx_px) / intr.fx_px, yn = (v - intr.cy_px) / intr.fy_px;
+      const Vec3 d{cam.axis.x + xn * cam.right.x + yn * cam.down.x,
+                   cam.axis.y + xn * cam.right.y + yn * cam.down.y,
+                   cam.axis.z + xn * cam.right.z + yn * cam.down.z};
+      double best = kNoHit;
+      if (h > 0.0 && d.z < 0.0) best = -h / d.z;  // floor
+      const Vec2 dh{d.x, d.y};
+      for (const Primitive& p : scene.primitives()) {
+        if (p.shape == ShapeType::kCircle && Norm(cam.origin_h - p.a) <= p.radius_m) continue;
+        double t_in = 0.0, t_out = 0.0;
+        if (!RayFootprintInterval(cam.origin_h, dh, p, &t_in, &t_out)) continue;
+        double z_lo = -kNoHit, z_hi = kNoHit;  // t-interval where z(t) ∈ [z_min, z_max]
+        if (d.z != 0.0) {
+          z_lo = (p.z_min_m - h) / d.z;
+          z_hi = (p.z_max_m - h) / d.z;
+          if (z_lo > z_hi) std::swap(z_lo, z_hi);
+        } else if (h < p.z_min_m || h > p.z_max_m) {
+          continue;
+        }
+        const double entry = std::max(t_in, z_lo), exit = std::min(t_out, z_hi);
+        if (entry <= exit && entry > 0.0) best = std::min(best, entry);
+      }
+      const bool valid = best >= model.min_range_m && best <= model.max_range_m;
+      out->data[v * model.width + u] = valid ? ToMillimetres(best) : 0;
+    }
+  }
+}
+
+}  // namespace swarmcare::world

@@ -1,0 +1,267 @@
+#include "swarmcare/world/pedestrians.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "swarmcare/world/geometry.h"
+
+namespace swarmcare::world {
+
+namespace {
+void Require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("swarmcare::world pedestrians: " + what);
+}
+Vec2 Unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
+}  // namespace
+
+// ---- PathWalker ----------------------------------------------------------------------------------
+
+PathWalker::PathWalker(std::vector<Vec2> waypoints, const PathWalkerParams& params)
+    : waypoints_(std::move(waypoints)), params_(params) {
+  Require(!waypoints_.empty(), "PathWalker needs at least one waypoint");
+  Require(params.speed_mps > 0.0 && params.max_turn_rate_radps > 0.0,
+          "PathWalker speed and turn rate must be > 0");
+  Require(params.corner_radius_m >= 0.0 && params.arrival_tolerance_m > 0.0,
+          "PathWalker radii must be ≥ 0 (tolerance > 0)");
+  pose_.x_m = waypoints_[0].x;
+  pose_.y_m = waypoints_[0].y;
+  target_ = waypoints_.size() > 1 ? 1 : 0;
+  if (waypoints_.size() > 1) {
+    const Vec2 d = waypoints_[1] - waypoints_[0];
+    pose_.heading_rad = std::atan2(d.y, d.x);
+  }
+}
+
+void PathWalker::AppendWaypoint(Vec2 waypoint_m) {
+  waypoints_.push_back(waypoint_m);
+  if (arrived_) {  // resume towards the new waypoint
+    arrived_ = false;
+    target_ = waypoints_.size() - 1;
+  }
+}
+
+Vec2 PathWalker::velocity_mps() const { return speed_mps_ * Unit(pose_.heading_rad); }
+
+void PathWalker::Step(double dt_s) {
+  if (arrived_ || !(dt_s > 0.0)) {
+    speed_mps_ = 0.0;
+    return;
+  }
+  const std::size_t n = waypoints_.size();
+  Vec2 to{};
+  double distance = 0.0;
+  bool last = false;
+  for (std::size_t guard = 0; guard <= n; ++guard) {
+    to = waypoints_[target_] - position_m();
+    distance = Norm(to);
+    last = !params_.loop && target_ + 1 == n;
+    if (last) {
+      if (distance <= params_.arrival_tolerance_m) {
+        arrived_ = true;
+        speed_mps_ = 0.0;
+        return;
+      }
+      break;
+    }
+    if (distance > params_.corner_radius_m) break;
+    target_ = (target_ + 1) % n;
+  }
+  const double error = distance > 0.0 ? WrapAngle(std::atan2(to.y, to.x) - pose_.heading_rad) : 0.0;
+  const double max_turn = params_.max_turn_rate_radps * dt_s;
+  const double turn = std::clamp(error, -max_turn, max_turn);
+  pose_.heading_rad = WrapAngle(pose_.heading_rad + turn);
+  double speed = params_.speed_mps * std::max(0.0, std::cos(error - turn));
+  if (last) speed = std::min(speed, distance / dt_s);
+  pose_.x_m += speed * dt_s * std::cos(pose_.heading_rad);
+  pose_.y_m += speed * dt_s * std::sin(pose_.heading_rad);
+  speed_mps_ = speed;
+}
+
+// ---- Random walk ---------------------------------------------------------------------------------
+
+RandomWalkPlanner::RandomWalkPlanner(const RandomWalkParams& params, std::uint64_t seed)
+    : params_(params), rng_(seed) {
+  Require(params.region_max_m.x > params.region_min_m.x && params.region_max_m.y > params.region_min_m.y,
+          "RandomWalkParams region is empty");
+  Require(params.person_radius_m > 0.0 && params.margin_m >= 0.0, "RandomWalkParams radius/margin");
+  Require(params.min_step_m >= 0.0 && params.max_step_m > params.min_step_m,
+          "RandomWalkParams needs 0 ≤ min_step_m < max_step_m");
+  Require(params.max_attempts > 0, "RandomWalkParams max_attempts must be > 0");
+}
+
+bool RandomWalkPlanner::IsPositionClear(const Scene& scene, Vec2 p) const {
+  const double keep = params_.person_radius_m + params_.margin_m;
+  for (const Primitive& q : scene.primitives()) {
+    if (q.shape == ShapeType::kCircle) continue;  // people and robots move
+    if (SignedDistance(p, q) < keep) return false;
+  }
+  return true;
+}
+
+bool RandomWalkPlanner::IsSegmentClear(const Scene& scene, Vec2 a, Vec2 b) const {
+  const double keep = params_.person_radius_m + params_.margin_m;
+  for (const Primitive& q : scene.primitives()) {
+    if (q.shape == ShapeType::kCircle) continue;
+    if (q.kind != BodyKind::kWall && q.z_max_m <= params_.step_over_height_m) continue;
+    if (SegmentPrimitiveDistance(a, b, q) < keep) return false;
+  }
+  return true;
+}
+
+Vec2 RandomWalkPlanner::Next(const Scene& scene, Vec2 from) {
+  std::uniform_real_distribution<double> ux(params_.region_min_m.x, params_.region_max_m.x);
+  std::uniform_real_distribution<double> uy(params_.region_min_m.y, params_.region_max_m.y);
+  for (int attempt = 0; attempt < params_.max_attempts; ++attempt) {
+    const Vec2 candidate{ux(rng_), uy(rng_)};
+    const double step = Norm(candidate - from);
+    if (step < params_.min_step_m || step > params_.max_step_m) continue;
+    if (IsPositionClear(scene, candidate) && IsSegmentClear(scene, from, candidate)) return candidate;
+  }
+  throw std::runtime_error("swarmcare::world::RandomWalkPlanner: no reachable waypoint found");
+}
+
+std::vector<Vec2> RandomWalkPlanner::Waypoints(const Scene& scene, Vec2 start, int count) {
+  std::vector<Vec2> out;
+  Vec2 from = start;
+  for (int i = 0; i < count; ++i) {
+    from = Next(scene, from);
+    out.push_back(from);
+  }
+  return out;
+}
+
+RandomWalker::RandomWalker(const Scene& scene, Vec2 start_m, const PathWalkerParams& walk,
+                           const RandomWalkParams& plan, std::uint64_t seed)
+    : planner_(plan, seed), walker_({start_m}, walk) {
+  for (const Vec2& w : planner_.Waypoints(scene, start_m, 2)) walker_.AppendWaypoint(w);
+}
+
+void RandomWalker::Step(const Scene& scene, double dt_s) {
+  while (walker_.target_index() + 2 >= walker_.waypoints().size()) {
+    walker_.AppendWaypoint(planner_.Next(scene, walker_.waypoints().back()));
+  }
+  walker_.Step(dt_s);
+}
+
+// ---- Social force --------------------------------------------------------------------------------
+
+SocialForceModel::SocialForceModel(const SocialForceParams& params, std::uint64_t seed)
+    : params_(params), rng_(seed) {
+  Require(params.relaxation_time_s > 0.0, "SocialForceParams relaxation_time_s must be > 0");
+  Require(params.person_range_m > 0.0 && params.obstacle_range_m > 0.0,
+          "SocialForceParams ranges must be > 0");
+  Require(params.max_speed_factor > 0.0 && params.fluctuation_mps2 >= 0.0,
+          "SocialForceParams max_speed_factor > 0, fluctuation ≥ 0");
+}
+
+int SocialForceModel::AddPedestrian(Scene* scene, const PedestrianSpec& spec) {
+  Require(spec.kind == BodyKind::kPasserBy || spec.kind == BodyKind::kPerson,
+          "a pedestrian is a person or a passer-by");
+  Require(spec.desired_speed_mps > 0.0, "PedestrianSpec desired_speed_mps must be > 0");
+  Agent a;
+  a.body_id = scene->AddCylinder(spec.kind, spec.start_m, spec.radius_m, spec.height_m);
+  a.spec = spec;
+  a.position_m = spec.start_m;
+  a.arrived = spec.waypoints_m.empty();
+  agents_.push_back(std::move(a));
+  return size() - 1;
+}
+
+Vec2 SocialForceModel::Acceleration(const Scene& scene, int index) const {
+  const Agent& a = agents_.at(index);
+  const SocialForceParams& P = params_;
+  Vec2 acc{};
+  // Driving term towards the current waypoint (rest at the end).
+  Vec2 e{};
+  if (!a.arrived) {
+    const Vec2 to = a.spec.waypoints_m[a.target] - a.position_m;
+    const double d = Norm(to);
+    if (d > 0.0) e = (1.0 / d) * to;
+  }
+  acc = acc + (1.0 / P.relaxation_time_s) * (a.spec.desired_speed_mps * e - a.velocity_mps);
+  const double cos_view = std::cos(P.view_half_angle_rad);
+
+  for (int body = 0; body < scene.body_count(); ++body) {
+    if (body == a.body_id) continue;
+    const std::span<const Primitive> prims = scene.BodyPrimitives(body);
+    const Primitive& first = prims.front();
+    if (first.shape == ShapeType::kCircle) {
+      if (first.kind == BodyKind::kRobot && a.spec.inattentive) continue;
+      const Vec2 r = a.position_m - first.a;
+      const double dist = Norm(r);
+      if (dist > P.interaction_cutoff_m || dist == 0.0) continue;
+      // Elliptic potential of Helbing & Molnár: the other's step y = v_β·Δt.
+      const Vec2 y = P.person_step_time_s * first.velocity_mps;
+      const Vec2 r2 = r - y;
+      const double dist2 = Norm(r2);
+      const double sum = dist + dist2;
+      const double b = 0.5 * std::sqrt(std::max(sum * sum - Dot(y, y), 0.0));
+      Vec2 force{};
+      if (b > 1e-9 && dist2 > 0.0) {
+        const Vec2 grad_b = (sum / (4.0 * b)) * ((1.0 / dist) * r + (1.0 / dist2) * r2);
+        force = (P.person_strength_m2ps2 / P.person_range_m) * std::exp(-b / P.person_range_m) * grad_b;
+      }
+      // Field of view: forces from behind count less.
+      const double fn = Norm(force);
+      const double weight = (fn > 0.0 && Dot(e, -1.0 * force) >= fn * cos_view) ? 1.0 : P.behind_weight;
+      acc = acc + weight * force;
+      const double overlap = a.spec.radius_m + first.radius_m - dist;
+      if (overlap > 0.0) acc = acc + (P.contact_stiffness_per_s2 * overlap / dist) * r;
+      continue;
+    }
+    // Static body: nearest point of its footprint(s).
+    double best = kNoHit;
+    Vec2 closest{};
+    for (const Primitive& p : prims) {
+      Vec2 q;
+      const double sd = SignedDistance(a.position_m, p, &q);
+      if (sd < best) {
+        best = sd;
+        closest = q;
+      }
+    }
+    if (best > P.interaction_cutoff_m) continue;
+    const Vec2 away = best >= 0.0 ? a.position_m - closest : closest - a.position_m;
+    const double len = Norm(away);
+    if (len == 0.0) continue;
+    const Vec2 n = (1.0 / len) * away;
+    const double d = std::max(best, 0.0);
+    acc = acc + (P.obstacle_strength_m2ps2 / P.obstacle_range_m) * std::exp(-d / P.obstacle_range_m) * n;
+    const double overlap = a.spec.radius_m - best;
+    if (overlap > 0.0) acc = acc + (P.contact_stiffness_per_s2 * overlap) * n;
+  }
+  return acc;
+}
+
+void SocialForceModel::Step(Scene* scene, double dt_s) {
+  if (!(dt_s > 0.0)) return;
+  std::vector<Vec2> acc(agents_.size());
+  for (int i = 0; i < size(); ++i) {
+    acc[i] = Acceleration(*scene, i);
+    if (params_.fluctuation_mps2 > 0.0) {
+      acc[i] = acc[i] + params_.fluctuation_mps2 * Vec2{normal_(rng_), normal_(rng_)};
+    }
+  }
+  for (int i = 0; i < size(); ++i) {
+    Agent& a = agents_[i];
+    a.velocity_mps = a.velocity_mps + dt_s * acc[i];
+    const double v_max = params_.max_speed_factor * a.spec.desired_speed_mps;
+    const double speed = Norm(a.velocity_mps);
+    if (speed > v_max) a.velocity_mps = (v_max / speed) * a.velocity_mps;
+    a.position_m = a.position_m + dt_s * a.velocity_mps;
+    if (!a.arrived && Norm(a.spec.waypoints_m[a.target] - a.position_m) < params_.waypoint_radius_m) {
+      if (a.target + 1 < a.spec.waypoints_m.size()) {
+        ++a.target;
+      } else if (a.spec.loop) {
+        a.target = 0;
+      } else {
+        a.arrived = true;
+      }
+    }
+    scene->SetCylinderState(a.body_id, a.position_m, a.velocity_mps);
+  }
+}
+
+}  // namespace swarmcare::world
