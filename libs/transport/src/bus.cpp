@@ -1,0 +1,76 @@
+// Partition and QoS rules shared by both bus implementations.
+#include "swarmcare/transport/bus.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace swarmcare::transport {
+
+void Bus::ValidatePartition(const TopicInfo& info, const Partition& partition, bool for_writer) {
+  const std::string topic(info.topic_name);
+  if (info.scope == PartitionScope::kSimulation) {
+    if (partition.kind() != Partition::Kind::kSimulation) {
+      throw std::invalid_argument("topic " + topic +
+                                  " is simulation-wide: use Partition::Simulation()");
+    }
+    return;
+  }
+  if (partition.kind() == Partition::Kind::kSimulation) {
+    throw std::invalid_argument("topic " + topic +
+                                " is per team: use Partition::Team(id) or AllTeams()");
+  }
+  if (for_writer && partition.kind() == Partition::Kind::kAllTeams) {
+    throw std::invalid_argument("a writer of " + topic +
+                                " needs one team's partition, not AllTeams()");
+  }
+}
+
+namespace {
+
+void CheckPositive(Duration d, const char* what) {
+  if (d <= Duration::zero()) {
+    throw std::invalid_argument(std::string(what) + " must be positive");
+  }
+}
+
+}  // namespace
+
+QosPolicy Bus::ReaderQos(TopicId id, const ReaderOptions& options) {
+  QosPolicy qos = TopicQos(id);
+  if (options.deadline) {
+    CheckPositive(*options.deadline, "ReaderOptions::deadline");
+    qos.deadline = *options.deadline;
+  }
+  if (options.liveliness_lease) {
+    CheckPositive(*options.liveliness_lease, "ReaderOptions::liveliness_lease");
+    qos.liveliness_lease = *options.liveliness_lease;
+  }
+  if (options.history_depth) {
+    if (*options.history_depth < 1) {
+      throw std::invalid_argument("ReaderOptions::history_depth must be >= 1");
+    }
+    qos.history = History::kKeepLast;
+    qos.history_depth = *options.history_depth;
+  }
+  return qos;
+}
+
+QosPolicy Bus::WriterQos(TopicId id, const WriterOptions& options) {
+  QosPolicy qos = TopicQos(id);
+  if (options.deadline) {
+    CheckPositive(*options.deadline, "WriterOptions::deadline");
+    qos.deadline = *options.deadline;
+  }
+  if (options.liveliness_lease) {
+    CheckPositive(*options.liveliness_lease, "WriterOptions::liveliness_lease");
+    qos.liveliness_lease = *options.liveliness_lease;
+  }
+  if (options.ownership_strength != 0 && qos.ownership != Ownership::kExclusive) {
+    throw std::invalid_argument("ownership_strength set for " +
+                                std::string(TopicOf(id).topic_name) +
+                                ", which has shared ownership");
+  }
+  return qos;
+}
+
+}  // namespace swarmcare::transport
