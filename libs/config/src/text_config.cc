@@ -25,11 +25,22 @@ std::string JoinLines(const std::vector<std::string>& lines) {
 
 class CollectingErrorCollector : public google::protobuf::io::ErrorCollector {
  public:
-  explicit CollectingErrorCollector(std::string origin) : origin_(std::move(origin)) {}
+  CollectingErrorCollector(std::string origin, const std::string& text)
+      : origin_(std::move(origin)) {
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines_.push_back(line);
+  }
+  // Quotes the offending line so the message names the field even for syntax errors.
   void AddError(int line, google::protobuf::io::ColumnNumber column,
                 const std::string& message) override {
-    problems_.push_back(origin_ + ":" + std::to_string(line + 1) + ":" +
-                        std::to_string(column + 1) + ": " + message);
+    std::string problem = origin_ + ":" + std::to_string(line + 1) + ":" +
+                          std::to_string(column + 1) + ": " + message;
+    if (line >= 0 && static_cast<std::size_t>(line) < lines_.size()) {
+      std::string quoted = lines_[static_cast<std::size_t>(line)];
+      quoted.erase(0, quoted.find_first_not_of(" \t"));
+      problem += " (in: `" + quoted + "`)";
+    }
+    problems_.push_back(problem);
   }
   void AddWarning(int line, google::protobuf::io::ColumnNumber column,
                   const std::string& message) override {
@@ -39,6 +50,7 @@ class CollectingErrorCollector : public google::protobuf::io::ErrorCollector {
 
  private:
   std::string origin_;
+  std::vector<std::string> lines_;
 };
 
 std::string FormatNumber(double value) {
@@ -194,7 +206,7 @@ std::string Problem(const std::string& origin, const std::string& field_path,
 
 void ParseText(const std::string& text, const std::string& origin,
                google::protobuf::Message* message) {
-  CollectingErrorCollector collector(origin);
+  CollectingErrorCollector collector(origin, text);
   google::protobuf::TextFormat::Parser parser;
   parser.RecordErrorsTo(&collector);
   parser.AllowUnknownField(false);

@@ -1,0 +1,72 @@
+// Loading and validating robot configurations: the shipped default, and a corpus of broken files
+// (tests/config/broken/*.pbtxt), each of which names the message it must produce on its first
+// line ("# expect: ...").
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "swarmcare/config/robot_config.h"
+
+namespace swarmcare::config {
+namespace {
+
+TEST(RobotConfig, ShippedDefaultLoadsAndConverts) {
+  const RobotConfig c = LoadRobotConfig(DefaultRobotConfigPath());
+  const control::ControllerParams p = ToControllerParams(c);
+  EXPECT_DOUBLE_EQ(p.body.mass_kg, 10.0);
+  EXPECT_DOUBLE_EQ(p.shape.d_max_m, 0.6);
+  EXPECT_DOUBLE_EQ(p.control_period_s, 0.01);
+  EXPECT_DOUBLE_EQ(p.following.heading_blend_radius_m, 0.15);  // schema default
+  // No sensors listed: the paper's front-corner layout at (L, ±L).
+  EXPECT_DOUBLE_EQ(p.proximity[0].x_m, p.body.half_track_m);
+  EXPECT_DOUBLE_EQ(p.proximity[0].y_m, -p.body.half_track_m);
+}
+
+TEST(RobotConfig, MissingFileIsAClearError) {
+  try {
+    LoadRobotConfig("/nonexistent/robot.pbtxt");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.pbtxt: cannot open file"), std::string::npos);
+  }
+}
+
+TEST(RobotConfig, EveryBrokenFileIsRejectedWithItsMessage) {
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(SWARMCARE_BROKEN_CONFIG_DIR)) {
+    if (entry.path().extension() != ".pbtxt") continue;
+    ++files;
+    std::ifstream in(entry.path());
+    std::string first;
+    std::getline(in, first);
+    const std::string prefix = "# expect: ";
+    ASSERT_EQ(first.rfind(prefix, 0), 0u) << entry.path() << " has no '# expect:' line";
+    const std::string expected = first.substr(prefix.size());
+    try {
+      LoadRobotConfig(entry.path().string());
+      ADD_FAILURE() << entry.path() << " was accepted";
+    } catch (const ConfigError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(expected), std::string::npos)
+          << entry.path() << "\n  expected to contain: " << expected << "\n  got: " << message;
+      // Every message names the file.
+      EXPECT_NE(message.find(entry.path().string()), std::string::npos) << message;
+    }
+  }
+  EXPECT_GE(files, 15);
+}
+
+TEST(RobotConfig, AllProblemsAreReportedAtOnce) {
+  const RobotConfig base = LoadRobotConfig(DefaultRobotConfigPath());
+  RobotConfig c = base;
+  c.mutable_body()->set_mass_kg(-1);
+  c.mutable_limits()->set_max_speed_mps(0);
+  const auto problems = ValidateRobotConfig(c, "test");
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("test: body.mass_kg"), std::string::npos);
+  EXPECT_NE(problems[1].find("test: limits.max_speed_mps"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace swarmcare::config

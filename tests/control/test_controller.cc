@@ -1,0 +1,106 @@
+// The complete control step in closed loop with the plant (eq 1-4), at 100 Hz.
+#include "swarmcare/control/controller.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "swarmcare/dynamics/plant.h"
+
+namespace swarmcare::control {
+namespace {
+
+constexpr double kFar = std::numeric_limits<double>::infinity();
+
+ControllerParams Params() {
+  ControllerParams p;
+  p.body = {10.0, 0.2, 0.14, 0.05, 0.005, 0.05, 0.5};
+  p.proximity = PaperProximityLayout(0.14);
+  return p;
+}
+
+// Closed loop: controller at 100 Hz, plant RK4 at 1 kHz.
+struct Loop {
+  explicit Loop(const ControllerParams& p) : params(p), controller(p) {}
+  ControlOutputs Step(ControlInputs in, ControlMode mode) {
+    in.pose = {plant.x_m, plant.y_m, plant.heading_rad};
+    in.measured_wheel_rates = {plant.wheel_rate_right_radps, plant.wheel_rate_left_radps};
+    const ControlOutputs out = controller.Step(in, mode);
+    for (int i = 0; i < 10; ++i) plant = dynamics::StepPlant(plant, out.voltages, params.body, 0.001);
+    return out;
+  }
+  double Speed() const {
+    return dynamics::BodyVelocityFromWheels(plant.wheel_rate_right_radps, plant.wheel_rate_left_radps,
+                                            params.body).speed_mps;
+  }
+  ControllerParams params;
+  Controller controller;
+  dynamics::PlantState plant;
+};
+
+ControlInputs Clear() {
+  ControlInputs in;
+  in.obstacle_distance_m = {kFar, kFar, kFar, kFar};
+  return in;
+}
+
+TEST(Controller, FollowsATargetWalkingStraightIntoItsSlot) {
+  Loop loop(Params());
+  for (int k = 0; k < 3000; ++k) {  // 30 s
+    const double t = k * 0.01;
+    const Pose2D person{1.5 + 0.5 * t, 0.0, 0.0};
+    ControlInputs in = Clear();
+    in.target = {SlotBehind(person, 1.0), 0.0, 0.5};
+    loop.Step(in, ControlMode::kFollow);
+  }
+  const double t = 30.0;
+  const Vec2 slot = SlotBehind({1.5 + 0.5 * t, 0.0, 0.0}, 1.0);
+  EXPECT_NEAR(loop.plant.x_m, slot.x, 0.05);
+  EXPECT_NEAR(loop.plant.y_m, 0.0, 1e-6);
+  EXPECT_NEAR(loop.Speed(), 0.5, 0.01);
+}
+
+TEST(Controller, ObstacleOnTheRightTurnsTheRobotLeft) {
+  Loop loop(Params());
+  for (int k = 0; k < 100; ++k) {
+    ControlInputs in = Clear();
+    in.obstacle_distance_m[0] = 0.25;  // right side sensor
+    in.target = {{loop.plant.x_m + 2.0, 0.0}, 0.0, 0.5};  // straight ahead
+    loop.Step(in, ControlMode::kFollow);
+  }
+  EXPECT_GT(loop.plant.heading_rad, 0.05);
+}
+
+TEST(Controller, AnApproachingObstacleBrakes) {
+  Loop approaching(Params()), calm(Params());
+  for (int k = 0; k < 300; ++k) {
+    ControlInputs in = Clear();
+    in.target = {{calm.plant.x_m + 3.0, 0.0}, 0.0, 0.8};
+    calm.Step(in, ControlMode::kFollow);
+    in.target = {{approaching.plant.x_m + 3.0, 0.0}, 0.0, 0.8};
+    if (k >= 150) in.approach_rate_mps = {-1.0, -1.0};  // something comes at the robot
+    approaching.Step(in, ControlMode::kFollow);
+  }
+  EXPECT_LT(approaching.Speed(), calm.Speed() - 0.3);
+}
+
+TEST(Controller, ProtectiveStopReachesStandstillWithin500ms) {
+  Loop loop(Params());
+  for (int k = 0; k < 1000; ++k) {
+    ControlInputs in = Clear();
+    in.target = {{loop.plant.x_m + 3.0, 0.0}, 0.0, 0.8};
+    loop.Step(in, ControlMode::kFollow);
+  }
+  ASSERT_GT(loop.Speed(), 0.7);
+  int steps = 0;
+  while (std::abs(loop.Speed()) > 0.01 && steps < 100) {
+    loop.Step(Clear(), ControlMode::kProtectiveStop);
+    ++steps;
+  }
+  EXPECT_LE(steps * 0.01, 0.5) << "standstill took " << steps * 10 << " ms";
+  EXPECT_DOUBLE_EQ(loop.controller.reference().speed_mps, 0.0);
+}
+
+}  // namespace
+}  // namespace swarmcare::control

@@ -1,0 +1,45 @@
+// Eq 11 (E3) and eq 12, saturation and anti-windup.
+#include "swarmcare/control/wheel_pi.h"
+
+#include <gtest/gtest.h>
+
+namespace swarmcare::control {
+namespace {
+
+const dynamics::BodyParams kBody{10.0, 0.2, 0.14, 0.05, 0.005, 0.05, 0.5};
+
+TEST(WheelReferences, Eq12) {
+  const WheelRates r = WheelReferences(0.5, 1.0, kBody);
+  EXPECT_DOUBLE_EQ(r.right_radps, (0.5 + 0.14) / 0.05);
+  EXPECT_DOUBLE_EQ(r.left_radps, (0.5 - 0.14) / 0.05);
+}
+
+TEST(WheelPi, E3LeftWheelUsesTheLeftWheelRate) {
+  WheelPi a({1.0, 20.0}, 0.5, 24.0), b({1.0, 20.0}, 0.5, 24.0);
+  // Same left reference and left measurement, very different right measurement.
+  const auto va = a.Step({5.0, 5.0}, {0.0, 4.0}, 0.01);
+  const auto vb = b.Step({5.0, 5.0}, {9.0, 4.0}, 0.01);
+  EXPECT_DOUBLE_EQ(va.left_v, vb.left_v);
+  EXPECT_NE(va.right_v, vb.right_v);
+  // K·V = K_p·e + K_I·e·dt  ⇒  V = (1·1 + 20·1·0.01)/0.5 = 2.4 V
+  EXPECT_NEAR(va.left_v, 2.4, 1e-12);
+}
+
+TEST(WheelPi, SaturatesAndDoesNotWindUp) {
+  WheelPi pi({1.0, 20.0}, 0.5, 24.0);
+  for (int i = 0; i < 1000; ++i) {
+    const auto v = pi.Step({100.0, -100.0}, {0.0, 0.0}, 0.01);
+    EXPECT_LE(v.right_v, 24.0);
+    EXPECT_GE(v.left_v, -24.0);
+  }
+  // The integral alone never asks for more than V_max: |K_I·S/K| ≤ 24 V.
+  EXPECT_LE(20.0 * pi.integral_right_rad() / 0.5, 24.0 + 1e-9);
+  // When the error reverses, the output leaves saturation at once instead of unwinding for
+  // seconds: one step with error −1 rad/s gives (−1 + 20·S)/0.5 < 24 V.
+  const auto v = pi.Step({-1.0, 1.0}, {0.0, 0.0}, 0.01);
+  EXPECT_LT(v.right_v, 24.0);
+  EXPECT_GT(v.left_v, -24.0);
+}
+
+}  // namespace
+}  // namespace swarmcare::control
