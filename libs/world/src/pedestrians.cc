@@ -111,13 +111,26 @@ bool RandomWalkPlanner::IsSegmentClear(const Scene& scene, Vec2 a, Vec2 b) const
 }
 
 Vec2 RandomWalkPlanner::Next(const Scene& scene, Vec2 from) {
+  if (has_pending_) {
+    has_pending_ = false;
+    return pending_;
+  }
   std::uniform_real_distribution<double> ux(params_.region_min_m.x, params_.region_max_m.x);
   std::uniform_real_distribution<double> uy(params_.region_min_m.y, params_.region_max_m.y);
   for (int attempt = 0; attempt < params_.max_attempts; ++attempt) {
     const Vec2 candidate{ux(rng_), uy(rng_)};
     const double step = Norm(candidate - from);
     if (step < params_.min_step_m || step > params_.max_step_m) continue;
-    if (IsPositionClear(scene, candidate) && IsSegmentClear(scene, from, candidate)) return candidate;
+    if (!IsPositionClear(scene, candidate)) continue;
+    if (IsSegmentClear(scene, from, candidate)) return candidate;
+    for (const Vec2& via : params_.via_points_m) {
+      if (Norm(via - from) > 0.0 && IsPositionClear(scene, via) && IsSegmentClear(scene, from, via) &&
+          IsSegmentClear(scene, via, candidate)) {
+        has_pending_ = true;
+        pending_ = candidate;
+        return via;
+      }
+    }
   }
   throw std::runtime_error("swarmcare::world::RandomWalkPlanner: no reachable waypoint found");
 }
@@ -182,6 +195,14 @@ Vec2 SocialForceModel::Acceleration(const Scene& scene, int index) const {
   }
   acc = acc + (1.0 / P.relaxation_time_s) * (a.spec.desired_speed_mps * e - a.velocity_mps);
   const double cos_view = std::cos(P.view_half_angle_rad);
+  // Sideways push for a repulsion `force` from a body in direction `towards` (see the header).
+  auto side_push = [&](Vec2 force, Vec2 towards) {
+    const double fn = Norm(force);
+    if (fn == 0.0 || Dot(e, -1.0 * force) < fn * cos_view) return Vec2{};
+    const Vec2 right{e.y, -e.x};
+    const double side = Cross(e, towards) >= 0.0 ? 1.0 : -1.0;  // body on the left → go right
+    return (P.side_bias * fn * side) * right;
+  };
 
   for (int body = 0; body < scene.body_count(); ++body) {
     if (body == a.body_id) continue;
@@ -198,15 +219,17 @@ Vec2 SocialForceModel::Acceleration(const Scene& scene, int index) const {
       const double dist2 = Norm(r2);
       const double sum = dist + dist2;
       const double b = 0.5 * std::sqrt(std::max(sum * sum - Dot(y, y), 0.0));
+      const double b_surface = std::max(b - a.spec.radius_m - first.radius_m, 0.0);
       Vec2 force{};
       if (b > 1e-9 && dist2 > 0.0) {
         const Vec2 grad_b = (sum / (4.0 * b)) * ((1.0 / dist) * r + (1.0 / dist2) * r2);
-        force = (P.person_strength_m2ps2 / P.person_range_m) * std::exp(-b / P.person_range_m) * grad_b;
+        force = (P.person_strength_m2ps2 / P.person_range_m) *
+                std::exp(-b_surface / P.person_range_m) * grad_b;
       }
       // Field of view: forces from behind count less.
       const double fn = Norm(force);
       const double weight = (fn > 0.0 && Dot(e, -1.0 * force) >= fn * cos_view) ? 1.0 : P.behind_weight;
-      acc = acc + weight * force;
+      acc = acc + weight * force + side_push(force, -1.0 * r);
       const double overlap = a.spec.radius_m + first.radius_m - dist;
       if (overlap > 0.0) acc = acc + (P.contact_stiffness_per_s2 * overlap / dist) * r;
       continue;
@@ -228,7 +251,9 @@ Vec2 SocialForceModel::Acceleration(const Scene& scene, int index) const {
     if (len == 0.0) continue;
     const Vec2 n = (1.0 / len) * away;
     const double d = std::max(best, 0.0);
-    acc = acc + (P.obstacle_strength_m2ps2 / P.obstacle_range_m) * std::exp(-d / P.obstacle_range_m) * n;
+    const Vec2 force =
+        (P.obstacle_strength_m2ps2 / P.obstacle_range_m) * std::exp(-d / P.obstacle_range_m) * n;
+    acc = acc + force + side_push(force, -1.0 * n);
     const double overlap = a.spec.radius_m - best;
     if (overlap > 0.0) acc = acc + (P.contact_stiffness_per_s2 * overlap) * n;
   }

@@ -61,6 +61,9 @@ class PathWalker {
 // - the straight segment from the previous waypoint, swept by the disc plus margin_m, is clear of
 //   walls and of prisms taller than step_over_height_m (the person steps over low tables).
 // The margin absorbs the walker's corner rounding. People and robots (cylinders) are ignored.
+// A candidate that is not directly reachable may be reached through one of via_points_m (e.g. a
+// doorway centre): if from → via → candidate is clear, the via point is returned first and the
+// candidate next. Without via points a walk rarely leaves its room through a narrow door.
 struct RandomWalkParams {
   Vec2 region_min_m{0.0, 0.0};
   Vec2 region_max_m{5.0, 6.0};
@@ -70,6 +73,7 @@ struct RandomWalkParams {
   double min_step_m = 1.0;
   double max_step_m = 4.0;
   int max_attempts = 20000;
+  std::vector<Vec2> via_points_m;
 };
 
 class RandomWalkPlanner {
@@ -87,6 +91,8 @@ class RandomWalkPlanner {
  private:
   RandomWalkParams params_;
   std::mt19937_64 rng_;
+  bool has_pending_ = false;  // a candidate reached through a via point, returned next
+  Vec2 pending_;
 };
 
 // A person on an endless random walk: a PathWalker kept two waypoints ahead by a planner.
@@ -108,14 +114,22 @@ class RandomWalker {
 // - e: unit vector to the current waypoint, v0 the desired speed, τ = 0.5 s;
 // - other people and robots β: V(b) = V0·exp(−b/σ), V0 = 2.1 m²/s², σ = 0.3 m, with the elliptic
 //   b of the paper, 2b = √((|r| + |r − v_β·Δt|)² − (|v_β|·Δt)²), Δt = 2 s, r = r_α − r_β (for a
-//   standing body b = |r|); w = 1 inside the field of view 2φ = 200° around e, c = 0.5 outside;
+//   standing body b = |r|); w = 1 inside the field of view 2φ = 200° around e, c = 0.5 outside.
+//   Molnár's pedestrians are points; ours have bodies, so b is taken between the body surfaces,
+//   b − r_α − r_β (as Helbing et al. 2000 use r_ij − d_ij); with centre distances two people would
+//   touch before the repulsion (1.3 m/s² at contact) outweighs the drive (v0/τ = 2 m/s²);
 // - walls, tables, boxes B: U(d) = U0·exp(−d/R), U0 = 10 m²/s², R = 0.2 m, d the distance from the
 //   centre to the nearest point of the footprint;
 // - body contact (Helbing, Farkas & Vicsek 2000, "Simulating dynamical features of escape panic",
 //   Nature 407, 487): k·(r_α + r_β − d)/m with k = 1.2·10⁵ kg/s², m = 80 kg, when bodies overlap;
 //   v_max = 1.3·v0 (same paper);
 // - ξ: Gaussian fluctuation, σ = fluctuation_mps2 per axis per step (Helbing et al. 2000 use
-//   fluctuations too); it also breaks exact head-on symmetries.
+//   fluctuations too).
+// - Extension (ours): a repulsion from a body ahead (inside the field of view) gets a sideways
+//   component side_bias·|f| that turns the walker away from the side the body is on (to the right
+//   when it is dead ahead). Without it a walker heading straight at a standing person or a table
+//   stalls in front of it until the fluctuation lets it slip past (≈10 s in a test); people decide
+//   on a side early.
 // An inattentive pedestrian ignores robots entirely (no repulsion, no contact): the stress case.
 // Integration: synchronous semi-implicit Euler with the caller's fixed step.
 struct SocialForceParams {
@@ -130,6 +144,7 @@ struct SocialForceParams {
   double contact_stiffness_per_s2 = 1.2e5 / 80.0;
   double max_speed_factor = 1.3;
   double fluctuation_mps2 = 0.05;
+  double side_bias = 0.3;
   double waypoint_radius_m = 0.3;
   double interaction_cutoff_m = 4.0;  // bodies farther than this exert no force (< 10⁻⁴ m/s²)
 };

@@ -1,0 +1,714 @@
+// Tests of libs/world with known answers: ray casts, the dining-table legs/top distinction, the
+// depth renderer against geometry and against a per-pixel reference, noise statistics,
+// determinism, pedestrians, sensors and contacts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include "swarmcare/world/contacts.h"
+#include "swarmcare/world/depth_renderer.h"
+#include "swarmcare/world/example_scenes.h"
+#include "swarmcare/world/geometry.h"
+#include "swarmcare/world/pedestrians.h"
+#include "swarmcare/world/scene.h"
+#include "swarmcare/world/sensors.h"
+
+namespace swarmcare::world {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDeg = kPi / 180.0;
+
+// ---- Ray casts -----------------------------------------------------------------------------------
+
+TEST(RayCast, SegmentHitAtKnownRange) {
+  // Ray from the origin along +x; segment x = 2, y ∈ [−1, 1].
+  EXPECT_DOUBLE_EQ(RaySegment({0, 0}, {1, 0}, {2, -1}, {2, 1}), 2.0);
+  // Non-unit direction: t is in units of the direction.
+  EXPECT_DOUBLE_EQ(RaySegment({0, 0}, {2, 0}, {2, -1}, {2, 1}), 1.0);
+  EXPECT_EQ(RaySegment({0, 0}, {-1, 0}, {2, -1}, {2, 1}), kNoHit);  // behind
+  EXPECT_EQ(RaySegment({0, 0}, {1, 0}, {2, 0.5}, {2, 1}), kNoHit);  // passes below the segment
+  EXPECT_EQ(RaySegment({0, 0}, {1, 0}, {1, 0}, {3, 0}), kNoHit);    // parallel
+}
+
+TEST(RayCast, CircleEntryAndInside) {
+  // Circle at (3, 0.6) radius 1: entry at x = 3 − √(1 − 0.36) = 2.2.
+  EXPECT_NEAR(RayCircle({0, 0}, {1, 0}, {3, 0.6}, 1.0), 2.2, 1e-12);
+  EXPECT_EQ(RayCircle({0, 0}, {1, 0}, {3, 1.2}, 1.0), kNoHit);
+  EXPECT_EQ(RayCircle({3, 0.6}, {1, 0}, {3, 0.6}, 1.0), kNoHit);  // starts inside
+}
+
+TEST(RayCast, RotatedRectangle) {
+  // A 2 × 2 square centred at (4, 0) rotated 45°: its left corner is at x = 4 − √2.
+  Scene scene;
+  BoxSpec box;
+  box.centre_m = {4, 0};
+  box.length_m = box.width_m = 2.0;
+  box.yaw_rad = 45 * kDeg;
+  box.z_max_m = 1.0;
+  scene.AddBox(box);
+  const Primitive& p = scene.primitives()[0];
+  EXPECT_NEAR(RayRectangle({0, 0}, {1, 0}, p), 4 - std::sqrt(2.0), 1e-12);
+  // A ray at y = 0.5 meets the lower-left face x − 4 = −√2 + |y| → x = 4 − √2 + 0.5.
+  EXPECT_NEAR(RayRectangle({0, 0.5}, {1, 0}, p), 4 - std::sqrt(2.0) + 0.5, 1e-12);
+  EXPECT_EQ(RayRectangle({4, 0}, {1, 0}, p), kNoHit);  // inside
+}
+
+TEST(RayCast, SceneRespectsHeightsKindsAndExclusion) {
+  Scene scene;
+  scene.AddWall({5, -5}, {5, 5}, 2.5);
+  BoxSpec low;
+  low.centre_m = {2, 0};
+  low.length_m = low.width_m = 0.5;
+  low.z_max_m = 0.3;
+  const int box = scene.AddBox(low);
+  const int robot = scene.AddCylinder(BodyKind::kRobot, {1, 0}, 0.2, 0.4);
+  RayHit hit = scene.CastRay({0, 0}, {1, 0}, 0.1, 10.0);
+  EXPECT_TRUE(hit.hit);
+  EXPECT_EQ(hit.body_id, robot);
+  EXPECT_NEAR(hit.range_m, 0.8, 1e-12);
+  hit = scene.CastRay({0, 0}, {1, 0}, 0.1, 10.0, robot);
+  EXPECT_EQ(hit.body_id, box);
+  EXPECT_EQ(hit.kind, BodyKind::kBox);
+  EXPECT_NEAR(hit.range_m, 1.75, 1e-12);
+  hit = scene.CastRay({0, 0}, {1, 0}, 0.5, 10.0);  // above the box and the robot
+  EXPECT_EQ(hit.kind, BodyKind::kWall);
+  EXPECT_NEAR(hit.range_m, 5.0, 1e-12);
+  EXPECT_FALSE(scene.CastRay({0, 0}, {1, 0}, 0.5, 4.0).hit);  // beyond max range
+  hit = scene.CastRay({0, 0}, {1, 0}, 0.1, 10.0, -1, MaskOf(BodyKind::kWall));
+  EXPECT_EQ(hit.kind, BodyKind::kWall);
+}
+
+// ---- Dining table: proximity at 0.1 m vs Kinect ------------------------------------------------
+
+// Top view: a robot at the origin faces +x; a dining table (1.2 long across the view, 0.6 deep)
+// centred 1.5 m ahead; legs 0.05 square, 0.05 inside the corners (y = ±0.5, x = 1.5 ± 0.2).
+TEST(DiningTable, ProximityPassesBetweenLegsKinectSeesTop) {
+  Scene scene;
+  scene.AddTable(DiningTable({1.5, 0.0}, 90 * kDeg));
+  ProximityModel model;
+  model.max_range_m = 3.0;
+  ProximitySensors sensors(model, 1);
+  const ProximityReadings r = sensors.ReadNoiseless(scene, {0, 0, 0}, -1);
+  // The two front sensors at y = ±0.15 look between the legs (y = ±0.5): no echo.
+  EXPECT_FALSE(r[1].valid);
+  EXPECT_FALSE(r[2].valid);
+  EXPECT_EQ(r[1].status, ProximityReading::Status::kNoEcho);
+  // A ray at the leg's y hits its near face: x = 1.5 − 0.225 − 0.025 = 1.25 (sensor at x = 0.15).
+  const RayHit leg = scene.CastRay({0.15, 0.5}, {1, 0}, 0.1, 3.0);
+  ASSERT_TRUE(leg.hit);
+  EXPECT_NEAR(leg.range_m, 1.25 - 0.15, 1e-12);
+  // The same ray at 0.72 m (table-top height) hits the top's edge at x = 1.2.
+  const RayHit top = scene.CastRay({0.15, 0.0}, {1, 0}, 0.72, 3.0);
+  ASSERT_TRUE(top.hit);
+  EXPECT_NEAR(top.range_m, 1.05, 1e-12);
+
+  // Kinect at 0.45 m, level: the centre column sees the slab's front face (x = 1.2, z 0.70–0.75)
+  // at depth 1.2 − 0.1 (camera 0.1 ahead): rows where z = 0.45 − yn·1.1 ∈ [0.70, 0.75].
+  DepthRenderer renderer(KinectModel{}, 7);
+  CameraMount mount;
+  mount.x_m = 0.1;
+  mount.z_m = 0.45;
+  DepthFrame frame;
+  renderer.RenderNoiseless(scene, {0, 0, 0}, mount, 0.0, &frame);
+  const CameraIntrinsics k = frame.intrinsics;
+  const int u = 320;
+  int table_rows = 0;
+  for (int v = 0; v < frame.height; ++v) {
+    const double yn = (v - k.cy_px) / k.fy_px;
+    const double z = 0.45 - yn * 1.1;
+    if (z > 0.705 && z < 0.745) {
+      EXPECT_EQ(frame.data[v * frame.width + u], 1100) << "row " << v;
+      ++table_rows;
+    }
+  }
+  EXPECT_GT(table_rows, 5);
+}
+
+// ---- Depth renderer: geometry --------------------------------------------------------------------
+
+// A wall across the view 2 m ahead of a level camera at 0.5 m: every wall pixel reads 2000 mm (depth
+// along the optical axis, not ray length); floor rows read h/yn where that is nearer than the wall.
+TEST(DepthRenderer, WallTwoMetresAheadAndFloor) {
+  Scene scene;
+  scene.AddWall({2.0, -10}, {2.0, 10}, 2.5);
+  CameraMount mount;
+  mount.z_m = 0.5;
+  DepthRenderer renderer(KinectModel{}, 1);
+  DepthFrame f;
+  renderer.RenderNoiseless(scene, {0, 0, 0}, mount, 1.25, &f);
+  ASSERT_EQ(f.width, 640);
+  ASSERT_EQ(f.height, 480);
+  EXPECT_EQ(f.stamp_s, 1.25);
+  EXPECT_EQ(f.metres_per_unit, 0.001);
+  const CameraIntrinsics k = f.intrinsics;
+  EXPECT_NEAR(k.fx_px, 320.0 / std::tan(28.5 * kDeg), 1e-9);
+  EXPECT_NEAR(k.fy_px, 240.0 / std::tan(21.5 * kDeg), 1e-9);
+  int wall = 0, floor = 0;
+  for (int v = 0; v < f.height; ++v) {
+    const double yn = (v - k.cy_px) / k.fy_px;
+    const double floor_depth = yn > 0 ? 0.5 / yn : 1e9;
+    for (int u = 0; u < f.width; u += 7) {
+      const std::uint16_t d = f.data[v * f.width + u];
+      if (floor_depth < 2.0 - 1e-6) {
+        EXPECT_EQ(d, static_cast<std::uint16_t>(std::floor(floor_depth * 1000 + 0.5))) << u << "," << v;
+        ++floor;
+      } else if (floor_depth > 2.0 + 1e-6) {
+        EXPECT_EQ(d, 2000) << u << "," << v;
+        ++wall;
+      }
+    }
+  }
+  EXPECT_GT(wall, 1000);
+  EXPECT_GT(floor, 100);
+}
+
+// With the camera tilted down 15°, floor pixels read h / (sin θ + yn·cos θ).
+TEST(DepthRenderer, TiltedFloorMatchesGeometry) {
+  Scene empty;
+  CameraMount mount;
+  mount.z_m = 0.45;
+  mount.pitch_down_rad = 15 * kDeg;
+  DepthRenderer renderer(KinectModel{}, 1);
+  DepthFrame f;
+  renderer.RenderNoiseless(empty, {1, 2, 0.7}, mount, 0.0, &f);
+  const CameraIntrinsics k = f.intrinsics;
+  int checked = 0;
+  for (int v = 0; v < f.height; v += 3) {
+    const double yn = (v - k.cy_px) / k.fy_px;
+    const double denom = std::sin(15 * kDeg) + yn * std::cos(15 * kDeg);
+    const double depth = denom > 0 ? 0.45 / denom : 0.0;
+    const bool valid = depth >= 0.5 && depth <= 4.5;
+    for (int u = 0; u < f.width; u += 11) {
+      const std::uint16_t expect = valid ? static_cast<std::uint16_t>(std::floor(depth * 1000 + 0.5)) : 0;
+      EXPECT_EQ(f.data[v * f.width + u], expect) << u << "," << v;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 5000);
+}
+
+TEST(DepthRenderer, InvalidOutsideRange) {
+  CameraMount mount;
+  mount.z_m = 3.0;  // high camera, level: the floor is far away in the upper half anyway
+  DepthRenderer renderer(KinectModel{}, 1);
+  DepthFrame f;
+  for (const double distance : {0.4, 4.7}) {
+    Scene scene;
+    scene.AddWall({distance, -20}, {distance, 20}, 10.0);
+    renderer.RenderNoiseless(scene, {0, 0, 0}, mount, 0.0, &f);
+    for (std::uint16_t d : f.data) ASSERT_EQ(d, 0) << "wall at " << distance;
+  }
+  Scene scene;
+  scene.AddWall({4.4, -20}, {4.4, 20}, 10.0);
+  renderer.RenderNoiseless(scene, {0, 0, 0}, mount, 0.0, &f);
+  EXPECT_EQ(f.data[240 * 640 + 320], 4400);
+}
+
+// ---- Depth renderer: exactness against a per-pixel reference -----------------------------------
+
+int CountDifferences(const DepthFrame& a, const DepthFrame& b, int* max_abs_mm) {
+  int count = 0;
+  *max_abs_mm = 0;
+  for (std::size_t i = 0; i < a.data.size(); ++i) {
+    const int d = std::abs(int{a.data[i]} - int{b.data[i]});
+    if (d > 0) ++count;
+    *max_abs_mm = std::max(*max_abs_mm, d);
+  }
+  return count;
+}
+
+TEST(DepthRenderer, MatchesPerPixelReferenceOnBusyScenes) {
+  SetupHSnapshot h = BuildSetupHSnapshot();
+  struct View {
+    Pose2D pose;
+    CameraMount mount;
+  };
+  CameraMount tilted = PaperKinectMount();
+  CameraMount steep = tilted;
+  steep.pitch_down_rad = 30 * kDeg;
+  steep.yaw_rad = 12 * kDeg;
+  CameraMount high = tilted;
+  high.z_m = 1.2;  // above the table tops and robots: sees their top faces
+  high.pitch_down_rad = 25 * kDeg;
+  CameraMount up = tilted;
+  up.pitch_down_rad = -8 * kDeg;
+  const std::vector<View> views = {
+      {h.follower_pose, tilted}, {h.follower_pose, steep}, {h.follower_pose, high},
+      {h.follower_pose, up},     {{4.2, 2.2, 0.8}, tilted}, {{6.0, 4.0, -2.5}, high},
+      {{2.4, 4.0, -0.3}, steep},  {{2.6, 2.6, 2.0}, high}};
+  for (const KinectModel& model : {KinectModel{}, KinectQvgaModel()}) {
+    DepthRenderer renderer(model, 3);
+    for (const View& view : views) {
+      DepthFrame fast, reference;
+      renderer.RenderNoiseless(h.scene, view.pose, view.mount, 0.0, &fast);
+      RenderPerPixelReference(h.scene, model, view.pose, view.mount, 0.0, &reference);
+      int max_abs = 0;
+      const int differing = CountDifferences(fast, reference, &max_abs);
+      EXPECT_EQ(differing, 0) << "view at " << view.pose.x_m << "," << view.pose.y_m;
+      EXPECT_LT(max_abs, 1) << "mm";
+      const auto valid = std::count_if(fast.data.begin(), fast.data.end(), [](auto d) { return d > 0; });
+      EXPECT_GT(valid, static_cast<long>(fast.data.size() / 4));
+    }
+  }
+}
+
+// The busy view really contains every kind of body (so the comparison above means something).
+TEST(DepthRenderer, SetupHViewSeesTablesPeopleAndRobots) {
+  SetupHSnapshot h = BuildSetupHSnapshot();
+  const CameraMount mount = PaperKinectMount();
+  DepthRenderer renderer(KinectModel{}, 3);
+  DepthFrame with, without;
+  renderer.RenderNoiseless(h.scene, h.follower_pose, mount, 0.0, &with);
+  // Remove people and robots by moving them far away, and compare.
+  Scene empty_of_movers = h.scene;
+  for (int id : {h.person_body_id, h.leader_body_id, h.passer_by_body_ids[0]}) {
+    empty_of_movers.SetCylinderState(id, {50.0, 50.0});
+  }
+  renderer.RenderNoiseless(empty_of_movers, h.follower_pose, mount, 0.0, &without);
+  int changed = 0;
+  for (std::size_t i = 0; i < with.data.size(); ++i) changed += with.data[i] != without.data[i];
+  EXPECT_GT(changed, 20000);
+  // The leader robot straight ahead (1 m, radius 0.2) occupies the centre-bottom: depth ≈ 0.8–1.0 m
+  // minus the camera offset.
+  const std::uint16_t centre_low = with.data[300 * 640 + 320];
+  EXPECT_GT(centre_low, 600);
+  EXPECT_LT(centre_low, 1000);
+}
+
+// ---- Noise, dropouts, determinism ----------------------------------------------------------------
+
+TEST(DepthRenderer, NoiseStatisticsMatchQuadraticModel) {
+  KinectModel model;
+  CameraMount mount;
+  mount.z_m = 1.5;
+  for (const double distance : {1.0, 2.0, 3.5}) {
+    Scene scene;
+    scene.AddWall({distance, -20}, {distance, 20}, 10.0);
+    DepthRenderer renderer(model, 42);
+    DepthFrame clean, noisy;
+    renderer.RenderNoiseless(scene, {0, 0, 0}, mount, 0.0, &clean);
+    renderer.Render(scene, {0, 0, 0}, mount, 0.0, &noisy);
+    double sum = 0, sum2 = 0;
+    int n = 0, dropped = 0, valid_clean = 0;
+    for (std::size_t i = 0; i < clean.data.size(); ++i) {
+      if (clean.data[i] != static_cast<std::uint16_t>(distance * 1000)) continue;  // wall pixels only
+      ++valid_clean;
+      if (noisy.data[i] == 0) {
+        ++dropped;
+        continue;
+      }
+      const double e = double(noisy.data[i]) - double(clean.data[i]);
+      sum += e;
+      sum2 += e * e;
+      ++n;
+    }
+    ASSERT_GT(n, 100000);
+    const double sigma_mm = 1000 * model.noise_at_1m_m * distance * distance;
+    // Rounding to whole millimetres adds 1/12 mm² (Sheppard).
+    const double expected_std = std::sqrt(sigma_mm * sigma_mm + 1.0 / 12.0);
+    const double mean = sum / n, std_dev = std::sqrt(sum2 / n - mean * mean);
+    EXPECT_NEAR(std_dev, expected_std, 0.02 * expected_std) << "at " << distance << " m";
+    EXPECT_NEAR(mean, 0.0, 5 * expected_std / std::sqrt(double(n)));
+    const double p = model.speckle_dropout_probability;
+    const double dropout = double(dropped) / valid_clean;
+    EXPECT_NEAR(dropout, p, 5 * std::sqrt(p * (1 - p) / valid_clean));
+  }
+}
+
+TEST(DepthRenderer, SameSeedSameFramesDifferentSeedDifferent) {
+  SetupHSnapshot h = BuildSetupHSnapshot();
+  const CameraMount mount = PaperKinectMount();
+  DepthRenderer a(KinectModel{}, 99), b(KinectModel{}, 99), c(KinectModel{}, 100);
+  DepthFrame fa, fb, fc;
+  for (int frame = 0; frame < 3; ++frame) {
+    a.Render(h.scene, h.follower_pose, mount, frame / 30.0, &fa);
+    b.Render(h.scene, h.follower_pose, mount, frame / 30.0, &fb);
+    c.Render(h.scene, h.follower_pose, mount, frame / 30.0, &fc);
+    EXPECT_EQ(fa.data, fb.data) << "frame " << frame;
+    EXPECT_NE(fa.data, fc.data) << "frame " << frame;
+  }
+  // Consecutive frames of one renderer differ (fresh noise per frame).
+  DepthFrame next;
+  a.Render(h.scene, h.follower_pose, mount, 0.1, &next);
+  EXPECT_NE(next.data, fa.data);
+}
+
+TEST(DepthRenderer, RejectsInvalidModel) {
+  KinectModel m;
+  m.min_range_m = 5.0;
+  EXPECT_THROW(DepthRenderer(m, 1), std::invalid_argument);
+  m = KinectModel{};
+  m.speckle_dropout_probability = 1.5;
+  EXPECT_THROW(DepthRenderer(m, 1), std::invalid_argument);
+}
+
+// ---- Pedestrians -----------------------------------------------------------------------------
+
+TEST(PathWalker, WalksAtSpeedTurnsSmoothlyAndArrives) {
+  PathWalkerParams params;
+  params.speed_mps = 0.5;
+  params.max_turn_rate_radps = 1.5;
+  // An L-shaped path: 3 m along x, then 2 m along y.
+  PathWalker walker({{0, 0}, {3, 0}, {3, 2}}, params);
+  const double dt = 0.01;
+  double max_turn = 0.0, heading = walker.pose().heading_rad;
+  bool straight_speed_checked = false;
+  for (int i = 0; i < 3000 && !walker.arrived(); ++i) {
+    const Vec2 before = walker.position_m();
+    walker.Step(dt);
+    const double step = Norm(walker.position_m() - before);
+    if (walker.position_m().x < 2.5) {  // on the straight first leg
+      EXPECT_NEAR(step, 0.5 * dt, 1e-12);
+      straight_speed_checked = true;
+    }
+    max_turn = std::max(max_turn, std::abs(WrapAngle(walker.pose().heading_rad - heading)));
+    heading = walker.pose().heading_rad;
+  }
+  EXPECT_TRUE(straight_speed_checked);
+  EXPECT_TRUE(walker.arrived());
+  EXPECT_NEAR(walker.position_m().x, 3.0, 0.05);
+  EXPECT_NEAR(walker.position_m().y, 2.0, 0.011);
+  EXPECT_LE(max_turn, 1.5 * dt + 1e-12);  // no heading jump
+  EXPECT_NEAR(walker.pose().heading_rad, kPi / 2, 0.05);
+  walker.Step(dt);
+  EXPECT_EQ(walker.speed_mps(), 0.0);
+}
+
+TEST(PathWalker, LoopsAroundARectangle) {
+  PathWalkerParams params;
+  params.loop = true;
+  PathWalker walker({{1, 1}, {4, 1}, {4, 5}, {1, 5}}, params);
+  double travelled = 0;
+  for (int i = 0; i < 60000; ++i) {
+    const Vec2 before = walker.position_m();
+    walker.Step(0.01);
+    travelled += Norm(walker.position_m() - before);
+  }
+  EXPECT_FALSE(walker.arrived());
+  // 600 s at ≤ 0.5 m/s, slowing only into the corners: most of 300 m.
+  EXPECT_GT(travelled, 250.0);
+  EXPECT_LE(travelled, 300.0 + 1e-9);
+  EXPECT_GT(walker.position_m().x, 0.7);
+  EXPECT_LT(walker.position_m().x, 4.3);
+}
+
+TEST(RandomWalk, WaypointsReachableAndWalkCollisionFree) {
+  const Scene scene(SetupHDescription());
+  RandomWalkParams plan;
+  plan.region_min_m = {0.3, 0.3};
+  plan.region_max_m = {9.7, 5.7};
+  plan.via_points_m = {{5.0, 3.0}};  // the doorway
+  RandomWalkPlanner planner(plan, 2024);
+  const Vec2 start{2.0, 3.0};
+  const std::vector<Vec2> waypoints = planner.Waypoints(scene, start, 40);
+  ASSERT_EQ(waypoints.size(), 40u);
+  int room2 = 0;
+  Vec2 from = start;
+  for (const Vec2& w : waypoints) {
+    room2 += w.x > 5.0;
+    // The disc (plus margin) at the waypoint touches nothing, low tables included.
+    BodyDisc disc{w, plan.person_radius_m + plan.margin_m, 0.0, 1.7};
+    EXPECT_FALSE(InCollision(scene, disc));
+    // Along the segment, every 1 cm: clear of walls and of anything taller than 0.3 m (heights
+    // (0.3, 1.7] ignore the low tables, which the person steps over).
+    const double length = Norm(w - from);
+    ASSERT_GT(length, 0.0);
+    for (double s = 0; s <= length; s += 0.01) {
+      const Vec2 p = from + (s / length) * (w - from);
+      BodyDisc body{p, plan.person_radius_m, 0.3, 1.7};
+      ASSERT_GE(Clearance(scene, body).clearance_m, plan.margin_m - 1e-9) << "segment to " << w.x << "," << w.y;
+    }
+    from = w;
+  }
+  EXPECT_GT(room2, 3);   // it really goes through the doorway
+  EXPECT_LT(room2, 37);
+
+  // The walked path (smooth turns) stays collision-free for 120 s; the same seed repeats it.
+  PathWalkerParams walk;
+  RandomWalker a(scene, start, walk, plan, 7), b(scene, start, walk, plan, 7), c(scene, start, walk, plan, 8);
+  double min_clearance = 1e9;
+  for (int i = 0; i < 12000; ++i) {
+    a.Step(scene, 0.01);
+    b.Step(scene, 0.01);
+    c.Step(scene, 0.01);
+    BodyDisc body{a.walker().position_m(), plan.person_radius_m, 0.3, 1.7};
+    min_clearance = std::min(min_clearance, Clearance(scene, body).clearance_m);
+  }
+  EXPECT_GT(min_clearance, 0.0);
+  EXPECT_EQ(a.walker().position_m().x, b.walker().position_m().x);
+  EXPECT_EQ(a.walker().position_m().y, b.walker().position_m().y);
+  EXPECT_NE(a.walker().position_m().x, c.walker().position_m().x);
+}
+
+struct SocialRun {
+  double min_clearance_m = 1e9;
+  double max_abs_y_m = 0.0;
+  bool arrived = false;
+};
+
+SocialRun RunPasserBy(Scene scene, const PedestrianSpec& spec, const SocialForceParams& params,
+                      KindMask clearance_kinds, double seconds) {
+  SocialForceModel model(params, 5);
+  const int index = model.AddPedestrian(&scene, spec);
+  SocialRun run;
+  for (int i = 0; i < static_cast<int>(seconds / 0.01); ++i) {
+    model.Step(&scene, 0.01);
+    const auto& a = model.agent(index);
+    BodyDisc disc{a.position_m, spec.radius_m, 0.0, spec.height_m, a.body_id};
+    run.min_clearance_m = std::min(run.min_clearance_m, Clearance(scene, disc, clearance_kinds).clearance_m);
+    run.max_abs_y_m = std::max(run.max_abs_y_m, std::abs(a.position_m.y));
+  }
+  run.arrived = model.agent(index).arrived;
+  return run;
+}
+
+TEST(SocialForce, AvoidsAWallAlongsideAndAStandingPerson) {
+  // A passer-by walks along +x 0.45 m from a wall at y = −0.7 (surface gap 0.2 m): pushed away.
+  Scene walls;
+  walls.AddWall({-5, -0.7}, {15, -0.7}, 2.5);
+  PedestrianSpec spec;
+  spec.start_m = {0, -0.25};
+  spec.waypoints_m = {{8, -0.25}};
+  const SocialForceParams params;
+  SocialRun run = RunPasserBy(walls, spec, params, kAllKinds, 12.0);
+  EXPECT_GT(run.min_clearance_m, 0.15);
+  EXPECT_TRUE(run.arrived);
+  // Head-on towards a standing person on the straight line (only the fluctuation breaks symmetry).
+  Scene room;
+  room.AddCylinder(BodyKind::kPerson, {4, 0}, 0.25, 1.7);
+  spec.start_m = {0, 0};
+  spec.waypoints_m = {{8, 0}};
+  run = RunPasserBy(room, spec, params, kAllKinds, 15.0);
+  EXPECT_GT(run.min_clearance_m, 0.05);
+  EXPECT_GT(run.max_abs_y_m, 0.3);  // steered around
+  EXPECT_TRUE(run.arrived);
+}
+
+TEST(SocialForce, InattentiveIgnoresRobots) {
+  Scene scene;
+  const int robot = scene.AddCylinder(BodyKind::kRobot, {4, 0.05}, 0.2, 0.4);
+  PedestrianSpec spec;
+  spec.start_m = {0, 0};
+  spec.waypoints_m = {{8, 0}};
+  SocialForceParams params;
+  params.fluctuation_mps2 = 0.0;
+  const SocialRun attentive = RunPasserBy(scene, spec, params, MaskOf(BodyKind::kRobot), 12.0);
+  EXPECT_GT(attentive.min_clearance_m, 0.05);
+  spec.inattentive = true;
+  const SocialRun inattentive = RunPasserBy(scene, spec, params, MaskOf(BodyKind::kRobot), 12.0);
+  EXPECT_LT(inattentive.min_clearance_m, -0.3);  // walks straight into the robot
+  EXPECT_EQ(inattentive.max_abs_y_m, 0.0);
+  EXPECT_TRUE(inattentive.arrived);
+  (void)robot;
+}
+
+TEST(SocialForce, DeterministicForASeed) {
+  Scene base(PaperHomeDescription());
+  PedestrianSpec spec;
+  spec.start_m = {1, 1};
+  spec.waypoints_m = {{8, 5}, {1, 5}};
+  auto run = [&](std::uint64_t seed) {
+    Scene scene = base;
+    SocialForceModel model(SocialForceParams{}, seed);
+    model.AddPedestrian(&scene, spec);
+    for (int i = 0; i < 2000; ++i) model.Step(&scene, 0.01);
+    return model.agent(0).position_m;
+  };
+  const Vec2 a = run(1), b = run(1), c = run(2);
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_NE(a.x, c.x);
+}
+
+// ---- Sensors -----------------------------------------------------------------------------------
+
+TEST(Proximity, RangesLimitsAndNoise) {
+  // Corridor: walls at y = ±0.6, a wall ahead at x = 1.0. Robot at the origin facing +x with the
+  // paper layout (L = 0.15): side sensors 0.6 − 0.15 = 0.45 away, front sensors 1.0 − 0.15 = 0.85
+  // (beyond the 0.8 m range: no echo).
+  Scene scene;
+  scene.AddWall({-2, -0.6}, {3, -0.6}, 2.5);
+  scene.AddWall({-2, 0.6}, {3, 0.6}, 2.5);
+  scene.AddWall({1.0, -1}, {1.0, 1}, 2.5);
+  const int self = scene.AddCylinder(BodyKind::kRobot, {0, 0}, 0.2, 0.4);
+  ProximitySensors sensors(ProximityModel{}, 11);
+  ProximityReadings r = sensors.ReadNoiseless(scene, {0, 0, 0}, self);
+  EXPECT_NEAR(r[0].range_m, 0.45, 1e-12);
+  EXPECT_NEAR(r[3].range_m, 0.45, 1e-12);
+  EXPECT_TRUE(r[0].valid);
+  EXPECT_EQ(r[1].status, ProximityReading::Status::kNoEcho);
+  EXPECT_FALSE(r[1].valid);
+  EXPECT_EQ(r[1].range_m, 0.8);
+  // Closer: 0.5 m to the wall ahead.
+  r = sensors.ReadNoiseless(scene, {0.35, 0, 0}, self);
+  EXPECT_NEAR(r[1].range_m, 0.5, 1e-12);
+  EXPECT_NEAR(r[2].range_m, 0.5, 1e-12);
+  // Too close: 0.05 m.
+  r = sensors.ReadNoiseless(scene, {0.8, 0, 0}, self);
+  EXPECT_EQ(r[1].status, ProximityReading::Status::kTooClose);
+  EXPECT_EQ(r[1].range_m, 0.10);
+  EXPECT_TRUE(r[1].valid);
+  // Noise: σ = 3 % of 0.5 m.
+  double sum = 0, sum2 = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    const double e = sensors.Read(scene, {0.35, 0, 0}, self)[1].range_m - 0.5;
+    sum += e;
+    sum2 += e * e;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(sd, 0.015, 0.015 * 0.03);
+  EXPECT_NEAR(mean, 0.0, 5 * 0.015 / std::sqrt(double(n)));
+}
+
+TEST(Rfid, FloorFixQuantisedRateLimitedWithMisses) {
+  RfidModel model;
+  RfidSensor sensor(model, 3);
+  int due = 0, ok = 0, neighbour = 0;
+  const Vec2 truth{1.37, 2.52};  // nearest tag (1.25, 2.5); 5 mm from the x boundary at 1.375
+  for (int tick = 0; tick < 20000; ++tick) {
+    const RfidReading r = sensor.ReadFloorTag(truth, tick * 0.01);
+    if (r.status == RfidReading::Status::kNotDue) continue;
+    ++due;
+    if (r.status != RfidReading::Status::kOk) continue;
+    ++ok;
+    // On the grid.
+    EXPECT_NEAR(r.position_m.x / 0.25, std::round(r.position_m.x / 0.25), 1e-9);
+    EXPECT_NEAR(r.position_m.y / 0.25, std::round(r.position_m.y / 0.25), 1e-9);
+    EXPECT_LE(std::abs(r.position_m.x - truth.x), 0.25 + 0.125);
+    if (r.position_m.x != 1.25 || r.position_m.y != 2.5) ++neighbour;
+  }
+  EXPECT_EQ(due, 2000);  // 10 Hz over 200 s of 10 ms ticks
+  const double miss = 1.0 - double(ok) / due;
+  EXPECT_NEAR(miss, 0.05, 5 * std::sqrt(0.05 * 0.95 / due));
+  // With 3 cm jitter, P(read crosses the x boundary 5 mm away) = 1 − Φ(0.005/0.03) ≈ 0.43, the y
+  // boundaries ≥ 0.105 m away almost never: a neighbour is read ≈ 43 % of the time.
+  EXPECT_NEAR(double(neighbour) / ok, 0.434, 0.05);
+  // No jitter: exactly the nearest tag.
+  model.read_jitter_m = 0.0;
+  model.miss_probability = 0.0;
+  RfidSensor exact(model, 3);
+  const RfidReading r = exact.ReadFloorTag(truth, 0.0);
+  EXPECT_EQ(r.position_m.x, 1.25);
+  EXPECT_EQ(r.position_m.y, 2.5);
+}
+
+TEST(Rfid, PersonTagNoiseAndDropouts) {
+  RfidSensor sensor(RfidModel{}, 4);
+  double sx = 0, sx2 = 0;
+  int ok = 0, due = 0;
+  for (int tick = 0; tick < 100000; ++tick) {
+    const RfidReading r = sensor.ReadPersonTag({3, 2}, tick * 0.01);
+    if (r.status == RfidReading::Status::kNotDue) continue;
+    ++due;
+    if (r.status != RfidReading::Status::kOk) continue;
+    ++ok;
+    const double e = r.position_m.x - 3;
+    sx += e;
+    sx2 += e * e;
+  }
+  EXPECT_EQ(due, 10000);
+  const double sd = std::sqrt(sx2 / ok - (sx / ok) * (sx / ok));
+  EXPECT_NEAR(sd, 0.05, 0.05 * 0.04);
+  EXPECT_NEAR(1.0 - double(ok) / due, 0.02, 5 * std::sqrt(0.02 * 0.98 / due));
+}
+
+TEST(Encoders, ExactWithoutNoiseNoisyAndSlipping) {
+  EncoderModel none;
+  none.sigma_radps = 0.0;
+  none.slip_start_probability = 0.0;
+  WheelEncoders exact(none, 1);
+  // v = 0.5 m/s, ω = 0.4 rad/s, L = 0.15, R = 0.05: θ̇_r = (v + Lω)/R = 11.2, θ̇_l = 8.8 rad/s.
+  const EncoderReading r = exact.Read(8.8, 11.2, 0.01);
+  EXPECT_DOUBLE_EQ(r.left_radps, 8.8);
+  EXPECT_DOUBLE_EQ(r.right_radps, 11.2);
+  EXPECT_EQ(r.stamp_s, 0.01);
+
+  WheelEncoders noisy(EncoderModel{}, 2);
+  double sum = 0, sum2 = 0;
+  int n = 0, slipping = 0;
+  for (int i = 0; i < 50000; ++i) {
+    const EncoderReading e = noisy.Read(10.0, 10.0, i * 0.01);
+    if (e.left_slipping) {
+      ++slipping;
+      EXPECT_GE(e.left_radps, 10.0 - 5 * 0.045);
+      continue;
+    }
+    sum += e.left_radps - 10.0;
+    sum2 += (e.left_radps - 10.0) * (e.left_radps - 10.0);
+    ++n;
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(sd, 0.045, 0.045 * 0.03);
+  EXPECT_NEAR(mean, 0.0, 5 * 0.045 / std::sqrt(double(n)));
+  // A slip starts with p = 0.002 per tick and lasts 0.2 s (20 ticks): ≈ 20·0.002/(1 + 19·0.002)
+  // ≈ 3.9 % of the ticks.
+  EXPECT_NEAR(double(slipping) / 50000, 0.0385, 0.012);
+
+  EncoderModel always = none;
+  always.slip_start_probability = 1.0;
+  always.max_slip_ratio = 0.2;
+  WheelEncoders slip(always, 3);
+  for (int i = 0; i < 100; ++i) {
+    const EncoderReading e = slip.Read(10.0, -10.0, i * 0.01);
+    EXPECT_TRUE(e.left_slipping);
+    EXPECT_GE(e.left_radps, 10.0);
+    EXPECT_LE(e.left_radps, 12.0);
+    EXPECT_LE(e.right_radps, -10.0);
+  }
+}
+
+// ---- Contacts -----------------------------------------------------------------------------------
+
+TEST(Contacts, ExactClearancesAndHeights) {
+  Scene scene;
+  const int wall = scene.AddWall({0, 0}, {10, 0}, 2.5);
+  const int table = scene.AddTable(DiningTable({5, 3}));  // legs at x = 5 ± 0.525, y = 3 ± 0.225
+  const int low = scene.AddTable(LowTable({8, 3}));
+  const int person = scene.AddCylinder(BodyKind::kPerson, {2, 3}, 0.25, 1.7);
+
+  // Robot (r 0.2, 0.4 tall) 0.5 m above the wall, away from everything else.
+  ClearanceResult c = Clearance(scene, {{1, 0.5}, 0.2, 0.0, 0.4});
+  EXPECT_NEAR(c.clearance_m, 0.3, 1e-12);
+  EXPECT_EQ(c.body_id, wall);
+  EXPECT_FALSE(c.collision);
+  // Near the person: centre distance 0.7 → clearance 0.25.
+  c = Clearance(scene, {{2.7, 3}, 0.2, 0.0, 0.4});
+  EXPECT_NEAR(c.clearance_m, 0.25, 1e-12);
+  EXPECT_EQ(c.body_id, person);
+  c = Clearance(scene, {{2.7, 3}, 0.2, 0.0, 0.4}, MaskOf(BodyKind::kWall));
+  EXPECT_NEAR(c.clearance_m, 2.8, 1e-12);
+  // Under the table, centred: the top (0.70–0.75) does not count for a 0.4 m robot; the nearest
+  // leg corner is (4.5, 2.8), at hypot(0.5, 0.2) from the centre.
+  c = Clearance(scene, {{5, 3}, 0.2, 0.0, 0.4});
+  EXPECT_EQ(c.body_id, table);
+  EXPECT_NEAR(c.clearance_m, std::hypot(0.5, 0.2) - 0.2, 1e-12);
+  EXPECT_FALSE(c.collision);
+  // Beside the leg [4.45, 4.5] × [2.75, 2.8]: 0.22 from its face, then 0.18 (a 2 cm overlap).
+  c = Clearance(scene, {{4.72, 2.775}, 0.2, 0.0, 0.4});
+  EXPECT_NEAR(c.clearance_m, 0.02, 1e-12);
+  EXPECT_FALSE(c.collision);
+  c = Clearance(scene, {{4.68, 2.775}, 0.2, 0.0, 0.4});
+  EXPECT_NEAR(c.clearance_m, -0.02, 1e-12);
+  EXPECT_TRUE(c.collision);
+  // A 0.8 m tall body there collides with the top: its centre is inside the top's footprint, 0.3
+  // from the long edge → clearance −0.3 − 0.2.
+  c = Clearance(scene, {{5, 3}, 0.2, 0.0, 0.8});
+  EXPECT_NEAR(c.clearance_m, -0.5, 1e-12);
+  // The low table (0.3 m): a 0.4 m robot 0.1 m beyond its short end collides.
+  c = Clearance(scene, {{8.7, 3}, 0.2, 0.0, 0.4});
+  EXPECT_EQ(c.body_id, low);
+  EXPECT_NEAR(c.clearance_m, -0.1, 1e-12);
+  EXPECT_TRUE(InCollision(scene, {{8.7, 3}, 0.2, 0.0, 0.4}));
+  // Self is skipped.
+  c = Clearance(scene, {{2, 3}, 0.25, 0.0, 1.7, person}, kPeopleKinds);
+  EXPECT_EQ(c.body_id, -1);
+}
+
+}  // namespace
+}  // namespace swarmcare::world
