@@ -33,6 +33,30 @@ function(swarmcare_generated_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_20)
 endfunction()
 
+# Protobuf schemas: swarmcare_protoc(<target> <proto dir> <.proto paths relative to it>...) runs
+# protoc directly (CMake 3.25's protobuf_generate mangles nested package paths), adds the
+# generated sources to <target> and its output folder to the include path. Every schema may import
+# swarmcare/config/field_rules.proto (validation rules) and the other config schemas.
+set(SWARMCARE_CONFIG_PROTO_DIR ${CMAKE_CURRENT_SOURCE_DIR}/libs/config/proto)
+function(swarmcare_protoc target proto_dir)
+  set(_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen)
+  set(_srcs)
+  foreach(_rel IN LISTS ARGN)
+    string(REGEX REPLACE "\\.proto$" "" _stem ${_rel})
+    set(_out ${_gen_dir}/${_stem}.pb.cc ${_gen_dir}/${_stem}.pb.h)
+    add_custom_command(
+      OUTPUT ${_out}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${_gen_dir}
+      COMMAND protobuf::protoc --cpp_out=${_gen_dir} -I ${proto_dir} -I ${SWARMCARE_CONFIG_PROTO_DIR}
+              ${proto_dir}/${_rel}
+      DEPENDS ${proto_dir}/${_rel} protobuf::protoc
+      COMMENT "protoc ${_rel}" VERBATIM)
+    list(APPEND _srcs ${_out})
+  endforeach()
+  target_sources(${target} PRIVATE ${_srcs})
+  target_include_directories(${target} PUBLIC ${_gen_dir})
+endfunction()
+
 # Paths the code needs at run time (shipped configs, shared data for tests).
 set(SWARMCARE_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(SWARMCARE_SHARED_DIR ${CMAKE_CURRENT_SOURCE_DIR}/../shared CACHE PATH
