@@ -24,7 +24,7 @@ using dds::Entity;
 
 // Cyclone lends at most this many samples per take/read call.
 constexpr std::int32_t kLoanBatch = 64;
-constexpr std::int32_t kReadLimit = 1024;
+constexpr std::int32_t kReadLimit = 64;
 
 // Releases the loaned samples of one dds_take/dds_read call, also when conversion throws.
 class LoanGuard {

@@ -113,7 +113,7 @@ class Reader : public ReaderBase {
   // unspecified, so cores must not depend on it).
   virtual std::vector<Sample<T>> Take(std::size_t max_samples = kAllSamples) = 0;
   // Returns the samples held, read before or not, leaving them in place (marked read).
-  // DdsBus returns at most 1024 per call.
+  // DdsBus returns at most 64 per call (the loan size it uses).
   virtual std::vector<Sample<T>> Read(std::size_t max_samples = kAllSamples) = 0;
 };
 
