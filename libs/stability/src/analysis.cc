@@ -255,4 +255,35 @@ GridResult AnalyzeGrid(const StabilityParams& p, const GridSpec& g) {
   return out;
 }
 
+EnvelopeResult AnalyzeEnvelope(const StabilityParams& p, const EnvelopeSpec& e) {
+  const double d_bar = p.shape.d_bar_m, d_max = p.shape.d_max_m, band = d_max - d_bar;
+  GridSpec spec;
+  spec.width_min_m = d_bar + band / (e.width_steps + 1);
+  spec.width_max_m = d_max - band / (e.width_steps + 1);
+  spec.width_steps = e.width_steps;
+  spec.speed_min_mps = e.max_speed_mps / e.speed_steps;
+  spec.speed_max_mps = e.max_speed_mps;
+  spec.speed_steps = e.speed_steps;
+  EnvelopeResult out;
+  out.walls_ahead_m.push_back(std::nullopt);
+  for (int k = 1; k <= e.wall_ahead_steps; ++k)
+    out.walls_ahead_m.push_back(d_bar + band * k / (e.wall_ahead_steps + 1));
+  double worst = std::numeric_limits<double>::infinity();
+  for (const auto& wall : out.walls_ahead_m) {
+    spec.wall_ahead_m = wall;
+    GridResult g = AnalyzeGrid(p, spec);
+    out.stable += g.stable;
+    out.unstable += g.unstable;
+    out.no_verdict += g.neutral + g.not_applicable;
+    for (const auto& row : g.cells)
+      for (const auto& a : row)
+        if (a.heading.eigen_margin < worst) {
+          worst = a.heading.eigen_margin;
+          out.least_stable = a;
+        }
+    out.grids.push_back(std::move(g));
+  }
+  return out;
+}
+
 }  // namespace swarmcare::stability

@@ -260,42 +260,21 @@ int RunStability(const StabilityOptions& o, std::ostream& out, std::ostream& err
   }
 
   // The envelope: W strictly inside (d̄, d_max), D none or inside the band, v0 in (0, v_max].
-  constexpr int kWidths = 20, kSpeeds = 16, kWallsAhead = 8;
-  const double band = d_max - d_bar;
-  stability::GridSpec spec;
-  spec.width_min_m = d_bar + band / (kWidths + 1);
-  spec.width_max_m = d_max - band / (kWidths + 1);
-  spec.width_steps = kWidths;
-  spec.speed_min_mps = v_max / kSpeeds;
-  spec.speed_max_mps = v_max;
-  spec.speed_steps = kSpeeds;
-  std::vector<std::optional<double>> walls{std::nullopt};
-  for (int k = 1; k <= kWallsAhead; ++k) walls.push_back(d_bar + band * k / (kWallsAhead + 1));
-
-  int stable = 0, unstable = 0, other = 0;
+  stability::EnvelopeSpec envelope_spec;
+  envelope_spec.max_speed_mps = v_max;
+  const stability::EnvelopeResult env = stability::AnalyzeEnvelope(params, envelope_spec);
   json j_walls = json::array();
   std::ostringstream text;
   text << "swarmcare stability: " << path << " (" << robot.name() << ")\n"
-       << "method: " << stability::ToString(stability::Analyze(params, {spec.width_min_m, {}, v_max}).method)
-       << "\nenvelope: W in (" << d_bar << ", " << d_max << ") m, D none or in the same band, v0 in (0, "
-       << v_max << "] m/s\n";
-  double worst_margin = std::numeric_limits<double>::infinity();
-  Analysis worst;
-  for (const auto& wall : walls) {
-    spec.wall_ahead_m = wall;
-    const stability::GridResult g = stability::AnalyzeGrid(params, spec);
-    stable += g.stable;
-    unstable += g.unstable;
-    other += g.neutral + g.not_applicable;
+       << "method: " << stability::ToString(env.least_stable.method) << "\nenvelope: W in ("
+       << d_bar << ", " << d_max << ") m, D none or in the same band, v0 in (0, " << v_max
+       << "] m/s\n";
+  for (std::size_t k = 0; k < env.grids.size(); ++k) {
+    const auto& wall = env.walls_ahead_m[k];
+    const stability::GridResult& g = env.grids[k];
     double min_margin = std::numeric_limits<double>::infinity();
     for (const auto& row : g.cells)
-      for (const auto& a : row) {
-        min_margin = std::min(min_margin, a.heading.eigen_margin);
-        if (a.heading.eigen_margin < worst_margin) {
-          worst_margin = a.heading.eigen_margin;
-          worst = a;
-        }
-      }
+      for (const auto& a : row) min_margin = std::min(min_margin, a.heading.eigen_margin);
     text << "D = " << (wall ? std::to_string(*wall).substr(0, 5) + " m" : std::string("none   "))
          << ": " << g.stable << " stable, " << g.unstable << " unstable, "
          << g.neutral + g.not_applicable << " without verdict; smallest heading margin "
@@ -307,6 +286,8 @@ int RunStability(const StabilityOptions& o, std::ostream& out, std::ostream& err
                        {"no_verdict", g.neutral + g.not_applicable},
                        {"min_heading_margin_per_s", min_margin}});
   }
+  const int stable = env.stable, unstable = env.unstable, other = env.no_verdict;
+  const Analysis& worst = env.least_stable;
   text << "least stable point:\n";
   PrintPoint(worst, text);
   text << "ENVELOPE: " << stable << " stable, " << unstable << " unstable, " << other

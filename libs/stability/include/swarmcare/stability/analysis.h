@@ -91,4 +91,21 @@ struct GridResult {
 };
 GridResult AnalyzeGrid(const StabilityParams& params, const GridSpec& grid);
 
+// The whole envelope where the analysis applies: W strictly inside (d̄, d_max), no wall ahead or
+// D strictly inside the same band, ν0 in (0, v_max]; a grid of each.
+struct EnvelopeSpec {
+  double max_speed_mps = 0.8;
+  int width_steps = 20;
+  int speed_steps = 16;
+  int wall_ahead_steps = 8;  // plus "no wall ahead"
+};
+struct EnvelopeResult {
+  std::vector<std::optional<double>> walls_ahead_m;  // first: none
+  std::vector<GridResult> grids;                     // one per wall-ahead value
+  int stable = 0, unstable = 0, no_verdict = 0;
+  Analysis least_stable;  // smallest heading margin
+  bool all_stable() const { return unstable == 0 && no_verdict == 0 && stable > 0; }
+};
+EnvelopeResult AnalyzeEnvelope(const StabilityParams& params, const EnvelopeSpec& spec);
+
 }  // namespace swarmcare::stability
