@@ -11,3 +11,5 @@ target_link_libraries(swarmcare_perception
   PUBLIC swarmcare::common Eigen3::Eigen opencv_core
   PRIVATE opencv_imgcodecs opencv_imgproc)
 swarmcare_target_defaults(swarmcare_perception)
+# The per-pixel classification loop is written to be auto-vectorised; -O2 (GCC 12) does not.
+set_source_files_properties(src/depth_processor.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -174,8 +174,7 @@ TEST(DepthSectorProcessor, FlyingPixelsAndSpeckleDoNotCreateObstacles) {
   // The same frame with both defences switched off reads the artefacts: the test can fail.
   PerceptionSettings naive;
   naive.min_obstacle_pixels = 1;
-  naive.flying_abs_tolerance_m = 1.0;
-  naive.flying_rel_tolerance = 1.0;
+  naive.reject_flying_pixels = false;
   naive.processing_width_px = 640;
   DepthSectorProcessor naive_processor(naive);
   const PerceptionResult fooled = naive_processor.Process(frame, RobotKinect());
@@ -321,7 +320,7 @@ TEST(DepthSectorProcessor, RangeJumpRestartsRateInsteadOfSpiking) {
   EXPECT_NEAR(result.proximity_sectors[1].approach_rate_raw_mps, 0.0, 0.01);
 }
 
-// The default processing grid (every 4th pixel of 640×480) keeps the answers of stride 1.
+// The default processing grid (every 8th pixel of 640×480) keeps the answers of stride 1.
 TEST(DepthSectorProcessor, SubsampledGridMatchesFullResolution) {
   AnalyticCamera camera;
   camera.noise_at_1m_m = 0.0015;
@@ -333,13 +332,13 @@ TEST(DepthSectorProcessor, SubsampledGridMatchesFullResolution) {
   const DepthFrame frame = RenderAnalytic(scene, camera, RobotKinect(), 0.0, 11);
   PerceptionSettings full;
   full.processing_width_px = 640;
-  full.min_obstacle_pixels = 6 * 16;  // the same physical support at 16× the pixel count
-  full.min_valid_pixels = 30 * 16;
+  full.min_obstacle_pixels = 3 * 64;  // the same physical support at 64× the pixel count
+  full.min_valid_pixels = 10 * 64;
   DepthSectorProcessor full_processor(full), grid_processor;
   const PerceptionResult a = full_processor.Process(frame, RobotKinect());
   const PerceptionResult b = grid_processor.Process(frame, RobotKinect());
   EXPECT_EQ(a.stats.stride_px, 1);
-  EXPECT_EQ(b.stats.stride_px, 4);
+  EXPECT_EQ(b.stats.stride_px, 8);
   for (std::size_t k = 0; k < a.fine_sectors.size(); ++k) {
     ASSERT_EQ(a.fine_sectors[k].status, b.fine_sectors[k].status) << k;
     if (a.fine_sectors[k].status == SectorStatus::kObstacle) {
@@ -422,8 +421,8 @@ TEST(RealDepth, TumKinectFrameGivesValidSectorsDespiteHoles) {
   // Same answers at full resolution (stride 1) as on the default grid.
   PerceptionSettings full = settings;
   full.processing_width_px = 640;
-  full.min_obstacle_pixels *= 16;
-  full.min_valid_pixels *= 16;
+  full.min_obstacle_pixels *= 64;
+  full.min_valid_pixels *= 64;
   DepthSectorProcessor full_processor(full);
   const PerceptionResult reference = full_processor.Process(tum.frame, mount);
   for (std::size_t k = 0; k < result.fine_sectors.size(); ++k) {
@@ -560,7 +559,7 @@ TEST(RealDepth, SequenceStaticSceneHasZeroCompensatedApproachRate) {
   settings.rate.time_constant_s = 0.05;
   DepthSectorProcessor processor(settings);
   PerceptionResult result;
-  int checked = 0;
+  int checked = 0, checked_all = 0;
   for (int k = 0; k < 5; ++k) {
     const DepthLoadResult loaded = LoadDepthPng(SequenceFrame(k), kRedwoodIntrinsics, 0.001, k / kFrameRateHz);
     ASSERT_TRUE(loaded.ok());
@@ -582,10 +581,12 @@ TEST(RealDepth, SequenceStaticSceneHasZeroCompensatedApproachRate) {
       // Edge ones keep the documented sweep residual ω·∂r/∂θ (the camera turns ≈ 0.1 rad/s).
       const double tolerance_mps = sector.nearest_on_edge ? 0.3 : 0.12;
       checked += !sector.nearest_on_edge;
+      ++checked_all;
       EXPECT_NEAR(sector.approach_rate_compensated_mps, 0.0, tolerance_mps) << "frame " << k << " bearing " << sector.centre_bearing_rad;
     }
   }
-  EXPECT_GE(checked, 7);  // of 24 sector readings
+  EXPECT_GE(checked, 5);       // interior nearest points, of 24 sector readings (frames 2–4)
+  EXPECT_GE(checked_all, 20);  // readings with a compensated rate
 }
 
 }  // namespace

@@ -24,6 +24,104 @@ double Bearing(double x, double y) { return std::atan2(y, x); }
 
 constexpr int kProximitySectors = kProximitySensorCount;
 
+// ---- The per-pixel arithmetic of one grid row, written for auto-vectorisation -----------------
+
+struct RowConstants {
+  float abs_tolerance, rel_tolerance;
+  int keep_all;
+  float metres_per_unit;
+  float cam_x, cam_y, cam_z, dir_x, dir_y, dir_z;
+  float floor_margin_m, floor_slope, robot_height_m, max_range_m;
+  float cone_x[kProximitySectors], cone_y[kProximitySectors], cone_c[kProximitySectors],
+      cone_s[kProximitySectors], cone_tan[kProximitySectors];
+};
+struct RowCounts {
+  int valid = 0, kept = 0, floor = 0, above = 0, beyond = 0, obstacles = 0;
+  int cone0 = 0, cone1 = 0, cone2 = 0, cone3 = 0;
+};
+
+inline int Flag(bool condition) { return condition ? 1 : 0; }
+
+// Flying-pixel test, back-projection, height band and cone membership for one grid row.
+// code: low 3 bits the PixelLabel (0 invalid, 1 flying, 2 floor, 3 above, 4 beyond, 5 obstacle),
+// bits 4..7 inside proximity cone 0..3.
+void ClassifyRow(const RowConstants& constants, float ray_x, float ray_y, float ray_z, int cols,
+                 const float* __restrict depth_in, const float* __restrict left_in,
+                 const float* __restrict right_in, const float* __restrict up_in,
+                 const float* __restrict down_in, const float* __restrict column_term,
+                 const float* __restrict horizontal_scale, int* __restrict code_out,
+                 float* __restrict x_out, float* __restrict y_out, float* __restrict range_out,
+                 RowCounts* counts) {
+  // Constants in locals and every array a __restrict parameter: the compiler then knows that the
+  // stores cannot change any input, which it needs to vectorise.
+  const float abs_tolerance = constants.abs_tolerance, rel_tolerance = constants.rel_tolerance;
+  const int keep_all = constants.keep_all;
+  const float metres_per_unit = constants.metres_per_unit;
+  const float cam_x = constants.cam_x, cam_y = constants.cam_y, cam_z = constants.cam_z;
+  const float dir_x = constants.dir_x, dir_y = constants.dir_y, dir_z = constants.dir_z;
+  const float floor_margin_m = constants.floor_margin_m, floor_slope = constants.floor_slope;
+  const float robot_height_m = constants.robot_height_m, max_range_m = constants.max_range_m;
+  const float cx0 = constants.cone_x[0], cx1 = constants.cone_x[1], cx2 = constants.cone_x[2], cx3 = constants.cone_x[3];
+  const float cy0 = constants.cone_y[0], cy1 = constants.cone_y[1], cy2 = constants.cone_y[2], cy3 = constants.cone_y[3];
+  const float cc0 = constants.cone_c[0], cc1 = constants.cone_c[1], cc2 = constants.cone_c[2], cc3 = constants.cone_c[3];
+  const float cs0 = constants.cone_s[0], cs1 = constants.cone_s[1], cs2 = constants.cone_s[2], cs3 = constants.cone_s[3];
+  const float ct0 = constants.cone_tan[0], ct1 = constants.cone_tan[1], ct2 = constants.cone_tan[2], ct3 = constants.cone_tan[3];
+
+  int valid = 0, kept = 0, floor = 0, above = 0, beyond = 0, obstacles = 0;
+  int cone0 = 0, cone1 = 0, cone2 = 0, cone3 = 0;
+  for (int c = 0; c < cols; ++c) {
+    const float depth = depth_in[c];
+    const float tolerance = abs_tolerance + rel_tolerance * depth;
+    const int is_valid = Flag(depth > 0.0f);
+    const int horizontal_ok = Flag(std::abs(depth - left_in[c]) <= tolerance) | Flag(std::abs(depth - right_in[c]) <= tolerance);
+    const int vertical_ok = Flag(std::abs(depth - up_in[c]) <= tolerance) | Flag(std::abs(depth - down_in[c]) <= tolerance);
+    const int is_kept = is_valid & ((horizontal_ok & vertical_ok) | keep_all);
+    const float z_m = depth * metres_per_unit;
+    const float a = column_term[c];
+    const float camera_range_m = z_m * horizontal_scale[c];
+    const float height_m = cam_z + z_m * (ray_z + a * dir_z);
+    const int is_floor = is_kept & Flag(height_m < floor_margin_m + floor_slope * camera_range_m);
+    const int is_above = is_kept & (1 - is_floor) & Flag(height_m > robot_height_m);
+    const int is_beyond = is_kept & (1 - is_floor) & (1 - is_above) & Flag(camera_range_m > max_range_m);
+    const int is_obstacle = is_kept - is_floor - is_above - is_beyond;
+    valid += is_valid;
+    kept += is_kept;
+    floor += is_floor;
+    above += is_above;
+    beyond += is_beyond;
+    obstacles += is_obstacle;
+    const float x_m = cam_x + z_m * (ray_x + a * dir_x);
+    const float y_m = cam_y + z_m * (ray_y + a * dir_y);
+    auto inside = [&](float ox, float oy, float cosine, float sine, float tangent) {
+      const float dx = x_m - ox, dy = y_m - oy;
+      const float ahead = dx * cosine + dy * sine;
+      const float lateral = dy * cosine - dx * sine;
+      return is_kept & Flag(ahead > 0.0f) & Flag(std::abs(lateral) <= ahead * tangent);
+    };
+    const int in0 = inside(cx0, cy0, cc0, cs0, ct0), in1 = inside(cx1, cy1, cc1, cs1, ct1);
+    const int in2 = inside(cx2, cy2, cc2, cs2, ct2), in3 = inside(cx3, cy3, cc3, cs3, ct3);
+    cone0 += in0;
+    cone1 += in1;
+    cone2 += in2;
+    cone3 += in3;
+    code_out[c] = (is_valid * (1 + is_kept + is_above + 2 * is_beyond + 3 * is_obstacle)) |
+                  (in0 << 4) | (in1 << 5) | (in2 << 6) | (in3 << 7);
+    x_out[c] = x_m;
+    y_out[c] = y_m;
+    range_out[c] = camera_range_m;
+  }
+  counts->valid += valid;
+  counts->kept += kept;
+  counts->floor += floor;
+  counts->above += above;
+  counts->beyond += beyond;
+  counts->obstacles += obstacles;
+  counts->cone0 += cone0;
+  counts->cone1 += cone1;
+  counts->cone2 += cone2;
+  counts->cone3 += cone3;
+}
+
 }  // namespace
 
 DepthSectorProcessor::DepthSectorProcessor(const PerceptionSettings& settings)
@@ -35,7 +133,7 @@ DepthSectorProcessor::DepthSectorProcessor(const PerceptionSettings& settings)
   bin_count_ = static_cast<int>(std::ceil(settings_.max_range_m / settings_.range_bin_m)) + 1;
   bins_.assign(static_cast<std::size_t>(sector_count_) * static_cast<std::size_t>(bin_count_),
                Bin{0, 0.0f, 0.0f, 0.0f});
-  sector_valid_.assign(static_cast<std::size_t>(sector_count_), 0);
+  sector_valid_.assign(static_cast<std::size_t>(kSectorNone) + 1, 0);
   sector_obstacle_.assign(static_cast<std::size_t>(sector_count_), 0);
   rate_filters_.assign(static_cast<std::size_t>(sector_count_), ApproachRateFilter(settings_.rate));
   geometry_readings_.assign(static_cast<std::size_t>(sector_count_), SectorReading{});
@@ -86,6 +184,8 @@ void DepthSectorProcessor::RebuildGeometry(const DepthFrame& frame, const Camera
   for (std::size_t c = 0; c < grid_cols_u_.size(); ++c) {
     column_term_[c] = static_cast<float>((grid_cols_u_[c] - in.cx_px) / in.fx_px);
   }
+  scratch_.assign(grid_cols_u_.size() * 8, 0.0f);
+  codes_.assign(grid_cols_u_.size(), 0);
   row_ray_.resize(grid_rows_v_.size() * 3);
   for (std::size_t r = 0; r < grid_rows_v_.size(); ++r) {
     const double b = (grid_rows_v_[r] - in.cy_px) / in.fy_px;
@@ -105,13 +205,16 @@ void DepthSectorProcessor::RebuildGeometry(const DepthFrame& frame, const Camera
   fine_width_rad_ = fine_count > 0 ? (left_edge_rad - right_edge_rad) / fine_count : 0.0;
   fine_sector_of_pixel_.assign(grid_cols_u_.size() * grid_rows_v_.size(),
                                static_cast<std::uint8_t>(kSectorNone));
-  for (std::size_t r = 0; r < grid_rows_v_.size() && fine_count > 0; ++r) {
+  horizontal_scale_.assign(grid_cols_u_.size() * grid_rows_v_.size(), 0.0f);
+  for (std::size_t r = 0; r < grid_rows_v_.size(); ++r) {
     const double b = (grid_rows_v_[r] - in.cy_px) / in.fy_px;
     for (std::size_t c = 0; c < grid_cols_u_.size(); ++c) {
       const double a = (grid_cols_u_[c] - in.cx_px) / in.fx_px;
       const double hx = a * r0[0] + b * r1[0] + r2[0];
       const double hy = a * r0[1] + b * r1[1] + r2[1];
-      if (std::hypot(hx, hy) < 1e-6) continue;  // looking straight down: no bearing
+      // Horizontal range from the camera per metre of depth.
+      horizontal_scale_[r * grid_cols_u_.size() + c] = static_cast<float>(std::hypot(hx, hy));
+      if (fine_count == 0 || std::hypot(hx, hy) < 1e-6) continue;  // straight down: no bearing
       const double index = std::floor((Bearing(hx, hy) - right_edge_rad) / fine_width_rad_);
       if (index >= 0.0 && index < fine_count) {
         fine_sector_of_pixel_[r * grid_cols_u_.size() + c] =
@@ -165,9 +268,6 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
   }
 
   const float metres_per_unit = static_cast<float>(frame.metres_per_unit);
-  const float abs_tolerance_units =
-      static_cast<float>(settings_.flying_abs_tolerance_m / frame.metres_per_unit);
-  const float rel_tolerance = static_cast<float>(settings_.flying_rel_tolerance);
   const float floor_margin_m = static_cast<float>(settings_.floor_margin_m);
   const float floor_slope = static_cast<float>(settings_.floor_margin_per_range);
   const float robot_height_m = static_cast<float>(settings_.robot_height_m);
@@ -175,34 +275,31 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
   const float inv_bin = static_cast<float>(1.0 / settings_.range_bin_m);
   const int bin_count = bin_count_;
 
-  // Proximity cones: origin, beam direction, tan(half-angle); only the visible ones are tested.
-  struct Cone {
-    float x, y, c, s;
-    int sector;
-  };
-  Cone cones[kProximitySectors];
-  int cone_count = 0;
+  // Proximity cones: origin, beam direction, tan(half-angle). All four slots are evaluated (a
+  // fixed trip count keeps the loop vectorisable); an invisible sector gets tan = −1, never inside.
+  float cone_x[kProximitySectors], cone_y[kProximitySectors], cone_c[kProximitySectors],
+      cone_s[kProximitySectors], cone_tan[kProximitySectors];
   const float tan_half = static_cast<float>(std::tan(settings_.proximity_sector_half_angle_rad));
   for (int i = 0; i < kProximitySectors; ++i) {
-    if (!proximity_visible_[static_cast<std::size_t>(i)]) continue;
     const ProximityMount& m = settings_.proximity_layout[static_cast<std::size_t>(i)];
-    cones[cone_count++] = {static_cast<float>(m.x_m), static_cast<float>(m.y_m),
-                           static_cast<float>(std::cos(m.heading_rad)),
-                           static_cast<float>(std::sin(m.heading_rad)), i};
+    cone_x[i] = static_cast<float>(m.x_m);
+    cone_y[i] = static_cast<float>(m.y_m);
+    cone_c[i] = static_cast<float>(std::cos(m.heading_rad));
+    cone_s[i] = static_cast<float>(std::sin(m.heading_rad));
+    cone_tan[i] = proximity_visible_[static_cast<std::size_t>(i)] ? tan_half : -1.0f;
   }
 
   const float cam_x = camera_pos_[0], cam_y = camera_pos_[1], cam_z = camera_pos_[2];
   const float dir_x = column_dir_[0], dir_y = column_dir_[1], dir_z = column_dir_[2];
   const std::uint16_t* data = frame.data.data();
   const int width = frame.width;
+  const int first_u = grid_cols_u_.empty() ? 0 : grid_cols_u_.front();
+  const int stride = stride_;
   Bin* bins = bins_.data();
-  int* sector_valid = sector_valid_.data();
+  int* sector_valid = sector_valid_.data();  // slot kSectorNone collects pixels of no fine sector
   int* sector_obstacle = sector_obstacle_.data();
+  const float* column_term = column_term_.data();
 
-  auto agrees = [&](int depth, int neighbour) {
-    const float tolerance = abs_tolerance_units + rel_tolerance * static_cast<float>(depth);
-    return neighbour != 0 && static_cast<float>(std::abs(depth - neighbour)) <= tolerance;
-  };
   auto add_obstacle = [&](int sector, float range_m, float x_m, float y_m) {
     const int bin = static_cast<int>(range_m * inv_bin);
     if (bin >= bin_count) return;
@@ -214,69 +311,96 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
     ++sector_obstacle[sector];
   };
 
-  int valid = 0, flying = 0, floor = 0, above = 0, beyond = 0, obstacles = 0;
+  // Flying-pixel tolerance abs + rel·d in raw units. A missing (0) neighbour never agrees: that
+  // would need d ≤ tol, i.e. d·(1 − rel) ≤ abs, below 0.14 m within the validated ranges.
+  const float abs_tolerance = static_cast<float>(settings_.flying_abs_tolerance_m / frame.metres_per_unit);
+  const float rel_tolerance = static_cast<float>(settings_.flying_rel_tolerance);
+  const int keep_all = settings_.reject_flying_pixels ? 0 : 1;
+
+  // Row-wise in three passes so that the middle one (all the per-pixel arithmetic) is a plain
+  // loop over contiguous arrays that the compiler vectorises: gather the grid row and its four
+  // full-resolution neighbours; classify branch-free (real frames have holes and noise
+  // everywhere, so data-dependent branches would mispredict); then accumulate sectors, where only
+  // kept pixels do work.
+  float* depth_row = scratch_.data();
+  float* left_row = depth_row + cols;
+  float* right_row = left_row + cols;
+  float* up_row = right_row + cols;
+  float* down_row = up_row + cols;
+  float* x_row = down_row + cols;
+  float* y_row = x_row + cols;
+  float* range_row = y_row + cols;
+  int* code_row = codes_.data();
+
+  RowConstants constants;
+  constants.abs_tolerance = abs_tolerance;
+  constants.rel_tolerance = rel_tolerance;
+  constants.keep_all = keep_all;
+  constants.metres_per_unit = metres_per_unit;
+  constants.cam_x = cam_x;
+  constants.cam_y = cam_y;
+  constants.cam_z = cam_z;
+  constants.dir_x = dir_x;
+  constants.dir_y = dir_y;
+  constants.dir_z = dir_z;
+  constants.floor_margin_m = floor_margin_m;
+  constants.floor_slope = floor_slope;
+  constants.robot_height_m = robot_height_m;
+  constants.max_range_m = max_range_m;
+  for (int k = 0; k < kProximitySectors; ++k) {
+    constants.cone_x[k] = cone_x[k];
+    constants.cone_y[k] = cone_y[k];
+    constants.cone_c[k] = cone_c[k];
+    constants.cone_s[k] = cone_s[k];
+    constants.cone_tan[k] = cone_tan[k];
+  }
+  RowCounts counts;
   for (int r = 0; r < rows; ++r) {
     const std::uint16_t* row = data + static_cast<std::ptrdiff_t>(grid_rows_v_[static_cast<std::size_t>(r)]) * width;
-    const std::uint16_t* row_up = row - width;
-    const std::uint16_t* row_down = row + width;
+    for (int c = 0, u = first_u; c < cols; ++c, u += stride) {
+      depth_row[c] = row[u];
+      left_row[c] = row[u - 1];
+      right_row[c] = row[u + 1];
+      up_row[c] = row[u - width];
+      down_row[c] = row[u + width];
+    }
     const float ray_x = row_ray_[static_cast<std::size_t>(r) * 3 + 0];
     const float ray_y = row_ray_[static_cast<std::size_t>(r) * 3 + 1];
     const float ray_z = row_ray_[static_cast<std::size_t>(r) * 3 + 2];
+    const float* horizontal_row = horizontal_scale_.data() + static_cast<std::ptrdiff_t>(r) * cols;
+    ClassifyRow(constants, ray_x, ray_y, ray_z, cols, depth_row, left_row, right_row, up_row,
+                down_row, column_term, horizontal_row, code_row, x_row, y_row, range_row, &counts);
     const std::uint8_t* fine_row = fine_sector_of_pixel_.data() + static_cast<std::ptrdiff_t>(r) * cols;
     std::uint8_t* label_row = nullptr;
     if constexpr (kWithLabels) label_row = labels->ptr<std::uint8_t>(r);
+    int run_sector = fine_row[0], run_count = 0;
     for (int c = 0; c < cols; ++c) {
-      const int u = grid_cols_u_[static_cast<std::size_t>(c)];
-      const int depth = row[u];
-      if (depth == 0) continue;
-      ++valid;
-      if (!(agrees(depth, row[u - 1]) || agrees(depth, row[u + 1])) ||
-          !(agrees(depth, row_up[u]) || agrees(depth, row_down[u]))) {
-        ++flying;
-        if constexpr (kWithLabels) label_row[c] = static_cast<std::uint8_t>(PixelLabel::kFlying);
-        continue;
-      }
-      const float z_m = static_cast<float>(depth) * metres_per_unit;
-      const float a = column_term_[static_cast<std::size_t>(c)];
-      const float off_x = z_m * (ray_x + a * dir_x);
-      const float off_y = z_m * (ray_y + a * dir_y);
-      const float height_m = cam_z + z_m * (ray_z + a * dir_z);
-      const float x_m = cam_x + off_x, y_m = cam_y + off_y;
-      const float camera_range_m = std::sqrt(off_x * off_x + off_y * off_y);
-      const int fine = fine_row[c];
-
-      PixelLabel label;
-      if (height_m < floor_margin_m + floor_slope * camera_range_m) {
-        label = PixelLabel::kFloor;
-        ++floor;
-      } else if (height_m > robot_height_m) {
-        label = PixelLabel::kAboveRobot;
-        ++above;
-      } else if (camera_range_m > max_range_m) {
-        label = PixelLabel::kBeyondRange;
-        ++beyond;
-      } else {
-        label = PixelLabel::kObstacle;
-        ++obstacles;
-      }
+      const int code = code_row[c];
+      const int label = code & 7;
       if constexpr (kWithLabels) label_row[c] = static_cast<std::uint8_t>(label);
-      const bool is_obstacle = label == PixelLabel::kObstacle;
-
-      if (fine != kSectorNone) {
-        ++sector_valid[fine];
-        if (is_obstacle) add_obstacle(fine, camera_range_m, x_m, y_m);
+      const int fine = fine_row[c];
+      if (fine != run_sector) {  // a few times per row: predictable
+        sector_valid[run_sector] += run_count;
+        run_sector = fine;
+        run_count = 0;
       }
-      for (int k = 0; k < cone_count; ++k) {
-        const Cone& cone = cones[k];
-        const float dx = x_m - cone.x, dy = y_m - cone.y;
-        const float ahead = dx * cone.c + dy * cone.s;
-        const float lateral = dy * cone.c - dx * cone.s;
-        if (ahead <= 0.0f || std::abs(lateral) > ahead * tan_half) continue;
-        ++sector_valid[cone.sector];
-        if (is_obstacle) add_obstacle(cone.sector, std::sqrt(ahead * ahead + lateral * lateral), x_m, y_m);
+      run_count += label >= static_cast<int>(PixelLabel::kFloor);
+      if (label != static_cast<int>(PixelLabel::kObstacle)) continue;
+      const float x_m = x_row[c], y_m = y_row[c];
+      for (int k = 0; k < kProximitySectors; ++k) {
+        if (((code >> (4 + k)) & 1) == 0) continue;
+        const float dx = x_m - cone_x[k], dy = y_m - cone_y[k];
+        add_obstacle(k, std::sqrt(dx * dx + dy * dy), x_m, y_m);
       }
+      if (fine != kSectorNone) add_obstacle(fine, range_row[c], x_m, y_m);
     }
+    sector_valid[run_sector] += run_count;
   }
+  const int cone_valid[kProximitySectors] = {counts.cone0, counts.cone1, counts.cone2, counts.cone3};
+  for (int k = 0; k < kProximitySectors; ++k) sector_valid[k] += cone_valid[k];
+  const int valid = counts.valid, kept = counts.kept, floor = counts.floor, above = counts.above,
+            beyond = counts.beyond, obstacles = counts.obstacles;
+  const int flying = valid - kept;
   stats->grid_pixels = rows * cols;
   stats->valid_pixels = valid;
   stats->flying_pixels = flying;

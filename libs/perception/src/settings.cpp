@@ -56,9 +56,9 @@ std::optional<std::string> PerceptionSettings::Validate() const {
   if (auto e = CheckRange("min_obstacle_pixels", min_obstacle_pixels, 1, 10000, false, false))
     return e;
   if (auto e = CheckRange("min_valid_pixels", min_valid_pixels, 1, 10000, false, false)) return e;
-  if (auto e = CheckRange("flying_abs_tolerance_m", flying_abs_tolerance_m, 0.0, 1.0, false, false))
+  if (auto e = CheckRange("flying_abs_tolerance_m", flying_abs_tolerance_m, 0.0, 0.1, false, false))
     return e;
-  if (auto e = CheckRange("flying_rel_tolerance", flying_rel_tolerance, 0.0, 1.0, false, false))
+  if (auto e = CheckRange("flying_rel_tolerance", flying_rel_tolerance, 0.0, 0.25, false, false))
     return e;
   if (auto e = CheckRange("range_bin_m", range_bin_m, 0.001, 0.2, true, false)) return e;
   if (max_range_m / range_bin_m > 100000.0) return "max_range_m / range_bin_m must be ≤ 100000";

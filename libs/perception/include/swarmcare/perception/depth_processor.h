@@ -83,6 +83,9 @@ class DepthSectorProcessor {
   float column_dir_[3] = {0, 0, 0};        // R₀
   float camera_pos_[3] = {0, 0, 0};
   std::vector<std::uint8_t> fine_sector_of_pixel_;  // per grid pixel, kSectorNone if outside
+  std::vector<float> horizontal_scale_;             // per grid pixel: |ray_xy| per metre of depth
+  std::vector<float> scratch_;                      // one grid row: depth, 4 neighbours, x, y, range
+  std::vector<int> codes_;                          // one grid row: PixelLabel values
   double fine_first_bearing_rad_ = 0.0, fine_width_rad_ = 0.0;
   std::array<bool, kProximitySensorCount> proximity_visible_{};
 
@@ -90,7 +93,7 @@ class DepthSectorProcessor {
   int sector_count_ = 0;
   int bin_count_ = 0;
   std::vector<Bin> bins_;               // sector_count_ × bin_count_
-  std::vector<int> sector_valid_;       // valid grid pixels per sector
+  std::vector<int> sector_valid_;       // valid grid pixels per sector (+ a kSectorNone slot)
   std::vector<int> sector_obstacle_;    // obstacle grid pixels per sector
   std::vector<ApproachRateFilter> rate_filters_;
   std::vector<SectorReading> geometry_readings_;  // origin/bearing/half-angle per sector

@@ -23,7 +23,7 @@ struct RateFilterSettings {
   double time_constant_s = 0.1;  // τ, (0, 10]
   double clip_mps = 2.0;         // ±2 m/s as PARAMETERS.md recommends, (0, 20]
   double max_gap_s = 0.25;       // longer gaps restart the filter, (0, 10]
-  double jump_margin_m = 0.1;    // noise allowance on top of clip_mps·Δt, [0, 5]
+  double jump_margin_m = 0.03;   // range-noise allowance on top of clip_mps·Δt, [0, 5]
 
   std::optional<std::string> Validate() const;
 };
@@ -54,23 +54,29 @@ struct PerceptionSettings {
   int fine_sector_count = 8;
 
   // Processing grid: every stride-th pixel in both directions, stride = max(1, width /
-  // processing_width_px), so a 640×480 frame is read at 160×120 and a 320×240 frame too. The
-  // flying-pixel test still looks at the full-resolution neighbours. Chosen for the speed target;
-  // the tests check that the answers match stride 1 (bench/perception, tests/perception). [16, 4096]
-  int processing_width_px = 160;
+  // processing_width_px), so a 640×480 frame is read at 80×60 (stride 8) and a 320×240 frame too
+  // (stride 4). The flying-pixel test still looks at the full-resolution neighbours. Chosen for
+  // the speed target (bench/perception: 4× a frame copy); 80 columns are 0.71° apart, 2.5 cm at
+  // 2 m, so a 5 cm table leg is still hit within 4 m, and the tests check that the sector answers
+  // match stride 1 on analytic and real frames. [16, 4096]
+  int processing_width_px = 80;
 
   // An obstacle is accepted when at least min_obstacle_pixels grid pixels of it lie in a sector
   // (robust to speckle and residual flying pixels); a sector has data when at least
-  // min_valid_pixels valid grid pixels (floor included) fall in it. A 5 cm table leg at 4.5 m is
-  // ~1.5 grid columns × ~20 grid rows at the default grid. [1, 10000] each.
-  int min_obstacle_pixels = 6;
-  int min_valid_pixels = 30;
+  // min_valid_pixels valid grid pixels (floor included) fall in it. At the default grid one grid
+  // pixel stands for 8×8 sensor pixels; a 5 cm table leg 0.7 m tall at 3 m is ≈ 1 grid column ×
+  // 13 grid rows. [1, 10000] each.
+  int min_obstacle_pixels = 3;
+  int min_valid_pixels = 10;
 
   // Flying-pixel / speckle test on the raw image: a pixel is kept only if a horizontal and a
   // vertical neighbour both agree with it within abs + rel·depth. Mixed pixels at depth edges
-  // agree with neither side. abs in [0, 1] m, rel in [0, 1].
+  // agree with neither side. abs in [0, 0.1] m, rel in [0, 0.25] (within these a missing (0)
+  // neighbour never agrees for depths above 0.4 m). reject_flying_pixels = false keeps every
+  // valid pixel (diagnostics only).
   double flying_abs_tolerance_m = 0.02;
   double flying_rel_tolerance = 0.04;
+  bool reject_flying_pixels = true;
 
   // Range estimate of a sector, from a histogram of obstacle ranges (bins of range_bin_m): the bin
   // of the k-th nearest obstacle point (k = min_obstacle_pixels) starts the nearest cluster; the
