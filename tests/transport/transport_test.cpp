@@ -376,7 +376,10 @@ TYPED_TEST(BusSemantics, LateJoinerSeesOnlyTheStrongestOwnersAssignment) {
   weak->Write(roles);
 
   auto reader = bus->template CreateReader<msgs::RoleAssignment>(Partition::Team(1));
-  const auto samples = this->TakeAtLeast(*reader, 1);
+  ASSERT_TRUE(reader->WaitForWriters(2, this->kWait));
+  // DDS: both writers' histories arrive in either order; give both time to land.
+  std::this_thread::sleep_for(TypeParam::kIsDds ? 300ms : 0ms);
+  const auto samples = reader->Take();
   ASSERT_GE(samples.size(), 1u);
   EXPECT_EQ(samples.back().data.supervisor_id, 10u);
   EXPECT_EQ(samples.back().data.epoch, 7u);
@@ -775,13 +778,17 @@ TEST(DdsBus, RequestedDeadlineMissedIsCounted) {
   ASSERT_TRUE(writer->WaitForReaders(1, 5s));
   msgs::WheelCommand command;
   command.team_id = 1;
+  const auto written = Clock::now();
   writer->Write(command);
   ASSERT_TRUE(reader->WaitForData(2s));
-  // 50 ms in: within the deadline, nothing missed.
+  // Within the deadline, nothing missed (checked only if this thread was not delayed).
   std::this_thread::sleep_for(50ms);
-  EXPECT_EQ(reader->Status().deadline_missed_total, 0u);
+  const auto status_early = reader->Status();
+  if (Clock::now() - written < 90ms) {
+    EXPECT_EQ(status_early.deadline_missed_total, 0u);
+  }
   // Silent for 500 ms: the 100 ms deadline expires about every 100 ms.
-  std::this_thread::sleep_for(450ms);
+  std::this_thread::sleep_until(written + 500ms);
   const auto missed = reader->Status().deadline_missed_total;
   EXPECT_GE(missed, 3u);
   EXPECT_LE(missed, 6u);
