@@ -1,0 +1,47 @@
+// The person tracker: a walking person's RFID fixes (5 cm noise, 10 Hz) → smoothed position and
+// velocity good enough for the following law's feed-forward.
+#include "swarmcare/estimation/target_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace swarmcare::estimation {
+namespace {
+
+TEST(TargetTracker, EstimatesTheWalkingSpeedAndHeading) {
+  TargetTracker tracker({});
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  double worst_speed_error = 0.0, sum_sq_position_error = 0.0;
+  int samples = 0;
+  for (int k = 0; k <= 300; ++k) {  // 30 s at 0.5 m/s, heading 0.3 rad
+    const double t = 0.1 * k;
+    const Vec2 truth{0.5 * t * std::cos(0.3), 0.5 * t * std::sin(0.3)};
+    tracker.Update(t, {truth.x + noise(rng), truth.y + noise(rng)}, 0.05);
+    if (t > 5.0) {
+      const TargetState& s = tracker.state();
+      worst_speed_error = std::max(worst_speed_error, std::abs(s.speed_mps() - 0.5));
+      sum_sq_position_error += std::pow(Norm(s.position_m - truth), 2);
+      ++samples;
+      EXPECT_NEAR(std::atan2(s.velocity_mps.y, s.velocity_mps.x), 0.3, 0.35) << "t " << t;
+    }
+  }
+  EXPECT_LT(worst_speed_error, 0.15);
+  // Smoother than the raw fixes (RMS 5 cm·√2 ≈ 7 cm).
+  EXPECT_LT(std::sqrt(sum_sq_position_error / samples), 0.05);
+}
+
+TEST(TargetTracker, PredictsAheadAndRejectsJumpsAndOldFixes) {
+  TargetTracker tracker({});
+  for (int k = 0; k <= 50; ++k) tracker.Update(0.1 * k, {0.5 * 0.1 * k, 0.0}, 0.05);
+  const TargetState ahead = tracker.PredictedAt(5.5);
+  EXPECT_NEAR(ahead.position_m.x, 2.75, 0.02);
+  EXPECT_FALSE(tracker.Update(5.1, {8.0, 3.0}, 0.05));  // 5 m jump: outlier
+  EXPECT_EQ(tracker.rejected_fixes(), 1u);
+  EXPECT_FALSE(tracker.Update(4.0, {2.0, 0.0}, 0.05));  // older than the last fix
+}
+
+}  // namespace
+}  // namespace swarmcare::estimation
