@@ -9,6 +9,10 @@
 
 #include "swarmcare/world/geometry.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace swarmcare::world {
 
 namespace {
@@ -20,6 +24,8 @@ using detail::RowBound;
 constexpr double kPi = std::numbers::pi;
 constexpr double kHalfPi = std::numbers::pi / 2.0;
 constexpr double kBig = 1e300;
+// Columns rendered before their pixels are written out row by row (keeps the stores contiguous).
+constexpr int kTileColumns = 16;
 
 struct Vec3 {
   double x = 0.0, y = 0.0, z = 0.0;
@@ -317,6 +323,93 @@ inline std::uint64_t SplitMix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
+// ---- Per-column inner loops (SSE2 two rows at a time where available; the scalar tails and the
+// fallback do the same arithmetic in the same order, so both give identical results) ------------
+
+// buf[v] = max(buf[v], a + b·yn[v]) for v in [v_lo, v_hi]: a planar face's inverse depth.
+inline void FillFaceRows(double a, double b, const double* yn, int v_lo, int v_hi, double* buf) {
+  int v = v_lo;
+#if defined(__SSE2__)
+  const __m128d va = _mm_set1_pd(a), vb = _mm_set1_pd(b);
+  for (; v + 1 <= v_hi; v += 2) {
+    const __m128d face = _mm_add_pd(va, _mm_mul_pd(vb, _mm_loadu_pd(yn + v)));
+    _mm_storeu_pd(buf + v, _mm_max_pd(_mm_loadu_pd(buf + v), face));
+  }
+#endif
+  for (; v <= v_hi; ++v) buf[v] = std::max(buf[v], a + b * yn[v]);
+}
+
+// A cylinder's inverse depth per row, exactly: the side's entry root of |rel + t·D_h|² = r² (in
+// inverse-depth form, no division) where the hit height is within [z_min, z_max], and the cap
+// facing the camera where its hit point is inside the disc.
+inline void FillCylinderRows(const CylinderRecord& c, double xn, const double* row_df,
+                             const double* row_dz, int v_lo, int v_hi, double* buf) {
+  const double rel_f = c.rel_f, rel_l = c.rel_l, c0 = c.c0, inv_c0 = c.inv_c0;
+  const double z_lo = c.z_lo_rel, z_hi = c.z_hi_rel, radius2 = c.radius2;
+  const double cap_scale = c.has_cap ? c.inv_cap_dz : 0.0;  // 0 disables the cap
+  const double xn2 = xn * xn, rl_xn = rel_l * xn;
+  int v = v_lo;
+#if defined(__SSE2__)
+  const __m128d zero = _mm_setzero_pd();
+  const __m128d vrel_f = _mm_set1_pd(rel_f), vrel_l = _mm_set1_pd(rel_l), vc0 = _mm_set1_pd(c0);
+  const __m128d vinv_c0 = _mm_set1_pd(inv_c0), vz_lo = _mm_set1_pd(z_lo), vz_hi = _mm_set1_pd(z_hi);
+  const __m128d vradius2 = _mm_set1_pd(radius2), vcap = _mm_set1_pd(cap_scale);
+  const __m128d vxn = _mm_set1_pd(xn), vxn2 = _mm_set1_pd(xn2), vrl_xn = _mm_set1_pd(rl_xn);
+  for (; v + 1 <= v_hi; v += 2) {
+    const __m128d df = _mm_loadu_pd(row_df + v), dz = _mm_loadu_pd(row_dz + v);
+    const __m128d a = _mm_add_pd(_mm_mul_pd(df, df), vxn2);
+    const __m128d half_b = _mm_sub_pd(_mm_mul_pd(vrel_f, df), vrl_xn);
+    const __m128d disc = _mm_sub_pd(_mm_mul_pd(half_b, half_b), _mm_mul_pd(a, vc0));
+    const __m128d side =
+        _mm_mul_pd(_mm_sub_pd(_mm_sqrt_pd(_mm_max_pd(disc, zero)), half_b), vinv_c0);
+    const __m128d side_ok = _mm_and_pd(
+        _mm_and_pd(_mm_cmpge_pd(disc, zero), _mm_cmpgt_pd(side, zero)),
+        _mm_and_pd(_mm_cmpge_pd(dz, _mm_mul_pd(vz_lo, side)), _mm_cmple_pd(dz, _mm_mul_pd(vz_hi, side))));
+    const __m128d cap = _mm_mul_pd(dz, vcap);
+    const __m128d px = _mm_add_pd(_mm_mul_pd(vrel_f, cap), df);
+    const __m128d py = _mm_sub_pd(_mm_mul_pd(vrel_l, cap), vxn);
+    const __m128d cap_ok = _mm_and_pd(
+        _mm_cmpgt_pd(cap, zero),
+        _mm_cmple_pd(_mm_add_pd(_mm_mul_pd(px, px), _mm_mul_pd(py, py)),
+                     _mm_mul_pd(_mm_mul_pd(vradius2, cap), cap)));
+    const __m128d hit = _mm_max_pd(_mm_and_pd(side_ok, side), _mm_and_pd(cap_ok, cap));
+    _mm_storeu_pd(buf + v, _mm_max_pd(_mm_loadu_pd(buf + v), hit));
+  }
+#endif
+  for (; v <= v_hi; ++v) {
+    const double df = row_df[v], dz = row_dz[v];
+    const double a = df * df + xn2;
+    const double half_b = rel_f * df - rl_xn;
+    const double disc = half_b * half_b - a * c0;
+    const double side = (std::sqrt(std::max(disc, 0.0)) - half_b) * inv_c0;
+    const bool side_ok = disc >= 0.0 && side > 0.0 && dz >= z_lo * side && dz <= z_hi * side;
+    const double cap = dz * cap_scale;
+    const double px = rel_f * cap + df, py = rel_l * cap - xn;
+    const bool cap_ok = cap > 0.0 && px * px + py * py <= radius2 * cap * cap;
+    buf[v] = std::max(buf[v], std::max(side_ok ? side : 0.0, cap_ok ? cap : 0.0));
+  }
+}
+
+// depth[v] = 1/inv[v] inside the range gate (inverse depth in [1/max, 1/min]), else 0.
+inline void DepthFromInverse(const double* inv, int count, double inv_min_range,
+                             double inv_max_range, double* depth) {
+  int v = 0;
+#if defined(__SSE2__)
+  const __m128d one = _mm_set1_pd(1.0), lo = _mm_set1_pd(inv_max_range), hi = _mm_set1_pd(inv_min_range);
+  for (; v + 1 < count; v += 2) {
+    const __m128d x = _mm_loadu_pd(inv + v);
+    const __m128d valid = _mm_and_pd(_mm_cmple_pd(x, hi), _mm_cmpge_pd(x, lo));
+    // Invalid lanes divide 1 by 1 instead of by 0 or garbage, then are masked to 0.
+    const __m128d safe = _mm_or_pd(_mm_and_pd(valid, x), _mm_andnot_pd(valid, one));
+    _mm_storeu_pd(depth + v, _mm_and_pd(valid, _mm_div_pd(one, safe)));
+  }
+#endif
+  for (; v < count; ++v) {
+    const bool valid = inv[v] <= inv_min_range && inv[v] >= inv_max_range;
+    depth[v] = valid ? 1.0 / inv[v] : 0.0;
+  }
+}
+
 void PrepareFrame(const KinectModel& model, const CameraIntrinsics& intr, DepthFrame* out,
                   double stamp_s) {
   out->width = model.width;
@@ -426,25 +519,29 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   const std::array<float, 4096>& gauss = GaussianTable();
   const std::uint64_t key = noisy ? rng_() : 0;
   const double p_drop = model_.speckle_dropout_probability;
-  const std::uint64_t drop_threshold =
-      p_drop >= 1.0 ? (std::uint64_t{1} << 32) : static_cast<std::uint64_t>(p_drop * 4294967296.0);
+  // Dropout if 20 random bits fall below p·2²⁰ (resolution 10⁻⁶; p = 1 drops every pixel).
+  const std::uint32_t drop_threshold = static_cast<std::uint32_t>(p_drop * 1048576.0 + 0.5);
   const double sigma_coeff = model_.noise_at_1m_m;  // σ = coeff·z² (z in metres)
   double* buf = column_inv_depth_.data();
+  const double* row_yn = row_yn_.data();
+  const double* row_df = row_df_.data();
+  const double* row_dz = row_dz_.data();
+  const double* row_floor = row_floor_inv_depth_.data();
+  column_depth_.resize(static_cast<std::size_t>(kTileColumns) * H);
+  double* tile = column_depth_.data();
   std::uint16_t* data = out->data.data();
 
   for (int u = 0; u < W; ++u) {
     const double xn = (u - cx) / fx;
-    std::copy(row_floor_inv_depth_.begin(), row_floor_inv_depth_.end(), buf);
+    std::copy(row_floor, row_floor + H, buf);
 
     for (const FaceRecord& f : faces_) {
       if (u < f.column_lo || u > f.column_hi) continue;
       int v_lo = 0, v_hi = -1;
       RowInterval(f.bounds, f.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
-      const double a = f.alpha0 + f.alpha1 * xn, b = f.beta;
-      for (int v = v_lo; v <= v_hi; ++v) buf[v] = std::max(buf[v], a + b * row_yn_[v]);
+      FillFaceRows(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, v_lo, v_hi, buf);
     }
 
-    const double xn2 = xn * xn;
     for (const CylinderRecord& c : cylinders_) {
       if (u < c.column_lo || u > c.column_hi) continue;
       int v_lo = 0, v_hi = H - 1;
@@ -453,47 +550,40 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
         v_lo = std::max(0, v_lo - 1);
         v_hi = std::min(H - 1, v_hi + 1);
       }
-      const double rl_xn = c.rel_l * xn;
-      for (int v = v_lo; v <= v_hi; ++v) {
-        const double df = row_df_[v], dz = row_dz_[v];
-        double best = buf[v];
-        // Side: |rel + t·D_h|² = r², entry root as an inverse depth (no division).
-        const double a = df * df + xn2;
-        const double half_b = c.rel_f * df - rl_xn;
-        const double disc = half_b * half_b - a * c.c0;
-        if (disc >= 0.0) {
-          const double inv = (std::sqrt(disc) - half_b) * c.inv_c0;
-          if (inv > 0.0 && dz >= c.z_lo_rel * inv && dz <= c.z_hi_rel * inv) best = std::max(best, inv);
-        }
-        if (c.has_cap) {
-          const double inv = dz * c.inv_cap_dz;
-          const double px = c.rel_f * inv + df, py = c.rel_l * inv - xn;
-          if (inv > 0.0 && px * px + py * py <= c.radius2 * inv * inv) best = std::max(best, inv);
-        }
-        buf[v] = best;
-      }
+      FillCylinderRows(c, xn, row_df, row_dz, v_lo, v_hi, buf);
     }
 
-    // Inverse depth → millimetres, range gate, noise and dropouts.
-    if (!noisy) {
+    // Inverse depth → depth (0 outside the range gate) into this column's slot of the tile.
+    const int slot = u % kTileColumns;
+    DepthFromInverse(buf, H, inv_min_range, inv_max_range, tile + static_cast<std::size_t>(slot) * H);
+    if (slot == kTileColumns - 1 || u == W - 1) {
+      // Write the tile's columns row by row (contiguous stores), with noise and dropouts.
+      const int u0 = u - slot, n = slot + 1;
       for (int v = 0; v < H; ++v) {
-        const double inv = buf[v];
-        data[v * W + u] = (inv <= inv_min_range && inv >= inv_max_range) ? ToMillimetres(1.0 / inv) : 0;
-      }
-    } else {
-      for (int v = 0; v < H; ++v) {
-        const double inv = buf[v];
-        std::uint16_t value = 0;
-        if (inv <= inv_min_range && inv >= inv_max_range) {
-          const std::uint64_t bits =
-              SplitMix64(key + static_cast<std::uint64_t>(v * W + u + 1) * 0x9E3779B97F4A7C15ULL);
-          if ((bits & 0xFFFFFFFFULL) >= drop_threshold) {
-            const double z = 1.0 / inv;
-            const double noisy_z = z + sigma_coeff * z * z * gauss[bits >> 52];
-            value = ToMillimetres(std::max(noisy_z, 0.001));
-          }
+        std::uint16_t* row = data + static_cast<std::size_t>(v) * W + u0;
+        const double* z_of = tile + v;
+        if (!noisy) {
+          for (int k = 0; k < n; ++k) row[k] = ToMillimetres(z_of[k * H]);
+          continue;
         }
-        data[v * W + u] = value;
+        // One 64-bit hash per pixel pair (u even, u + 1) of row v, counter v·W + u + 1; each pixel
+        // takes 32 bits: 12 pick the Gaussian quantile, 20 decide the dropout. The noise depends on
+        // the pixel only, not on the traversal order.
+        const std::uint64_t counter0 = static_cast<std::uint64_t>(v) * W + u0 + 1;
+        auto noisy_value = [&](double z, std::uint32_t random) -> std::uint16_t {
+          if (!(z > 0.0) || (random & 0xFFFFFu) < drop_threshold) return 0;
+          return ToMillimetres(std::max(z + sigma_coeff * z * z * gauss[random >> 20], 0.001));
+        };
+        int k = 0;
+        for (; k + 1 < n; k += 2) {
+          const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
+          row[k] = noisy_value(z_of[k * H], static_cast<std::uint32_t>(bits));
+          row[k + 1] = noisy_value(z_of[(k + 1) * H], static_cast<std::uint32_t>(bits >> 32));
+        }
+        if (k < n) {
+          const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
+          row[k] = noisy_value(z_of[k * H], static_cast<std::uint32_t>(bits));
+        }
       }
     }
   }

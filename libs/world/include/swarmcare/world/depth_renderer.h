@@ -15,9 +15,11 @@
 // - Speckle dropouts: each valid pixel independently reads 0 with speckle_dropout_probability
 //   (stands in for the holes the structured-light matcher leaves on speckle-poor patches).
 // - Randomness: one std::mt19937_64 per renderer, seeded by the constructor; per frame it draws one
-//   64-bit key, and each pixel's noise comes from a SplitMix64 hash of (key, pixel index). So a
-//   renderer's frame sequence is a function of its seed only (same seed → identical frames), and
-//   the per-pixel cost stays a few nanoseconds.
+//   64-bit key, and each pair of pixels takes its noise from a SplitMix64 hash of (key, pixel
+//   index): 12 bits pick the Gaussian quantile, 20 bits decide the dropout (probability resolution
+//   10⁻⁶). So a renderer's frame sequence is a function of its seed only (same seed → identical
+//   frames), and the per-pixel cost stays about a nanosecond. (A std::normal_distribution draw per
+//   pixel would cost more than the whole 2 ms frame budget.)
 //
 // Renderer (DepthRenderer::Render): per image column, the pixel rays form a pencil D(yn) = A + yn·B.
 // Every planar face (wall, side of a prism, top or bottom of a prism) has an inverse depth that is
@@ -118,7 +120,8 @@ class DepthRenderer {
   CameraIntrinsics intrinsics_;
   std::mt19937_64 rng_;
   // Per-frame scratch, reused across frames (no allocation per frame once warmed up).
-  std::vector<double> row_yn_, row_df_, row_dz_, row_floor_inv_depth_, column_inv_depth_;
+  std::vector<double> row_yn_, row_df_, row_dz_, row_floor_inv_depth_, column_inv_depth_,
+      column_depth_;
   std::vector<detail::FaceRecord> faces_;
   std::vector<detail::CylinderRecord> cylinders_;
 };
