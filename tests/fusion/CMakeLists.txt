@@ -1,0 +1,5 @@
+# Sector fusion tests (proximity + Kinect → eq 8 inputs).
+add_executable(fusion_test fusion_test.cpp)
+target_link_libraries(fusion_test PRIVATE swarmcare::fusion swarmcare::perception GTest::gtest_main)
+swarmcare_target_defaults(fusion_test)
+gtest_discover_tests(fusion_test DISCOVERY_TIMEOUT 60)
