@@ -34,6 +34,9 @@
       <Peers>
         <Peer address="127.0.0.1"/>
       </Peers>
+      <!-- Re-announce every 5 s (default 30 s): a participant dropped by a peer (its lease ran out
+           while the machine was overloaded) is found again within 5 s. -->
+      <SPDPInterval>5s</SPDPInterval>
     </Discovery>
     <Internal>
       <!-- Room for a few depth frames in flight per socket; Cyclone warns (and carries on) when

@@ -5,7 +5,7 @@
 // deadline misses are counted, and a failing C call throws with dds_strretcode text.
 //
 // DDS domain ids used by this suite: 100-129 (other suites: pick another range).
-//   100-115  typed Bus semantics tests (DdsBus instantiation), one id per test
+//   100-115  typed Bus semantics tests (DdsBus instantiation), one id per test (0-11 used)
 //   116-129  DDS-only tests, one id per test
 // Every participant uses deploy/cyclonedds/loopback.xml (127.0.0.1 only, no multicast).
 #include <gtest/gtest.h>
@@ -26,6 +26,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "swarmcare.h"  // idlc-generated: a raw descriptor for the error-path test
@@ -399,6 +400,22 @@ TYPED_TEST(BusSemantics, PartitionsIsolateTeamsAndAllTeamsSeesEvery) {
   EXPECT_FALSE(team2_reader->WaitForData(TypeParam::kIsDds ? 200ms : 0ms));
 }
 
+TYPED_TEST(BusSemantics, SameRobotIdInTwoTeamsStaysTwoInstances) {
+  auto bus = this->MakeBus(11);
+  auto team1 = bus->template CreateWriter<msgs::RobotPose>(Partition::Team(1));
+  auto team2 = bus->template CreateWriter<msgs::RobotPose>(Partition::Team(2));
+  auto all = bus->template CreateReader<msgs::RobotPose>(Partition::AllTeams());
+  ASSERT_TRUE(all->WaitForWriters(2, this->kWait));
+  msgs::RobotPose pose = Pose(1, 1.0);
+  team1->Write(pose);
+  pose.team_id = 2;
+  pose.x_m = 2.0;
+  team2->Write(pose);
+  const auto samples = this->TakeAtLeast(*all, 2);
+  ASSERT_EQ(samples.size(), 2u);  // keep-last-1 per (team_id, robot_id), not per robot_id
+  EXPECT_NE(samples[0].data.team_id, samples[1].data.team_id);
+}
+
 TYPED_TEST(BusSemantics, WaitForDataTimesOut) {
   auto bus = this->MakeBus(6);
   auto reader = bus->template CreateReader<msgs::WheelCommand>(Partition::Team(1));
@@ -482,6 +499,35 @@ TYPED_TEST(BusSemantics, PartitionMisuseIsRejected) {
                std::invalid_argument);
 }
 
+
+TEST(InProcessBus, SameCallsGiveTheSameSamplesAndInfos) {
+  // The batch runner's guarantee: with a simulated clock, two runs are identical, SampleInfo
+  // included.
+  auto run = [] {
+    std::int64_t sim_time_ns = 0;
+    InProcessBus bus(InProcessBus::Options{[&] { return sim_time_ns; }});
+    auto reader = bus.CreateReader<msgs::RobotPose>(Partition::AllTeams(), ReaderWithDepth(4));
+    auto writer_a = bus.CreateWriter<msgs::RobotPose>(Partition::Team(1));
+    auto writer_b = bus.CreateWriter<msgs::RobotPose>(Partition::Team(2));
+    std::vector<std::tuple<std::uint32_t, std::uint32_t, double, std::int64_t, std::uint64_t>> log;
+    for (int step = 0; step < 50; ++step) {
+      sim_time_ns += 10'000'000;
+      msgs::RobotPose pose = Pose(static_cast<std::uint32_t>(step % 3), 0.1 * step);
+      pose.team_id = step % 2 == 0 ? 1 : 2;
+      (step % 2 == 0 ? writer_a : writer_b)->Write(pose);
+      if (step % 5 == 4) {
+        for (const auto& s : reader->Take()) {
+          log.emplace_back(s.data.team_id, s.data.robot_id, s.data.x_m,
+                           s.info.source_timestamp_ns, s.info.writer_id);
+        }
+      }
+    }
+    return log;
+  };
+  const auto first = run();
+  EXPECT_EQ(first.size(), 50u);
+  EXPECT_EQ(first, run());
+}
 
 // ---- DDS only --------------------------------------------------------------------------------
 
