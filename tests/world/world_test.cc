@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "swarmcare/world/contacts.h"
@@ -237,10 +238,13 @@ TEST(DepthRenderer, MatchesPerPixelReferenceOnBusyScenes) {
   high.pitch_down_rad = 25 * kDeg;
   CameraMount up = tilted;
   up.pitch_down_rad = -8 * kDeg;
+  CameraMount down = tilted;  // so steep that the lowest rows look backwards: no azimuth culling
+  down.z_m = 1.0;
+  down.pitch_down_rad = 75 * kDeg;
   const std::vector<View> views = {
       {h.follower_pose, tilted}, {h.follower_pose, steep}, {h.follower_pose, high},
       {h.follower_pose, up},     {{4.2, 2.2, 0.8}, tilted}, {{6.0, 4.0, -2.5}, high},
-      {{2.4, 4.0, -0.3}, steep},  {{2.6, 2.6, 2.0}, high}};
+      {{2.4, 4.0, -0.3}, steep},  {{2.6, 2.6, 2.0}, high},   {{3.3, 2.5, 0.4}, down}};
   for (const KinectModel& model : {KinectModel{}, KinectQvgaModel()}) {
     DepthRenderer renderer(model, 3);
     for (const View& view : views) {
@@ -254,6 +258,38 @@ TEST(DepthRenderer, MatchesPerPixelReferenceOnBusyScenes) {
       const auto valid = std::count_if(fast.data.begin(), fast.data.end(), [](auto d) { return d > 0; });
       EXPECT_GT(valid, static_cast<long>(fast.data.size() / 4));
     }
+  }
+}
+
+// Random viewpoints all over the home (any heading, camera 0.1–1.7 m high, pitch −29°…+74°, yaw
+// offsets), with an extra rotated, floating box: the fast renderer equals the reference everywhere.
+TEST(DepthRenderer, MatchesPerPixelReferenceFromRandomViewpoints) {
+  SetupHSnapshot h = BuildSetupHSnapshot();
+  BoxSpec box;
+  box.centre_m = {7.5, 3.2};
+  box.length_m = 0.8;
+  box.width_m = 0.4;
+  box.yaw_rad = 0.5;
+  box.z_min_m = 0.2;
+  box.z_max_m = 0.9;
+  h.scene.AddBox(box);
+  std::mt19937_64 rng(20261212);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const KinectModel model = KinectQvgaModel();
+  DepthRenderer renderer(model, 1);
+  for (int i = 0; i < 24; ++i) {
+    const Pose2D pose{0.3 + 9.4 * unit(rng), 0.3 + 5.4 * unit(rng), -kPi + 2 * kPi * unit(rng)};
+    CameraMount mount;
+    mount.x_m = 0.1;
+    mount.z_m = 0.1 + 1.6 * unit(rng);
+    mount.yaw_rad = -0.5 + unit(rng);
+    mount.pitch_down_rad = -0.5 + 1.8 * unit(rng);
+    DepthFrame fast, reference;
+    renderer.RenderNoiseless(h.scene, pose, mount, 0.0, &fast);
+    RenderPerPixelReference(h.scene, model, pose, mount, 0.0, &reference);
+    int max_abs = 0;
+    EXPECT_EQ(CountDifferences(fast, reference, &max_abs), 0) << "view " << i;
+    EXPECT_LT(max_abs, 1);
   }
 }
 
