@@ -381,6 +381,10 @@ TEST(DepthRenderer, RejectsInvalidModel) {
   m = KinectModel{};
   m.speckle_dropout_probability = 1.5;
   EXPECT_THROW(DepthRenderer(m, 1), std::invalid_argument);
+  DepthRenderer renderer(KinectModel{}, 1);
+  DepthFrame f;
+  EXPECT_THROW(renderer.Render(Scene{}, {std::nan(""), 0, 0}, CameraMount{}, 0.0, &f),
+               std::invalid_argument);
 }
 
 // ---- Pedestrians -----------------------------------------------------------------------------

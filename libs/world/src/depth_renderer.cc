@@ -474,6 +474,12 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
                                    const CameraMount& mount, double stamp_s, bool noisy,
                                    DepthFrame* out) {
   const int W = model_.width, H = model_.height;
+  if (!(std::isfinite(robot_pose.x_m) && std::isfinite(robot_pose.y_m) &&
+        std::isfinite(robot_pose.heading_rad) && std::isfinite(mount.x_m) &&
+        std::isfinite(mount.y_m) && std::isfinite(mount.z_m) && std::isfinite(mount.yaw_rad) &&
+        std::isfinite(mount.pitch_down_rad))) {
+    throw std::invalid_argument("swarmcare::world::DepthRenderer: non-finite robot pose or mount");
+  }
   PrepareFrame(model_, intrinsics_, out, stamp_s);
   const Camera cam = MakeCamera(robot_pose, mount);
   const double h = cam.origin.z;
@@ -527,8 +533,8 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   const double* row_df = row_df_.data();
   const double* row_dz = row_dz_.data();
   const double* row_floor = row_floor_inv_depth_.data();
-  column_depth_.resize(static_cast<std::size_t>(kTileColumns) * H);
-  double* tile = column_depth_.data();
+  tile_depth_.resize(static_cast<std::size_t>(kTileColumns) * H);
+  double* tile = tile_depth_.data();
   std::uint16_t* data = out->data.data();
 
   for (int u = 0; u < W; ++u) {

@@ -11,7 +11,7 @@
 //   error with distance measured by Khoshelham & Elberink (2012), "Accuracy and resolution of Kinect
 //   depth data for indoor mapping applications", Sensors 12(2) (≈1.5 mm at 1 m, ≈3.5 cm at 5 m is
 //   their random error). Samples are drawn from an inverse-CDF table of 4096 equiprobable Gaussian
-//   quantiles (scaled to unit variance; tails cut at ±3.6σ), then rounded to whole millimetres.
+//   quantiles (scaled to unit variance; tails cut at ±3.7σ), then rounded to whole millimetres.
 // - Speckle dropouts: each valid pixel independently reads 0 with speckle_dropout_probability
 //   (stands in for the holes the structured-light matcher leaves on speckle-poor patches).
 // - Randomness: one std::mt19937_64 per renderer, seeded by the constructor; per frame it draws one
@@ -103,6 +103,7 @@ class DepthRenderer {
 
   // Renders what a camera at `mount` on a robot at `robot_pose` sees in `scene`, in millimetres
   // (metres_per_unit = 0.001), depth = z along the optical axis, 0 = invalid. Reuses out->data.
+  // Throws std::invalid_argument if the pose or the mount has a non-finite value.
   void Render(const Scene& scene, const Pose2D& robot_pose, const CameraMount& mount,
               double stamp_s, DepthFrame* out);
   // Same without noise/dropouts (ground truth for tests). Does not advance the noise sequence.
@@ -121,7 +122,7 @@ class DepthRenderer {
   std::mt19937_64 rng_;
   // Per-frame scratch, reused across frames (no allocation per frame once warmed up).
   std::vector<double> row_yn_, row_df_, row_dz_, row_floor_inv_depth_, column_inv_depth_,
-      column_depth_;
+      tile_depth_;
   std::vector<detail::FaceRecord> faces_;
   std::vector<detail::CylinderRecord> cylinders_;
 };
