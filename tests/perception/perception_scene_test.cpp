@@ -1,0 +1,218 @@
+// Perception on scenes rendered by swarmcare::world's Kinect model (noise σ = 1.5 mm·(z/1 m)²,
+// 1 % speckle dropouts), with known answers (issue 3, "Tests"). Perception itself does not
+// depend on world; only this test links both.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "swarmcare/fusion/sector_fusion.h"
+#include "swarmcare/perception/depth_processor.h"
+#include "swarmcare/world/depth_renderer.h"
+#include "swarmcare/world/scene.h"
+#include "swarmcare/world/sensors.h"
+
+namespace swarmcare::perception {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kSensorX = 0.15;  // PaperProximityLayout(0.15): sensors 1, 2 at x = 0.15
+
+// Kinect on a 0.8 m mast 0.1 m ahead of the axle, 15° down.
+CameraMount RobotKinect() { return CameraMount{0.1, 0.0, 0.8, 0.0, 15.0 * kPi / 180.0}; }
+
+double KinectSigma(double range_m) { return 0.0015 * range_m * range_m; }
+
+world::Scene WallScene(double wall_x_m) {
+  world::Scene scene;
+  scene.AddWall({wall_x_m, -4.0}, {wall_x_m, 4.0}, 2.5);
+  return scene;
+}
+
+// World proximity readings → fusion input: "no echo" is a valid "nothing in range" there.
+fusion::ProximityRanges ToFusion(const world::ProximityReadings& readings, double stamp_s) {
+  fusion::ProximityRanges out;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const bool no_echo = readings[i].status == world::ProximityReading::Status::kNoEcho;
+    out[i] = {no_echo ? std::numeric_limits<double>::infinity() : readings[i].range_m,
+              no_echo || readings[i].valid, stamp_s};
+  }
+  return out;
+}
+
+// A wall 2 m ahead reads 2.0 m within the noise bound in both front sectors; the floor alone
+// reads as no obstacle — at 640×480 and at 320×240.
+TEST(PerceptionOnRenderedScenes, WallTwoMetresAheadAndFloorAtBothResolutions) {
+  for (const world::KinectModel& model : {world::KinectModel{}, world::KinectQvgaModel()}) {
+    world::DepthRenderer renderer(model, 42);
+    DepthSectorProcessor processor;
+    DepthFrame frame;
+    renderer.Render(WallScene(kSensorX + 2.0), {}, RobotKinect(), 0.0, &frame);
+    PerceptionResult result = processor.Process(frame, RobotKinect());
+    ASSERT_TRUE(result.ok()) << ToString(result.error);
+    for (int i : {1, 2}) {
+      const SectorReading& sector = result.proximity_sectors[static_cast<std::size_t>(i)];
+      ASSERT_EQ(sector.status, SectorStatus::kObstacle) << model.width;
+      EXPECT_NEAR(sector.range_m, 2.0, 3.0 * KinectSigma(2.0)) << model.width << " sensor " << i;
+    }
+    renderer.Render(world::Scene{}, {}, RobotKinect(), 1.0, &frame);
+    cv::Mat labels;
+    processor.Process(frame, RobotKinect(), {}, &result, &labels);
+    ASSERT_TRUE(result.ok());
+    EXPECT_EQ(result.stats.obstacle_pixels, 0) << model.width;
+    EXPECT_GT(result.stats.floor_pixels, result.stats.grid_pixels / 2) << model.width;
+    for (int i : {1, 2}) {
+      EXPECT_EQ(result.proximity_sectors[static_cast<std::size_t>(i)].status, SectorStatus::kClear);
+    }
+    for (const SectorReading& sector : result.fine_sectors) EXPECT_EQ(sector.status, SectorStatus::kClear);
+  }
+}
+
+// A dining table (top 0.70–0.75 m on four legs) across the path, 1.5 m ahead: the proximity rays
+// at 0.1 m pass between the legs, the Kinect sees the top, and the fusion reports the table.
+TEST(PerceptionOnRenderedScenes, DiningTableFoundByKinectMissedByProximity) {
+  world::Scene scene;
+  // Long side (1.2 m) across the path: yaw 90°, so its 0.6 m width runs along x.
+  scene.AddTable(world::DiningTable({kSensorX + 1.5 + 0.3, 0.0}, kPi / 2.0));
+  // The proximity rays at 0.1 m see nothing up to 5 m: they pass between the legs.
+  for (const ProximityMount& m : PaperProximityLayout(0.15)) {
+    if (m.heading_rad != 0.0) continue;
+    EXPECT_FALSE(scene.CastRay({m.x_m, m.y_m}, {1.0, 0.0}, 0.1, 5.0).hit) << "ray at y = " << m.y_m;
+  }
+  world::ProximitySensors proximity(world::ProximityModel{}, 5);
+  const world::ProximityReadings readings = proximity.Read(scene, {}, -1);
+  EXPECT_EQ(readings[1].status, world::ProximityReading::Status::kNoEcho);
+  EXPECT_EQ(readings[2].status, world::ProximityReading::Status::kNoEcho);
+
+  world::DepthRenderer renderer(world::KinectModel{}, 7);
+  DepthFrame frame;
+  renderer.Render(scene, {}, RobotKinect(), 1.0, &frame);
+  DepthSectorProcessor processor;
+  const PerceptionResult kinect = processor.Process(frame, RobotKinect());
+  ASSERT_TRUE(kinect.ok());
+  for (int i : {1, 2}) {
+    const SectorReading& sector = kinect.proximity_sectors[static_cast<std::size_t>(i)];
+    ASSERT_EQ(sector.status, SectorStatus::kObstacle);
+    EXPECT_NEAR(sector.range_m, 1.5, 0.02);
+  }
+  fusion::SectorFusion fusion;
+  const fusion::FusedRanges fused = fusion.Fuse(1.01, ToFusion(readings, 1.0), &kinect, {});
+  for (int i : {1, 2}) {
+    const fusion::FusedRange& f = fused[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(f.valid);
+    EXPECT_EQ(f.source, fusion::RangeSource::kKinect);
+    EXPECT_NEAR(f.range_m, 1.5, 0.02);
+  }
+  // Without the Kinect the fusion would have seen a free path.
+  const fusion::FusedRanges proximity_only = fusion::SectorFusion{}.Fuse(1.01, ToFusion(readings, 1.0), nullptr, {});
+  EXPECT_TRUE(std::isinf(proximity_only[1].range_m));
+}
+
+// A person walking at 1 m/s towards the robot: ḋ ≈ −1 m/s within 0.1 m/s after 0.3 s of frames.
+TEST(PerceptionOnRenderedScenes, PersonWalkingTowardsRobotGivesMinusOneMetrePerSecond) {
+  world::Scene scene;
+  const double radius_m = 0.25;
+  const int person = scene.AddCylinder(world::BodyKind::kPasserBy, {3.2, 0.0}, radius_m, 1.7);
+  world::DepthRenderer renderer(world::KinectModel{}, 11);
+  DepthSectorProcessor processor;
+  const EgoMotion still{0.0, 0.0, true};
+  DepthFrame frame;
+  PerceptionResult result;
+  for (int k = 0; k <= 9; ++k) {  // 10 frames at 30 Hz = 0.3 s
+    const double t = k / 30.0;
+    scene.SetCylinderState(person, {3.2 - 1.0 * t, 0.0}, {-1.0, 0.0});
+    renderer.Render(scene, {}, RobotKinect(), t, &frame);
+    processor.Process(frame, RobotKinect(), still, &result);
+    ASSERT_TRUE(result.ok());
+  }
+  for (int i : {1, 2}) {
+    const SectorReading& sector = result.proximity_sectors[static_cast<std::size_t>(i)];
+    ASSERT_EQ(sector.status, SectorStatus::kObstacle);
+    // Nearest surface point from the sensor at (0.15, ±0.15): |centre − mount| − r.
+    const double centre_x = 3.2 - 0.3;
+    EXPECT_NEAR(sector.range_m, std::hypot(centre_x - kSensorX, 0.15) - radius_m, 0.03);
+    ASSERT_TRUE(sector.rate_valid && sector.compensated_rate_valid);
+    EXPECT_NEAR(sector.approach_rate_raw_mps, -1.0, 0.1) << "sensor " << i;
+    EXPECT_NEAR(sector.approach_rate_compensated_mps, -1.0, 0.1) << "sensor " << i;
+  }
+}
+
+// A static wall seen from a robot driving at 0.5 m/s: ≈ −0.5 m/s raw, ≈ 0 ego-compensated.
+TEST(PerceptionOnRenderedScenes, StaticWallWhileDrivingRawVersusCompensated) {
+  const world::Scene scene = WallScene(3.0);
+  world::DepthRenderer renderer(world::KinectModel{}, 13);
+  DepthSectorProcessor processor;
+  const EgoMotion driving{0.5, 0.0, true};
+  DepthFrame frame;
+  PerceptionResult result;
+  for (int k = 0; k <= 9; ++k) {
+    const double t = k / 30.0;
+    renderer.Render(scene, Pose2D{0.5 * t, 0.0, 0.0}, RobotKinect(), t, &frame);
+    processor.Process(frame, RobotKinect(), driving, &result);
+    ASSERT_TRUE(result.ok());
+  }
+  for (int i : {1, 2}) {
+    const SectorReading& sector = result.proximity_sectors[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(sector.rate_valid && sector.compensated_rate_valid);
+    EXPECT_NEAR(sector.approach_rate_raw_mps, -0.5, 0.05) << "sensor " << i;
+    EXPECT_NEAR(sector.approach_rate_compensated_mps, 0.0, 0.05) << "sensor " << i;
+  }
+}
+
+TEST(PerceptionOnRenderedScenes, InvalidFramesRejectedWithTheRightError) {
+  world::DepthRenderer renderer(world::KinectModel{}, 17);
+  DepthFrame good;
+  renderer.Render(WallScene(2.0), {}, RobotKinect(), 1.0, &good);
+  {
+    DepthSectorProcessor processor;
+    DepthFrame f = good;
+    f.data.resize(f.data.size() / 2);
+    EXPECT_EQ(processor.Process(f, RobotKinect()).error, FrameError::kBadSize);
+  }
+  {
+    DepthSectorProcessor processor;
+    DepthFrame f = good;
+    f.intrinsics.fx_px = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_EQ(processor.Process(f, RobotKinect()).error, FrameError::kBadIntrinsics);
+  }
+  {
+    DepthSectorProcessor processor;
+    EXPECT_TRUE(processor.Process(good, RobotKinect()).ok());
+    DepthFrame older = good;
+    older.stamp_s = 0.9;
+    const PerceptionResult rejected = processor.Process(older, RobotKinect());
+    EXPECT_EQ(rejected.error, FrameError::kNonMonotonicTimestamp);
+    EXPECT_EQ(rejected.proximity_sectors[1].status, SectorStatus::kNoData);
+  }
+  {
+    // Camera tilted up at an empty world: no floor, nothing within 4.5 m, every pixel 0.
+    DepthSectorProcessor processor;
+    DepthFrame sky;
+    CameraMount up = RobotKinect();
+    up.pitch_down_rad = -40.0 * kPi / 180.0;
+    renderer.Render(world::Scene{}, {}, up, 2.0, &sky);
+    EXPECT_EQ(processor.Process(sky, up).error, FrameError::kAllInvalid);
+  }
+}
+
+// Determinism: the same seed renders identical frames and perception gives identical answers.
+TEST(PerceptionOnRenderedScenes, SameSeedSameFramesSameAnswers) {
+  world::Scene scene = WallScene(2.5);
+  scene.AddTable(world::DiningTable({1.6, 0.8}, 0.0));
+  world::DepthRenderer a(world::KinectModel{}, 99), b(world::KinectModel{}, 99);
+  DepthFrame fa, fb;
+  a.Render(scene, {}, RobotKinect(), 0.0, &fa);
+  b.Render(scene, {}, RobotKinect(), 0.0, &fb);
+  ASSERT_EQ(fa.data, fb.data);
+  DepthSectorProcessor pa, pb;
+  const PerceptionResult ra = pa.Process(fa, RobotKinect()), rb = pb.Process(fb, RobotKinect());
+  for (std::size_t k = 0; k < ra.fine_sectors.size(); ++k) {
+    EXPECT_EQ(ra.fine_sectors[k].status, rb.fine_sectors[k].status);
+    if (ra.fine_sectors[k].status == SectorStatus::kObstacle) {
+      EXPECT_EQ(ra.fine_sectors[k].range_m, rb.fine_sectors[k].range_m);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace swarmcare::perception
