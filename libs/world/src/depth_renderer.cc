@@ -142,19 +142,16 @@ bool ColumnRange(const FrameGeometry& g, double d1, double d2, int* lo, int* hi)
 // Turns "p0 + p1·xn + q·yn ≤ 0" into a row bound.
 RowBound MakeBound(double p0, double p1, double q) {
   RowBound b;
-  if (q > 0.0) {
-    b.type = RowBound::Type::kUpper;
-    b.b0 = -p0 / q;
-    b.b1 = -p1 / q;
-  } else if (q < 0.0) {
-    b.type = RowBound::Type::kLower;
-    b.b0 = -p0 / q;
-    b.b1 = -p1 / q;
-  } else {
+  if (q == 0.0) {
     b.type = RowBound::Type::kColumn;
     b.b0 = p0;
     b.b1 = p1;
+    return b;
   }
+  // yn ≤ −(p0 + p1·xn)/q for q > 0, yn ≥ … for q < 0.
+  b.type = q > 0.0 ? RowBound::Type::kUpper : RowBound::Type::kLower;
+  b.b0 = -p0 / q;
+  b.b1 = -p1 / q;
   return b;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -137,7 +138,7 @@ struct SocialForceParams {
   double person_strength_m2ps2 = 2.1;
   double person_range_m = 0.3;
   double person_step_time_s = 2.0;
-  double view_half_angle_rad = 100.0 * 3.14159265358979323846 / 180.0;
+  double view_half_angle_rad = 100.0 * std::numbers::pi / 180.0;
   double behind_weight = 0.5;
   double obstacle_strength_m2ps2 = 10.0;
   double obstacle_range_m = 0.2;
