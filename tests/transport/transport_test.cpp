@@ -6,15 +6,18 @@
 //
 // DDS domain ids used by this suite: 100-129 (other suites: pick another range).
 //   100-115  typed Bus semantics tests (DdsBus instantiation), one id per test (0-11 used)
-//   116-129  DDS-only tests, one id per test
+//   116-129  DDS-only tests, one id per test (116-124 used; 123-124 inside network namespaces)
 // Every participant uses deploy/cyclonedds/loopback.xml (127.0.0.1 only, no multicast).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
+#include <iterator>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -535,11 +538,12 @@ TEST(InProcessBus, SameCallsGiveTheSameSamplesAndInfos) {
 // leaves a process behind even when it fails.
 class ChildProcess {
  public:
+  // args[0] is a path, or a name looked up in PATH.
   explicit ChildProcess(std::vector<std::string> args) {
     std::vector<char*> argv;
     for (auto& arg : args) argv.push_back(arg.data());
     argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+    if (posix_spawnp(&pid_, argv[0], nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
   }
   ~ChildProcess() {
     if (pid_ > 0) {
@@ -598,7 +602,7 @@ msgs::RobotPose Filled() {
 }
 template <>
 msgs::RfidFix Filled() {
-  return {1, 2, msgs::RfidFixKind::kPersonTag, 77, 44, 0.125, 9.75, 0.05};
+  return {1, 2, msgs::RfidFixKind::kPersonTag, 77, 44, 0.125, 9.75, 0.05, true};
 }
 template <>
 msgs::WheelEncoders Filled() {
@@ -620,17 +624,22 @@ msgs::DepthFrame Filled() {
 }
 template <>
 msgs::ObstacleScan Filled() {
+  using S = msgs::SectorStatus;
   return {1,
           8,
           333,
           49,
+          {S::kOutsideFieldOfView, S::kObstacle, S::kClear, S::kNoData},
+          {0.0, 1.25, 0.0, 0.0},
+          {0.0, -0.5, 0.0, 0.0},
+          {0.0, -0.25, 0.0, 0.0},
           -0.9,
           0.3,
           4.0,
           {1.0, 2.0, 3.5, 4.0, 0.5, 0.25},
           {-0.1, 0.0, 0.2, -1.5, 0.0, 0.05},
           {-0.2, 0.1, 0.0, -1.0, 0.3, 0.0},
-          {true, true, false, true, false, true}};
+          {S::kObstacle, S::kObstacle, S::kNoData, S::kObstacle, S::kClear, S::kObstacle}};
 }
 template <>
 msgs::RobotStatus Filled() {
@@ -875,6 +884,108 @@ TEST(DdsBus, UnparsableConfigThrowsFromCreateDomain) {
     EXPECT_EQ(error.call(), "dds_create_domain");
     EXPECT_EQ(error.return_code_text(), dds_strretcode(error.return_code()));
   }
+}
+
+
+// ---- LAN configurations between two network namespaces --------------------------------------
+
+// Two network namespaces joined by a veth pair, addresses from 198.18.0.0/15 (RFC 2544, set
+// aside for network tests), with a multicast route each. Nothing is attached to a real interface.
+// The destructor always deletes both namespaces, which deletes the veth pair with them.
+class NamespacePair {
+ public:
+  static constexpr const char* kAddressA = "198.18.13.1";
+  static constexpr const char* kAddressB = "198.18.13.2";
+
+  NamespacePair() {
+    const std::string id = std::to_string(getpid() % 100000);
+    a_ = "scA" + id;
+    b_ = "scB" + id;
+    const std::string veth_a = "scva" + id, veth_b = "scvb" + id;
+    ok_ = Run("ip netns add " + a_) && Run("ip netns add " + b_) &&
+          Run("ip link add " + veth_a + " type veth peer name " + veth_b) &&
+          Run("ip link set " + veth_a + " netns " + a_) &&
+          Run("ip link set " + veth_b + " netns " + b_) &&
+          Run("ip -n " + a_ + " addr add " + kAddressA + "/24 dev " + veth_a) &&
+          Run("ip -n " + b_ + " addr add " + kAddressB + "/24 dev " + veth_b) &&
+          Run("ip -n " + a_ + " link set " + veth_a + " up") &&
+          Run("ip -n " + b_ + " link set " + veth_b + " up") &&
+          Run("ip -n " + a_ + " link set lo up") && Run("ip -n " + b_ + " link set lo up") &&
+          Run("ip -n " + a_ + " route add 224.0.0.0/4 dev " + veth_a) &&
+          Run("ip -n " + b_ + " route add 224.0.0.0/4 dev " + veth_b);
+  }
+  ~NamespacePair() {
+    Run("ip netns del " + a_);
+    Run("ip netns del " + b_);
+  }
+  NamespacePair(const NamespacePair&) = delete;
+  NamespacePair& operator=(const NamespacePair&) = delete;
+
+  bool ok() const { return ok_; }
+  const std::string& a() const { return a_; }
+  const std::string& b() const { return b_; }
+
+  // Why the test cannot run here, or empty when it can.
+  static std::string Unavailable() {
+    if (geteuid() != 0) return "needs root to create network namespaces";
+    if (!Run("ip netns list")) return "`ip netns` is unavailable (install iproute2)";
+    return "";
+  }
+
+ private:
+  static bool Run(const std::string& command) {
+    return std::system((command + " >/dev/null 2>&1").c_str()) == 0;
+  }
+  std::string a_, b_;
+  bool ok_ = false;
+};
+
+// The echo peer in namespace A, the probe in namespace B: the probe exits 0 once its sample came
+// back across the veth pair.
+void ExpectEchoAcrossNamespaces(const NamespacePair& pair, std::uint32_t domain_id,
+                                const std::string& config) {
+  ChildProcess echo({"ip", "netns", "exec", pair.a(), SWARMCARE_TEST_PEER, "echo",
+                     std::to_string(domain_id), config, "30"});
+  ASSERT_TRUE(echo.started());
+  ChildProcess probe({"ip", "netns", "exec", pair.b(), SWARMCARE_TEST_PEER, "probe",
+                      std::to_string(domain_id), config, "20"});
+  ASSERT_TRUE(probe.started());
+  EXPECT_EQ(probe.Wait(), 0) << "no echo between the namespaces with " << config;
+}
+
+TEST(LanConfig, MulticastDiscoveryAcrossTwoNamespaces) {
+  if (const std::string why = NamespacePair::Unavailable(); !why.empty()) GTEST_SKIP() << why;
+  NamespacePair pair;
+  ASSERT_TRUE(pair.ok()) << "could not set up the namespaces";
+  ExpectEchoAcrossNamespaces(pair, 123,
+                             std::string("file://") + SWARMCARE_TEST_CONFIG_DIR +
+                                 "/lan-multicast.xml");
+}
+
+TEST(LanConfig, UnicastPeerListAcrossTwoNamespaces) {
+  if (const std::string why = NamespacePair::Unavailable(); !why.empty()) GTEST_SKIP() << why;
+  // The shipped file with its placeholder peers replaced, as a user would edit it.
+  std::string xml = ReadFile(std::string(SWARMCARE_TEST_CONFIG_DIR) + "/lan-unicast.xml");
+  const std::regex placeholder(R"(<Peer address="203\.0\.113\.\d+"/>)");
+  ASSERT_EQ(std::distance(std::sregex_iterator(xml.begin(), xml.end(), placeholder),
+                          std::sregex_iterator()),
+            3)
+      << "lan-unicast.xml placeholders changed: update this test";
+  xml = std::regex_replace(xml, placeholder, "", std::regex_constants::format_first_only);
+  xml = std::regex_replace(xml, placeholder,
+                           std::string(R"(<Peer address=")") + NamespacePair::kAddressA + "\"/>",
+                           std::regex_constants::format_first_only);
+  xml = std::regex_replace(xml, placeholder,
+                           std::string(R"(<Peer address=")") + NamespacePair::kAddressB + "\"/>",
+                           std::regex_constants::format_first_only);
+  ASSERT_FALSE(std::regex_search(xml, placeholder));
+  const std::string edited = ::testing::TempDir() + "lan-unicast-netns.xml";
+  std::ofstream(edited) << xml;
+
+  NamespacePair pair;
+  ASSERT_TRUE(pair.ok()) << "could not set up the namespaces";
+  ExpectEchoAcrossNamespaces(pair, 124, "file://" + edited);
+  std::remove(edited.c_str());
 }
 
 }  // namespace

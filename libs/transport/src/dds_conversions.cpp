@@ -19,13 +19,12 @@ static_assert(swarmcare_STOP_REASON_PERSON_TOO_CLOSE ==
               static_cast<int>(msgs::StopReason::kPersonTooClose));
 static_assert(swarmcare_ROBOT_ROLE_FOLLOWER == static_cast<int>(msgs::RobotRole::kFollower));
 static_assert(swarmcare_TEAM_STATUS_LOST == static_cast<int>(msgs::TeamStatus::kLost));
+static_assert(swarmcare_SECTOR_OUTSIDE_FIELD_OF_VIEW ==
+              static_cast<int>(msgs::SectorStatus::kOutsideFieldOfView));
 
-bool* WriteScratch::Bools(std::size_t count) {
-  if (count > bools_capacity) {
-    bools = std::make_unique<bool[]>(count);
-    bools_capacity = count;
-  }
-  return bools.get();
+swarmcare_SectorStatus* WriteScratch::SectorStatuses(std::size_t count) {
+  sector_statuses.resize(count);
+  return sector_statuses.data();
 }
 
 namespace {
@@ -132,6 +131,7 @@ void ToDds(const msgs::RfidFix& in, swarmcare_RfidFix& out, WriteScratch&) {
   out.x_m = in.x_m;
   out.y_m = in.y_m;
   out.std_dev_m = in.std_dev_m;
+  out.valid = in.valid;
 }
 
 void FromDds(const swarmcare_RfidFix& in, msgs::RfidFix& out) {
@@ -143,6 +143,7 @@ void FromDds(const swarmcare_RfidFix& in, msgs::RfidFix& out) {
   out.x_m = in.x_m;
   out.y_m = in.y_m;
   out.std_dev_m = in.std_dev_m;
+  out.valid = in.valid;
 }
 
 // ---- WheelEncoders ----
@@ -252,6 +253,13 @@ void ToDds(const msgs::ObstacleScan& in, swarmcare_ObstacleScan& out, WriteScrat
   out.robot_id = in.robot_id;
   out.stamp_ns = in.stamp_ns;
   out.sim_tick = in.sim_tick;
+  for (int i = 0; i < 4; ++i) {
+    out.eq8_status[i] = ToCEnum<swarmcare_SectorStatus>(in.eq8_status[static_cast<std::size_t>(i)]);
+    out.eq8_range_m[i] = in.eq8_range_m[static_cast<std::size_t>(i)];
+    out.eq8_approach_rate_raw_mps[i] = in.eq8_approach_rate_raw_mps[static_cast<std::size_t>(i)];
+    out.eq8_approach_rate_compensated_mps[i] =
+        in.eq8_approach_rate_compensated_mps[static_cast<std::size_t>(i)];
+  }
   out.first_sector_start_rad = in.first_sector_start_rad;
   out.sector_width_rad = in.sector_width_rad;
   out.max_range_m = in.max_range_m;
@@ -260,9 +268,12 @@ void ToDds(const msgs::ObstacleScan& in, swarmcare_ObstacleScan& out, WriteScrat
          in.approach_rate_raw_mps.size());
   Borrow(out.approach_rate_compensated_mps, in.approach_rate_compensated_mps.data(),
          in.approach_rate_compensated_mps.size());
-  bool* valid = scratch.Bools(in.valid.size());
-  std::copy(in.valid.begin(), in.valid.end(), valid);
-  Borrow(out.valid, valid, in.valid.size());
+  // msgs::SectorStatus has the IDL enumerators' values (static_assert above); idlc's C enum is
+  // int-sized, so the statuses are converted into scratch space rather than borrowed.
+  swarmcare_SectorStatus* status = scratch.SectorStatuses(in.status.size());
+  for (std::size_t i = 0; i < in.status.size(); ++i)
+    status[i] = ToCEnum<swarmcare_SectorStatus>(in.status[i]);
+  Borrow(out.status, status, in.status.size());
 }
 
 void FromDds(const swarmcare_ObstacleScan& in, msgs::ObstacleScan& out) {
@@ -270,13 +281,21 @@ void FromDds(const swarmcare_ObstacleScan& in, msgs::ObstacleScan& out) {
   out.robot_id = in.robot_id;
   out.stamp_ns = in.stamp_ns;
   out.sim_tick = in.sim_tick;
+  for (std::size_t i = 0; i < 4; ++i) {
+    out.eq8_status[i] = FromCEnum<msgs::SectorStatus>(in.eq8_status[i]);
+    out.eq8_range_m[i] = in.eq8_range_m[i];
+    out.eq8_approach_rate_raw_mps[i] = in.eq8_approach_rate_raw_mps[i];
+    out.eq8_approach_rate_compensated_mps[i] = in.eq8_approach_rate_compensated_mps[i];
+  }
   out.first_sector_start_rad = in.first_sector_start_rad;
   out.sector_width_rad = in.sector_width_rad;
   out.max_range_m = in.max_range_m;
   CopySequence(in.range_m, out.range_m);
   CopySequence(in.approach_rate_raw_mps, out.approach_rate_raw_mps);
   CopySequence(in.approach_rate_compensated_mps, out.approach_rate_compensated_mps);
-  out.valid.assign(in.valid._buffer, in.valid._buffer + in.valid._length);
+  out.status.resize(in.status._length);
+  for (std::uint32_t i = 0; i < in.status._length; ++i)
+    out.status[i] = FromCEnum<msgs::SectorStatus>(in.status._buffer[i]);
 }
 
 // ---- RobotStatus ----

@@ -19,11 +19,10 @@ namespace swarmcare::transport::dds {
 
 // Reusable storage for sequences whose C element type differs from the msgs one.
 struct WriteScratch {
-  std::unique_ptr<bool[]> bools;  // std::vector<bool> is not contiguous bool storage
-  std::size_t bools_capacity = 0;
+  std::vector<swarmcare_SectorStatus> sector_statuses;  // msgs enums are not C-enum sized
   std::vector<swarmcare_SlotAssignment> slots;
   std::vector<swarmcare_RobotHealthEntry> robots;
-  bool* Bools(std::size_t count);
+  swarmcare_SectorStatus* SectorStatuses(std::size_t count);
 };
 
 // The generated C type and descriptor of each msgs type.

@@ -68,6 +68,7 @@ struct RfidFix {
   double x_m = 0.0;
   double y_m = 0.0;
   double std_dev_m = 0.0;  // 1-sigma isotropic position uncertainty
+  bool valid = false;      // false: a due reading without a fix (miss, dropout); x, y unused
   bool operator==(const RfidFix&) const = default;
 };
 
@@ -130,22 +131,35 @@ struct DepthFrame {
   bool operator==(const DepthFrame&) const = default;
 };
 
-// Obstacle distances per sector (robot frame): sector i spans
-// [first_sector_start_rad + i*sector_width_rad, +sector_width_rad). Approach rate =
-// d(distance)/dt, negative when closing; "compensated" removes the robot's own motion.
-// All four sequences have one entry per sector.
+enum class SectorStatus : std::uint32_t {
+  kObstacle = 0,            // range holds the nearest obstacle
+  kClear = 1,               // enough valid pixels, nothing within max_range_m
+  kNoData = 2,              // too few valid pixels, or the frame was rejected
+  kOutsideFieldOfView = 3,  // the camera cannot see this sector
+};
+
+// Obstacle distances from a perception service (robot frame); see the IDL comment.
+// eq8_*: the sectors of the four proximity sensors of eq 8, ranges from each sensor's mount.
+// Fine sectors: sector i spans [first_sector_start_rad + i*sector_width_rad, +sector_width_rad);
+// all four sequences have one entry per sector. Ranges and rates mean something only where the
+// status is kObstacle. Approach rate = d(distance)/dt, negative when closing.
 struct ObstacleScan {
   std::uint32_t team_id = 0;
   std::uint32_t robot_id = 0;
   std::int64_t stamp_ns = 0;
   std::uint64_t sim_tick = 0;
+  std::array<SectorStatus, 4> eq8_status{SectorStatus::kNoData, SectorStatus::kNoData,
+                                         SectorStatus::kNoData, SectorStatus::kNoData};
+  std::array<double, 4> eq8_range_m{};
+  std::array<double, 4> eq8_approach_rate_raw_mps{};
+  std::array<double, 4> eq8_approach_rate_compensated_mps{};
   double first_sector_start_rad = 0.0;
   double sector_width_rad = 0.0;
   double max_range_m = 0.0;
   std::vector<double> range_m;
   std::vector<double> approach_rate_raw_mps;
   std::vector<double> approach_rate_compensated_mps;
-  std::vector<bool> valid;
+  std::vector<SectorStatus> status;
   bool operator==(const ObstacleScan&) const = default;
 };
 
