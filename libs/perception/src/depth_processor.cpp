@@ -135,6 +135,7 @@ DepthSectorProcessor::DepthSectorProcessor(const PerceptionSettings& settings)
                Bin{0, 0.0f, 0.0f, 0.0f});
   sector_valid_.assign(static_cast<std::size_t>(kSectorNone) + 1, 0);
   sector_obstacle_.assign(static_cast<std::size_t>(sector_count_), 0);
+  bins_top_.assign(static_cast<std::size_t>(sector_count_), bin_count_ - 1);  // all dirty: clear once
   rate_filters_.assign(static_cast<std::size_t>(sector_count_), ApproachRateFilter(settings_.rate));
   geometry_readings_.assign(static_cast<std::size_t>(sector_count_), SectorReading{});
 }
@@ -256,7 +257,14 @@ void DepthSectorProcessor::RebuildGeometry(const DepthFrame& frame, const Camera
 template <bool kWithLabels>
 void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats,
                                       cv::Mat* labels) {
-  std::fill(bins_.begin(), bins_.end(), Bin{0, 0.0f, 0.0f, 0.0f});
+  // Clear only the bins the previous frame touched (usually a small part of 0..max_range).
+  for (int sector = 0; sector < sector_count_; ++sector) {
+    int& top = bins_top_[static_cast<std::size_t>(sector)];
+    if (top < 0) continue;
+    Bin* first = bins_.data() + static_cast<std::ptrdiff_t>(sector) * bin_count_;
+    std::fill(first, first + top + 1, Bin{0, 0.0f, 0.0f, 0.0f});
+    top = -1;
+  }
   std::fill(sector_valid_.begin(), sector_valid_.end(), 0);
   std::fill(sector_obstacle_.begin(), sector_obstacle_.end(), 0);
 
@@ -300,9 +308,11 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
   int* sector_obstacle = sector_obstacle_.data();
   const float* column_term = column_term_.data();
 
+  int* bins_top = bins_top_.data();
   auto add_obstacle = [&](int sector, float range_m, float x_m, float y_m) {
     const int bin = static_cast<int>(range_m * inv_bin);
     if (bin >= bin_count) return;
+    bins_top[sector] = std::max(bins_top[sector], bin);
     Bin& b = bins[sector * bin_count + bin];
     ++b.count;
     b.sum_range_m += range_m;

@@ -37,7 +37,10 @@
 namespace swarmcare::fusion {
 
 // One proximity sensor sample. range_m = +∞ (or ≥ SectorFusionSettings::proximity_clear_range_m)
-// means "no echo within range"; valid = false means the sensor reported an error.
+// means "no echo within range"; valid = false means the sensor reported an error (or no sample).
+// Note for drivers: swarmcare::world::ProximityReading reports "no echo" as valid = false,
+// status kNoEcho; map that to {+∞, valid = true} here — a sensor that sees nothing is a fresh
+// "clear", not a failed sensor (otherwise every open space would protective-stop the robot).
 struct ProximityRange {
   double range_m = std::numeric_limits<double>::infinity();
   bool valid = false;

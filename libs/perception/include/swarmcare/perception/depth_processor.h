@@ -93,6 +93,7 @@ class DepthSectorProcessor {
   int sector_count_ = 0;
   int bin_count_ = 0;
   std::vector<Bin> bins_;               // sector_count_ × bin_count_
+  std::vector<int> bins_top_;           // per sector: highest bin written since the last clear
   std::vector<int> sector_valid_;       // valid grid pixels per sector (+ a kSectorNone slot)
   std::vector<int> sector_obstacle_;    // obstacle grid pixels per sector
   std::vector<ApproachRateFilter> rate_filters_;
