@@ -7,6 +7,9 @@
 //   transport_test_peer pose-writer <domain> <config> <seconds>
 //       Writes a RobotPose (team 1, robot 7) every 10 ms for <seconds>, then deletes its
 //       participant and exits 0 (a clean departure). Killed with SIGKILL, it is a crash.
+//   transport_test_peer probe <domain> <config> <seconds>
+//       Writes a RobotPose in Team(1) every 50 ms until an echo (from an `echo` peer) arrives in
+//       Team(2): exits 0 then, 1 if none came within <seconds>. Used across network namespaces.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -84,11 +87,34 @@ int PoseWriter(Bus& bus, double seconds) {
   return 0;
 }
 
+int Probe(Bus& bus, double seconds) {
+  auto writer = bus.CreateWriter<msgs::RobotPose>(Partition::Team(1));
+  auto reader = bus.CreateReader<msgs::RobotPose>(Partition::Team(2));
+  msgs::RobotPose pose;
+  pose.team_id = 1;
+  pose.robot_id = 9;
+  pose.x_m = 1.5;
+  const auto end = Clock::now() + std::chrono::duration<double>(seconds);
+  while (Clock::now() < end) {
+    writer->Write(pose);
+    if (reader->WaitForData(std::chrono::milliseconds(50))) {
+      for (const auto& sample : reader->Take()) {
+        if (sample.data.robot_id == 9 && sample.data.x_m == 1.5) {
+          std::printf("probe: echo received\n");
+          return 0;
+        }
+      }
+    }
+  }
+  std::fprintf(stderr, "probe: no echo within %.1f s\n", seconds);
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc != 5) {
-    std::fprintf(stderr, "usage: %s echo|pose-writer <domain> <config> <seconds>\n", argv[0]);
+    std::fprintf(stderr, "usage: %s echo|pose-writer|probe <domain> <config> <seconds>\n", argv[0]);
     return 2;
   }
   const std::string mode = argv[1];
@@ -101,6 +127,7 @@ int main(int argc, char** argv) {
     DdsBus bus(options);
     if (mode == "echo") return Echo(bus, seconds);
     if (mode == "pose-writer") return PoseWriter(bus, seconds);
+    if (mode == "probe") return Probe(bus, seconds);
     std::fprintf(stderr, "unknown mode %s\n", mode.c_str());
     return 2;
   } catch (const std::exception& error) {
