@@ -1,0 +1,171 @@
+#include "swarmcare/scenario/simulation_setup.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "internal.h"
+#include "swarmcare/config/robot_config.h"
+
+namespace swarmcare::scenario {
+
+std::uint64_t DeriveSeed(std::uint64_t scenario_seed, SeedStream stream, int index) {
+  // SplitMix64 (Steele, Lea, Flood 2014) over a mix of the three inputs: distinct streams get
+  // statistically independent seeds, and seed 0 is as good as any other.
+  std::uint64_t z = scenario_seed ^ (static_cast<std::uint64_t>(stream) * 0x9E3779B97F4A7C15ULL) ^
+                    (static_cast<std::uint64_t>(static_cast<std::uint32_t>(index)) << 32);
+  for (int round = 0; round < 2; ++round) {
+    z += 0x9E3779B97F4A7C15ULL;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+  }
+  return z;
+}
+
+std::vector<Vec2> FormationSlotOffsets(Team::Formation formation, int size, double spacing_m) {
+  if (size < 1) throw std::invalid_argument("FormationSlotOffsets: team size must be ≥ 1");
+  std::vector<Vec2> offsets;
+  const double s = spacing_m;
+  const double cos30 = std::sqrt(3.0) / 2.0;
+  for (int k = 0; k < size; ++k) {
+    if (k == 0 || formation == Team::COLUMN) {
+      offsets.push_back({-(k + 1) * s, 0.0});
+      continue;
+    }
+    const int rank = (k + 1) / 2;
+    const double side = (k % 2 == 1) ? 1.0 : -1.0;  // odd: left, even: right
+    if (formation == Team::WEDGE) offsets.push_back({-s - rank * s * cos30, side * rank * s * 0.5});
+    else offsets.push_back({-s, side * rank * s});  // LINE_ABREAST
+  }
+  return offsets;
+}
+
+SimulationSetup ToSimulationSetup(const LoadedScenario& loaded) {
+  const Scenario& s = loaded.scenario;
+  SimulationSetup out;
+  out.name = s.name();
+  out.seed = s.run().seed();
+  out.scene = detail::SceneDescriptionOf(s);
+
+  const Person& person = s.person();
+  PersonSetup& p = out.person;
+  p.radius_m = person.radius_m();
+  p.height_m = person.height_m();
+  p.walk.speed_mps = person.speed_mps();
+  p.walk.max_turn_rate_radps = person.max_turn_rate_radps();
+  p.walk.corner_radius_m = person.corner_radius_m();
+  const Pose2D start = detail::PersonStartPose(s);
+  p.start_m = {start.x_m, start.y_m};
+  p.start_heading_rad = start.heading_rad;
+  if (person.has_random_walk()) {
+    p.random_walk = true;
+    p.plan = detail::RandomWalkParamsOf(person);
+    p.walk_seed = DeriveSeed(out.seed, SeedStream::kPersonWalk);
+  } else {
+    for (const Point& w : person.path().waypoints()) p.path_m.push_back(detail::ToVec(w));
+    p.walk.loop = person.path().loop();
+  }
+
+  out.social_force_seed = DeriveSeed(out.seed, SeedStream::kSocialForce);
+  for (const PasserBy& pb : s.passers_by()) {
+    world::PedestrianSpec spec;
+    spec.kind = world::BodyKind::kPasserBy;
+    spec.start_m = detail::ToVec(pb.start());
+    for (const Point& w : pb.waypoints()) spec.waypoints_m.push_back(detail::ToVec(w));
+    spec.desired_speed_mps = pb.speed_mps();
+    spec.radius_m = pb.radius_m();
+    spec.height_m = pb.height_m();
+    spec.inattentive = pb.inattentive();
+    spec.loop = pb.loop();
+    out.passers_by.push_back(spec);
+  }
+
+  out.team_size = s.team().size();
+  out.formation = s.team().formation();
+  out.spacing_m = s.team().spacing_m();
+  out.robot_start_poses = detail::RobotStartPoses(s);
+  const config::RobotConfig& rc = loaded.robot_config;
+  out.robot_radius_m = rc.body().body_radius_m();
+  out.robot_height_m = rc.body().body_height_m();
+
+  out.proximity.layout = config::ProximityLayoutOf(rc);
+  out.proximity.mount_height_m = rc.proximity().mount_height_m();
+  out.proximity.min_range_m = rc.proximity().range_min_m();
+  out.proximity.max_range_m = rc.proximity().range_max_m();
+  if (s.sensors().proximity().has_relative_sigma())
+    out.proximity.relative_sigma = s.sensors().proximity().relative_sigma();
+
+  const RfidNoise& rfid = s.sensors().rfid();
+  if (rfid.has_rate_hz()) out.rfid.rate_hz = rfid.rate_hz();
+  if (rfid.has_tag_pitch_m()) out.rfid.tag_pitch_m = rfid.tag_pitch_m();
+  if (rfid.has_read_jitter_m()) out.rfid.read_jitter_m = rfid.read_jitter_m();
+  if (rfid.has_miss_probability()) out.rfid.miss_probability = rfid.miss_probability();
+  if (rfid.has_person_sigma_m()) out.rfid.person_sigma_m = rfid.person_sigma_m();
+  if (rfid.has_person_dropout_probability())
+    out.rfid.person_dropout_probability = rfid.person_dropout_probability();
+
+  const EncoderNoise& enc = s.sensors().encoders();
+  if (enc.has_sigma_radps()) out.encoders.sigma_radps = enc.sigma_radps();
+  if (enc.has_slip_start_probability()) out.encoders.slip_start_probability = enc.slip_start_probability();
+  if (enc.has_slip_duration_s()) out.encoders.slip_duration_s = enc.slip_duration_s();
+  if (enc.has_max_slip_ratio()) out.encoders.max_slip_ratio = enc.max_slip_ratio();
+
+  out.kinect_enabled = s.sensors().kinect().enabled();
+  out.kinect = detail::KinectModelOf(s);
+
+  out.duration_s = s.run().duration_s();
+  out.tick_s = s.run().tick_s();
+  out.record_period_s = s.run().record_period_s();
+  out.lockstep = s.run().mode() == Run::LOCKSTEP;
+  out.criteria = CriteriaOf(s);
+  out.metrics_options = MetricsOptionsOf(s);
+  return out;
+}
+
+metrics::RecordingInfo RecordingInfoOf(const SimulationSetup& setup) {
+  metrics::RecordingInfo info;
+  info.name = setup.name;
+  info.robot_radius_m = setup.robot_radius_m;
+  info.robot_height_m = setup.robot_height_m;
+  info.person_radius_m = setup.person.radius_m;
+  for (const world::PedestrianSpec& spec : setup.passers_by) {
+    info.passer_by_radius_m.push_back(spec.radius_m);
+    info.passer_by_inattentive.push_back(spec.inattentive);
+  }
+  info.robot_count = setup.team_size;
+  info.passer_by_count = static_cast<int>(setup.passers_by.size());
+  return info;
+}
+
+namespace {
+std::variant<world::PathWalker, world::RandomWalker> MakeMotion(const SimulationSetup& setup,
+                                                                 const world::Scene& scene) {
+  const PersonSetup& p = setup.person;
+  if (p.random_walk)
+    return std::variant<world::PathWalker, world::RandomWalker>(
+        std::in_place_type<world::RandomWalker>, scene, p.start_m, p.walk, p.plan, p.walk_seed);
+  return std::variant<world::PathWalker, world::RandomWalker>(std::in_place_type<world::PathWalker>,
+                                                              p.path_m, p.walk);
+}
+}  // namespace
+
+PersonMotion::PersonMotion(const SimulationSetup& setup, const world::Scene& scene)
+    : motion_(MakeMotion(setup, scene)) {}
+
+void PersonMotion::Step(const world::Scene& scene, double dt_s) {
+  if (auto* path = std::get_if<world::PathWalker>(&motion_)) path->Step(dt_s);
+  else std::get<world::RandomWalker>(motion_).Step(scene, dt_s);
+}
+
+const world::PathWalker& PersonMotion::walker() const {
+  if (const auto* path = std::get_if<world::PathWalker>(&motion_)) return *path;
+  return std::get<world::RandomWalker>(motion_).walker();
+}
+
+const Pose2D& PersonMotion::pose() const { return walker().pose(); }
+Vec2 PersonMotion::velocity_mps() const { return walker().velocity_mps(); }
+bool PersonMotion::arrived() const {
+  return std::holds_alternative<world::PathWalker>(motion_) && walker().arrived();
+}
+
+}  // namespace swarmcare::scenario
