@@ -116,7 +116,8 @@ TEST(DepthSectorProcessor, NoisyWallWithinNoiseBoundAndFloorIsNoObstacle) {
 }
 
 TEST(DepthSectorProcessor, NoValidDataIsDistinctFromNoObstacle) {
-  // Floor only, but the camera looks up at the ceiling-less sky: nothing valid except a few pixels.
+  // No floor and a single 2 cm post: the outer sectors get no valid pixel at all ("no data"),
+  // which must not read as "clear".
   AnalyticScene scene;
   scene.floor = false;
   scene.boxes.push_back(Box{1.0, 1.2, -0.01, 0.01, 0.0, 0.5});  // a 2 cm post: a few valid pixels

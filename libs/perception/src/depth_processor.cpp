@@ -46,9 +46,9 @@ inline int Flag(bool condition) { return condition ? 1 : 0; }
 // code: low 3 bits the PixelLabel (0 invalid, 1 flying, 2 floor, 3 above, 4 beyond, 5 obstacle),
 // bits 4..7 inside proximity cone 0..3.
 void ClassifyRow(const RowConstants& constants, float ray_x, float ray_y, float ray_z, int cols,
-                 const float* __restrict depth_in, const float* __restrict left_in,
-                 const float* __restrict right_in, const float* __restrict up_in,
-                 const float* __restrict down_in, const float* __restrict column_term,
+                 const std::uint16_t* __restrict depth_in, const std::uint16_t* __restrict left_in,
+                 const std::uint16_t* __restrict right_in, const std::uint16_t* __restrict up_in,
+                 const std::uint16_t* __restrict down_in, const float* __restrict column_term,
                  const float* __restrict horizontal_scale, int* __restrict code_out,
                  float* __restrict x_out, float* __restrict y_out, float* __restrict range_out,
                  RowCounts* counts) {
@@ -70,11 +70,13 @@ void ClassifyRow(const RowConstants& constants, float ray_x, float ray_y, float 
   int valid = 0, kept = 0, floor = 0, above = 0, beyond = 0, obstacles = 0;
   int cone0 = 0, cone1 = 0, cone2 = 0, cone3 = 0;
   for (int c = 0; c < cols; ++c) {
-    const float depth = depth_in[c];
+    const float depth = static_cast<float>(depth_in[c]);
     const float tolerance = abs_tolerance + rel_tolerance * depth;
     const int is_valid = Flag(depth > 0.0f);
-    const int horizontal_ok = Flag(std::abs(depth - left_in[c]) <= tolerance) | Flag(std::abs(depth - right_in[c]) <= tolerance);
-    const int vertical_ok = Flag(std::abs(depth - up_in[c]) <= tolerance) | Flag(std::abs(depth - down_in[c]) <= tolerance);
+    const int horizontal_ok = Flag(std::abs(depth - static_cast<float>(left_in[c])) <= tolerance) |
+                              Flag(std::abs(depth - static_cast<float>(right_in[c])) <= tolerance);
+    const int vertical_ok = Flag(std::abs(depth - static_cast<float>(up_in[c])) <= tolerance) |
+                            Flag(std::abs(depth - static_cast<float>(down_in[c])) <= tolerance);
     const int is_kept = is_valid & ((horizontal_ok & vertical_ok) | keep_all);
     const float z_m = depth * metres_per_unit;
     const float a = column_term[c];
@@ -185,7 +187,8 @@ void DepthSectorProcessor::RebuildGeometry(const DepthFrame& frame, const Camera
   for (std::size_t c = 0; c < grid_cols_u_.size(); ++c) {
     column_term_[c] = static_cast<float>((grid_cols_u_[c] - in.cx_px) / in.fx_px);
   }
-  scratch_.assign(grid_cols_u_.size() * 8, 0.0f);
+  scratch_.assign(grid_cols_u_.size() * 3, 0.0f);
+  gathered_.assign(grid_cols_u_.size() * 5, 0);
   codes_.assign(grid_cols_u_.size(), 0);
   row_ray_.resize(grid_rows_v_.size() * 3);
   for (std::size_t r = 0; r < grid_rows_v_.size(); ++r) {
@@ -332,12 +335,12 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
   // full-resolution neighbours; classify branch-free (real frames have holes and noise
   // everywhere, so data-dependent branches would mispredict); then accumulate sectors, where only
   // kept pixels do work.
-  float* depth_row = scratch_.data();
-  float* left_row = depth_row + cols;
-  float* right_row = left_row + cols;
-  float* up_row = right_row + cols;
-  float* down_row = up_row + cols;
-  float* x_row = down_row + cols;
+  std::uint16_t* depth_row = gathered_.data();
+  std::uint16_t* left_row = depth_row + cols;
+  std::uint16_t* right_row = left_row + cols;
+  std::uint16_t* up_row = right_row + cols;
+  std::uint16_t* down_row = up_row + cols;
+  float* x_row = scratch_.data();
   float* y_row = x_row + cols;
   float* range_row = y_row + cols;
   int* code_row = codes_.data();

@@ -11,6 +11,11 @@
 // range histogram → k-th nearest point → nearest-cluster mean (see PerceptionSettings).
 // Real and simulated frames take exactly this path.
 //
+// Known limits: the Kinect sees nothing nearer than ≈ 0.5 m (those pixels are 0, i.e. holes), so
+// a sector can read kClear while an obstacle stands in its blind zone; the proximity sensors cover
+// that range and the fusion takes the nearer source. Negative obstacles (steps down) and roll of
+// the camera are not modelled (CameraMount has no roll).
+//
 // Not thread-safe (it keeps the previous stamp and the rate filters). Allocation-free per frame
 // once the geometry tables and the result's vectors have their size.
 #pragma once
@@ -84,7 +89,8 @@ class DepthSectorProcessor {
   float camera_pos_[3] = {0, 0, 0};
   std::vector<std::uint8_t> fine_sector_of_pixel_;  // per grid pixel, kSectorNone if outside
   std::vector<float> horizontal_scale_;             // per grid pixel: |ray_xy| per metre of depth
-  std::vector<float> scratch_;                      // one grid row: depth, 4 neighbours, x, y, range
+  std::vector<std::uint16_t> gathered_;             // one grid row: depth and its 4 neighbours
+  std::vector<float> scratch_;                      // one grid row: x, y, range
   std::vector<int> codes_;                          // one grid row: PixelLabel values
   double fine_first_bearing_rad_ = 0.0, fine_width_rad_ = 0.0;
   std::array<bool, kProximitySensorCount> proximity_visible_{};
