@@ -284,6 +284,16 @@ void AddPrimitive(const Primitive& p, const Camera& cam, const FrameGeometry& ge
           const double t2 = std::tan(d2);
           c.bounds[c.bound_count++] = MakeBound(-t2 * cp, -1.0, t2 * sp);
         }
+        // The body is met at horizontal distances s ∈ [d − r, d + r] and heights [z_min, z_max],
+        // so only by rays whose elevation slope lies between (z_min − h)/s and (z_max − h)/s for
+        // some such s (the loosest ends are kept). The per-column row bounds follow from it.
+        if (cp > 1e-6) {
+          const double d = Norm(rel);
+          const double s_near = std::max(d - p.radius_m, 1e-9), s_far = d + p.radius_m;
+          c.slope_bounded = true;
+          c.slope_lo = c.z_lo_rel / (c.z_lo_rel < 0.0 ? s_near : s_far);
+          c.slope_hi = c.z_hi_rel / (c.z_hi_rel > 0.0 ? s_near : s_far);
+        }
       }
       cylinders->push_back(c);
       return;
@@ -550,6 +560,17 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
       int v_lo = 0, v_hi = H - 1;
       if (c.bound_count > 0) {
         RowInterval(c.bounds, c.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
+        if (c.slope_bounded) {
+          // Dz(yn) = −sin θ − yn·cos θ must lie in [slope_lo, slope_hi]·|D_h|, and |D_h| lies in
+          // [dh_lo, dh_hi] along the column; keep the loosest products.
+          const double dh_lo = std::hypot(geo.df_min, xn), dh_hi = std::hypot(geo.df_max, xn);
+          const double dz_min = c.slope_lo * (c.slope_lo < 0.0 ? dh_hi : dh_lo);
+          const double dz_max = c.slope_hi * (c.slope_hi > 0.0 ? dh_hi : dh_lo);
+          // Dz ≥ dz_min ⇔ yn ≤ (−sin θ − dz_min)/cos θ, Dz ≤ dz_max ⇔ yn ≥ (−sin θ − dz_max)/cos θ.
+          const double yn_hi = (-sp - dz_min) / cp, yn_lo = (-sp - dz_max) / cp;
+          v_hi = std::min(v_hi, static_cast<int>(std::floor(std::min(cy + fy * yn_hi, 1e7))));
+          v_lo = std::max(v_lo, static_cast<int>(std::ceil(std::max(cy + fy * yn_lo, -1e7))));
+        }
         v_lo = std::max(0, v_lo - 1);
         v_hi = std::min(H - 1, v_hi + 1);
       }

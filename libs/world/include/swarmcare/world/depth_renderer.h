@@ -92,6 +92,9 @@ struct CylinderRecord {
   double inv_cap_dz = 0.0;  // 1 / (z_cap − h)
   RowBound bounds[2];
   int bound_count = 0;
+  // Elevation slopes (dz per horizontal metre) between which a ray can meet the body at all.
+  bool slope_bounded = false;
+  double slope_lo = 0.0, slope_hi = 0.0;
   int column_lo = 0, column_hi = -1;
 };
 }  // namespace detail
