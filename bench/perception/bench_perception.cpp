@@ -8,6 +8,7 @@
 #include <string>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "../../tests/perception/analytic_scene.h"
 #include "swarmcare/perception/depth_processor.h"
@@ -90,6 +91,19 @@ void BM_CvCopyTo(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CvCopyTo);
+
+// For the record: an OpenCV 3×3 median filter of the same frame (the textbook speckle filter),
+// which alone would exceed the budget; perception uses a neighbour-consistency test instead.
+void BM_CvMedianBlur3(benchmark::State& state) {
+  DepthFrame frame = RealFrame();
+  const cv::Mat source(frame.height, frame.width, CV_16UC1, frame.data.data());
+  cv::Mat target;
+  for (auto _ : state) {
+    cv::medianBlur(source, target, 3);
+    benchmark::DoNotOptimize(target.data);
+  }
+}
+BENCHMARK(BM_CvMedianBlur3)->Unit(benchmark::kMicrosecond);
 
 // Steady state of a robot: same mount every frame (geometry cached), new stamps.
 void RunPerception(benchmark::State& state, DepthFrame frame, int processing_width_px) {
