@@ -5,7 +5,7 @@
 // deadline misses are counted, and a failing C call throws with dds_strretcode text.
 //
 // DDS domain ids used by this suite: 100-129 (other suites: pick another range).
-//   100-115  typed Bus semantics tests (DdsBus instantiation), one id per test (0-11 used)
+//   100-115  typed Bus semantics tests (DdsBus instantiation), one id per test (0-12 used)
 //   116-129  DDS-only tests, one id per test (116-124 used; 123-124 inside network namespaces)
 // Every participant uses deploy/cyclonedds/loopback.xml (127.0.0.1 only, no multicast).
 #include <gtest/gtest.h>
@@ -417,6 +417,33 @@ TYPED_TEST(BusSemantics, SameRobotIdInTwoTeamsStaysTwoInstances) {
   const auto samples = this->TakeAtLeast(*all, 2);
   ASSERT_EQ(samples.size(), 2u);  // keep-last-1 per (team_id, robot_id), not per robot_id
   EXPECT_NE(samples[0].data.team_id, samples[1].data.team_id);
+}
+
+TYPED_TEST(BusSemantics, WaitSetWakesOnAnyAttachedReader) {
+  auto bus = this->MakeBus(12);
+  auto poses = bus->template CreateReader<msgs::RobotPose>(Partition::Team(1));
+  auto scans = bus->template CreateReader<msgs::ObstacleScan>(Partition::Team(1));
+  auto waitset = bus->CreateWaitSet();
+  waitset->Attach(*poses);
+  waitset->Attach(*scans);
+  const auto start = Clock::now();
+  EXPECT_FALSE(waitset->Wait(50ms));
+  EXPECT_GE(Clock::now() - start, 45ms);
+
+  auto scan_writer = bus->template CreateWriter<msgs::ObstacleScan>(Partition::Team(1));
+  ASSERT_TRUE(scan_writer->WaitForReaders(1, this->kWait));
+  msgs::ObstacleScan scan;
+  scan.team_id = 1;
+  scan_writer->Write(scan);
+  EXPECT_TRUE(waitset->Wait(this->kWait + 10ms));
+  EXPECT_TRUE(poses->Take().empty());
+  EXPECT_EQ(scans->Take().size(), 1u);
+  EXPECT_FALSE(waitset->Wait(0ms));  // nothing unread any more
+
+  // A reader of another bus (another InProcessBus, or another implementation) is refused.
+  InProcessBus other_bus;
+  auto foreign = other_bus.CreateReader<msgs::RobotPose>(Partition::Team(1));
+  EXPECT_THROW(waitset->Attach(*foreign), std::invalid_argument);
 }
 
 TYPED_TEST(BusSemantics, WaitForDataTimesOut) {

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -125,14 +126,23 @@ class DdsWriter final : public Writer<M> {
   Entity writer_;
 };
 
+// What a DdsWaitSet needs from any typed reader.
+class DdsReaderHandles {
+ public:
+  virtual ~DdsReaderHandles() = default;
+  virtual dds_entity_t unread_condition() const = 0;
+  virtual dds_entity_t participant() const = 0;
+};
+
 template <class M>
-class DdsReader final : public Reader<M> {
+class DdsReader final : public Reader<M>, public DdsReaderHandles {
  public:
   DdsReader(TopicId id, dds_entity_t participant, dds_entity_t subscriber, dds_entity_t topic,
             const QosPolicy& policy, const ReaderOptions& options)
       : id_(id),
         on_liveliness_changed_(options.on_liveliness_changed),
         on_deadline_missed_(options.on_deadline_missed),
+        participant_(participant),
         waitset_(participant) {
     const auto qos = dds::MakeQos(policy);
     dds_listener_t* listener = dds_create_listener(this);
@@ -145,8 +155,12 @@ class DdsReader final : public Reader<M> {
     // Triggers while samples not yet read or taken are held; deleted with the reader.
     const dds_entity_t unread = dds_create_readcondition(
         reader_.get(), DDS_NOT_READ_SAMPLE_STATE | DDS_ANY_VIEW_STATE | DDS_ANY_INSTANCE_STATE);
-    waitset_.Attach(Check(unread, "dds_create_readcondition"));
+    unread_condition_ = Check(unread, "dds_create_readcondition");
+    waitset_.Attach(unread_condition_);
   }
+
+  dds_entity_t unread_condition() const override { return unread_condition_; }
+  dds_entity_t participant() const override { return participant_; }
 
   ~DdsReader() override { reader_.Reset(); }  // waits for a running listener, then no more
 
@@ -258,8 +272,29 @@ class DdsReader final : public Reader<M> {
   std::atomic<std::uint64_t> liveliness_lost_events_{0};
   std::atomic<std::uint64_t> deadline_missed_total_{0};
   MatchWaiter match_;
+  dds_entity_t participant_;
   dds::WaitSet waitset_;
   Entity reader_;
+  dds_entity_t unread_condition_ = 0;  // child of reader_
+};
+
+class DdsWaitSet final : public ReaderWaitSet {
+ public:
+  explicit DdsWaitSet(dds_entity_t participant) : participant_(participant), waitset_(participant) {}
+
+  void Attach(ReaderBase& reader) override {
+    const auto* handles = dynamic_cast<const DdsReaderHandles*>(&reader);
+    if (handles == nullptr || handles->participant() != participant_) {
+      throw std::invalid_argument("ReaderWaitSet::Attach: reader of another bus");
+    }
+    waitset_.Attach(handles->unread_condition());
+  }
+
+  bool Wait(Duration timeout) override { return waitset_.Wait(timeout) > 0; }
+
+ private:
+  dds_entity_t participant_;
+  dds::WaitSet waitset_;
 };
 
 }  // namespace
@@ -320,6 +355,10 @@ DdsBus::~DdsBus() = default;
 std::uint32_t DdsBus::domain_id() const { return impl_->participant.domain_id(); }
 
 std::int32_t DdsBus::participant_handle() const { return impl_->participant.get(); }
+
+std::unique_ptr<ReaderWaitSet> DdsBus::CreateWaitSet() {
+  return std::make_unique<DdsWaitSet>(impl_->participant.get());
+}
 
 std::unique_ptr<WriterBase> DdsBus::CreateWriterFor(TopicId id, const Partition& partition,
                                                     const WriterOptions& options) {

@@ -8,6 +8,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -39,6 +40,7 @@ bool WaitUntil(std::condition_variable& cv, std::unique_lock<std::mutex>& lock, 
 }  // namespace
 
 class ReaderNode;
+class InProcessCore;
 
 struct EndpointInfo {
   std::uint64_t id = 0;
@@ -67,6 +69,9 @@ class ReaderNode {
   virtual void UnmatchWriter(const EndpointInfo& writer, Pending& pending) = 0;
   virtual void Deliver(const void* sample, const SampleInfo& info, const EndpointInfo& writer,
                        Pending& pending) = 0;
+  // Called with the bus mutex held.
+  virtual bool HasUnreadLocked() const = 0;
+  virtual const InProcessCore* core() const = 0;
 };
 
 class InProcessCore {
@@ -310,6 +315,9 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
     return matched_writers_.contains(writer_id);
   }
 
+  bool HasUnreadLocked() const override { return unread_ > 0; }
+  const InProcessCore* core() const override { return core_.get(); }
+
   void MatchWriter(const EndpointInfo& writer, Pending& pending) override {
     matched_writers_.insert(writer.id);
     NotifyLiveliness(+1, pending);
@@ -377,8 +385,40 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
   ReaderStatus status_;
 };
 
+class InProcessWaitSet final : public ReaderWaitSet {
+ public:
+  explicit InProcessWaitSet(std::shared_ptr<InProcessCore> core) : core_(std::move(core)) {}
+
+  void Attach(ReaderBase& reader) override {
+    auto* node = dynamic_cast<ReaderNode*>(&reader);
+    if (node == nullptr || node->core() != core_.get()) {
+      throw std::invalid_argument("ReaderWaitSet::Attach: reader of another bus");
+    }
+    std::lock_guard lock(core_->mutex);
+    readers_.push_back(node);
+  }
+
+  bool Wait(Duration timeout) override {
+    std::unique_lock lock(core_->mutex);
+    return WaitUntil(core_->changed, lock, timeout, [&] {
+      for (const ReaderNode* reader : readers_) {
+        if (reader->HasUnreadLocked()) return true;
+      }
+      return false;
+    });
+  }
+
+ private:
+  std::shared_ptr<InProcessCore> core_;
+  std::vector<ReaderNode*> readers_;
+};
+
 }  // namespace
 }  // namespace detail
+
+std::unique_ptr<ReaderWaitSet> InProcessBus::CreateWaitSet() {
+  return std::make_unique<detail::InProcessWaitSet>(core_);
+}
 
 InProcessBus::InProcessBus() : InProcessBus(Options{}) {}
 

@@ -133,9 +133,23 @@ class Writer : public WriterBase {
   virtual void Write(const T& sample) = 0;
 };
 
+// Waits on several readers at once (e.g. a lockstep node waiting until every input of tick k
+// arrived, or a service core waiting for whichever input comes first). Attached readers must
+// outlive the waitset and come from the same bus.
+class ReaderWaitSet {
+ public:
+  virtual ~ReaderWaitSet() = default;
+  // Throws std::invalid_argument for a reader of another bus implementation.
+  virtual void Attach(ReaderBase& reader) = 0;
+  // True as soon as any attached reader holds samples not yet read or taken; false after timeout.
+  virtual bool Wait(Duration timeout) = 0;
+};
+
 class Bus {
  public:
   virtual ~Bus() = default;
+
+  virtual std::unique_ptr<ReaderWaitSet> CreateWaitSet() = 0;
 
   // A writer of topic T in `partition`. Throws std::invalid_argument if the partition does not
   // fit the topic's scope (team topics: Partition::Team; SimTick: Partition::Simulation) or is

@@ -40,6 +40,8 @@ class DdsBus final : public Bus {
   // The raw participant handle (dds_entity_t), for code that needs the C API directly.
   std::int32_t participant_handle() const;
 
+  std::unique_ptr<ReaderWaitSet> CreateWaitSet() override;
+
  protected:
   std::unique_ptr<WriterBase> CreateWriterFor(TopicId id, const Partition& partition,
                                               const WriterOptions& options) override;

@@ -36,6 +36,8 @@ class InProcessBus final : public Bus {
   InProcessBus(const InProcessBus&) = delete;
   InProcessBus& operator=(const InProcessBus&) = delete;
 
+  std::unique_ptr<ReaderWaitSet> CreateWaitSet() override;
+
  protected:
   std::unique_ptr<WriterBase> CreateWriterFor(TopicId id, const Partition& partition,
                                               const WriterOptions& options) override;
