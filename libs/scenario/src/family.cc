@@ -98,7 +98,6 @@ class Drawer {
       if (!PlaceTables(&s, &table_rng)) continue;
       const world::Scene scene(detail::SceneDescriptionOf(s));
       if (!PlanWalk(&s, scene, attempt)) continue;
-      if (!TablesClearOfRobotStarts(s)) continue;
       if (!PlacePassersBy(&s, scene, attempt)) continue;
       if (!ValidateScenario(s, "family", robot_radius_m_, robot_height_m_).empty()) continue;
       LoadedScenario out = family_.base;
@@ -163,33 +162,46 @@ class Drawer {
     return true;
   }
 
-  // The random walk written out as a path long enough for the run.
+  // The random walk written out as a path long enough for the run. The first leg fixes where the
+  // robots start (behind the person, along it), so it is redrawn until their starts keep the gap
+  // to the tables, before the rest of the walk is planned.
   bool PlanWalk(Scenario* s, const world::Scene& scene, int attempt) {
+    constexpr int kFirstLegTries = 16;
     const Person& person = s->person();
     const RandomWalk walk = person.random_walk();
-    world::RandomWalkPlanner planner(detail::RandomWalkParamsOf(person),
-                                     DeriveSeed(seed_, SeedStream::kFamilyWalk, attempt));
     const Vec2 start = ToVec(walk.start());
-    if (!planner.IsPositionClear(scene, start)) return false;
     const double needed_m = 1.3 * person.speed_mps() * s->run().duration_s() + 5.0;
-    Path path;
-    *path.add_waypoints() = MakePoint(start);
-    walk_ = {start};
-    double length = 0.0;
-    Vec2 from = start;
-    try {
-      while (length < needed_m) {
-        const Vec2 next = planner.Next(scene, from);
-        length += Norm(next - from);
-        *path.add_waypoints() = MakePoint(next);
-        walk_.push_back(next);
-        from = next;
+    for (int first_leg = 0; first_leg < kFirstLegTries; ++first_leg) {
+      world::RandomWalkPlanner planner(
+          detail::RandomWalkParamsOf(person),
+          DeriveSeed(seed_, SeedStream::kFamilyWalk, attempt * kFirstLegTries + first_leg));
+      if (!planner.IsPositionClear(scene, start)) return false;
+      try {
+        Path path;
+        *path.add_waypoints() = MakePoint(start);
+        walk_ = {start};
+        Vec2 from = start;
+        double length = 0.0;
+        while (length < needed_m) {
+          const Vec2 next = planner.Next(scene, from);
+          length += Norm(next - from);
+          *path.add_waypoints() = MakePoint(next);
+          walk_.push_back(next);
+          from = next;
+          if (walk_.size() == 2) {
+            Scenario probe = *s;
+            *probe.mutable_person()->mutable_path() = path;
+            if (!TablesClearOfRobotStarts(probe)) break;
+          }
+        }
+        if (length < needed_m) continue;
+        *s->mutable_person()->mutable_path() = path;  // replaces the random walk (oneof)
+        return true;
+      } catch (const std::runtime_error&) {
+        return false;
       }
-    } catch (const std::runtime_error&) {
-      return false;
     }
-    *s->mutable_person()->mutable_path() = path;  // replaces the random walk (oneof)
-    return true;
+    return false;
   }
 
   bool TablesClearOfRobotStarts(const Scenario& s) {
