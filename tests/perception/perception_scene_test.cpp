@@ -159,6 +159,37 @@ TEST(PerceptionOnRenderedScenes, StaticWallWhileDrivingRawVersusCompensated) {
   }
 }
 
+// Turning on the spot (ω = 0.5 rad/s) in front of a wall: the off-centre sensors swing towards
+// (sensor 1, right) or away from (sensor 2, left) the wall, ḋ_raw = ∓L·ω·(cos φ ∓ sin φ) ≈ ∓0.07
+// m/s, and the yaw term of ḋ_ego cancels it.
+TEST(PerceptionOnRenderedScenes, TurningInPlaceYawTermCancelsMountSwing) {
+  const world::Scene scene = WallScene(2.5);
+  world::DepthRenderer renderer(world::KinectModel{}, 19);
+  DepthSectorProcessor processor;
+  const double yaw_rate_radps = 0.5;
+  const EgoMotion turning{0.0, yaw_rate_radps, true};
+  DepthFrame frame;
+  PerceptionResult result;
+  double heading_rad = 0.0;
+  for (int k = 0; k <= 9; ++k) {
+    const double t = k / 30.0;
+    heading_rad = yaw_rate_radps * t;
+    renderer.Render(scene, Pose2D{0.0, 0.0, heading_rad}, RobotKinect(), t, &frame);
+    processor.Process(frame, RobotKinect(), turning, &result);
+    ASSERT_TRUE(result.ok());
+  }
+  // Sensor mount (0.15, ∓0.15) in the world: x = 0.15·cos φ ± 0.15·sin φ; range = 2.5 − x.
+  const double swing_mps = 0.15 * yaw_rate_radps;
+  const double expected_raw[2] = {-swing_mps * (std::cos(heading_rad) - std::sin(heading_rad)),
+                                  swing_mps * (std::cos(heading_rad) + std::sin(heading_rad))};
+  for (int i : {1, 2}) {
+    const SectorReading& sector = result.proximity_sectors[static_cast<std::size_t>(i)];
+    ASSERT_TRUE(sector.rate_valid && sector.compensated_rate_valid);
+    EXPECT_NEAR(sector.approach_rate_raw_mps, expected_raw[i - 1], 0.03) << "sensor " << i;
+    EXPECT_NEAR(sector.approach_rate_compensated_mps, 0.0, 0.03) << "sensor " << i;
+  }
+}
+
 TEST(PerceptionOnRenderedScenes, InvalidFramesRejectedWithTheRightError) {
   world::DepthRenderer renderer(world::KinectModel{}, 17);
   DepthFrame good;
