@@ -72,7 +72,7 @@ struct PerceptionSettings {
   // Flying-pixel / speckle test on the raw image: a pixel is kept only if a horizontal and a
   // vertical neighbour both agree with it within abs + rel·depth. Mixed pixels at depth edges
   // agree with neither side. abs in [0, 0.1] m, rel in [0, 0.25] (within these a missing (0)
-  // neighbour never agrees for depths above 0.4 m). reject_flying_pixels = false keeps every
+  // neighbour never agrees for depths above 0.14 m). reject_flying_pixels = false keeps every
   // valid pixel (diagnostics only).
   double flying_abs_tolerance_m = 0.02;
   double flying_rel_tolerance = 0.04;
