@@ -83,6 +83,24 @@ TEST(DepthSectorProcessor, NoiselessWallAheadReadsTwoMetresInFrontSectors) {
   EXPECT_GT(result.fine_sectors.back().centre_bearing_rad, 0.0);
 }
 
+// A camera turned to the right (yaw −90°) covers sensor 0's sector instead of 1 and 2: sector
+// visibility follows the mount, nothing is hard-wired to "front".
+TEST(DepthSectorProcessor, CameraTurnedRightCoversTheRightSensorSector) {
+  CameraMount right = RobotKinect();
+  right.yaw_rad = -kPi / 2.0;
+  AnalyticScene scene;
+  scene.boxes.push_back(Box{-3.0, 3.0, -0.15 - 1.0 - 0.2, -0.15 - 1.0, 0.0, 2.5});  // 1 m right of sensor 0
+  DepthSectorProcessor processor;
+  const PerceptionResult result = processor.Process(RenderAnalytic(scene, {}, right, 0.0), right);
+  ASSERT_TRUE(result.ok());
+  ASSERT_EQ(result.proximity_sectors[0].status, SectorStatus::kObstacle);
+  EXPECT_NEAR(result.proximity_sectors[0].range_m, 1.0, 0.01);
+  for (int i : {1, 2, 3}) {
+    EXPECT_EQ(result.proximity_sectors[static_cast<std::size_t>(i)].status, SectorStatus::kOutsideFieldOfView) << i;
+  }
+  EXPECT_NEAR(result.fine_sectors[4].centre_bearing_rad, -kPi / 2.0, 0.1);
+}
+
 TEST(DepthSectorProcessor, NoisyWallWithinNoiseBoundAndFloorIsNoObstacle) {
   AnalyticCamera camera;
   camera.noise_at_1m_m = 0.0015;
