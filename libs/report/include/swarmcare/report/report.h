@@ -1,0 +1,101 @@
+// Reports of runs: a text table, JSON (nlohmann-json; round-trips through RunMetricsFromJson),
+// CSV of the time series, trajectory plots as PNG and the Figure-10-style panel of the eight
+// setups (OpenCV drawing).
+//
+// Plot conventions (the paper's Figures 8 and 10): person green, leader red, followers blue (a
+// robot's trail takes the colour of its role at each sample), passers-by grey; walls black;
+// dining tables light brown with their legs drawn, low tables dark orange-brown and hatched;
+// boxes dark grey; starts are hollow circles, ends filled squares; collisions are magenta crosses
+// (robot-caused) or orange crosses (a passer-by walked into a stopped robot, other contacts).
+// World frame x right, y up; to scale (pixels_per_m), with a 1 m scale bar, a legend and a title.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include <iosfwd>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "swarmcare/metrics/metrics.h"
+#include "swarmcare/metrics/recording.h"
+#include "swarmcare/world/scene.h"
+
+namespace swarmcare::report {
+
+// The paper's colours, BGR (OpenCV order).
+inline const cv::Scalar kPersonColour{0, 170, 0};
+inline const cv::Scalar kLeaderColour{0, 0, 230};
+inline const cv::Scalar kFollowerColour{230, 0, 0};
+inline const cv::Scalar kPasserByColour{140, 140, 140};
+inline const cv::Scalar kUnassignedColour{160, 110, 60};
+inline const cv::Scalar kDiningTableColour{150, 190, 225};
+inline const cv::Scalar kLowTableColour{40, 90, 170};
+inline const cv::Scalar kRobotCollisionColour{255, 0, 255};
+inline const cv::Scalar kOtherContactColour{0, 140, 255};
+
+// ---- Text and data ------------------------------------------------------------------------------
+
+// One run: a row per robot (following error, clearances, ripple, collisions, modes) and the
+// team's line (formation health, criteria, PASS/FAIL with the first failed criterion).
+std::string FormatRunTable(const metrics::RunMetrics& run);
+
+// Several runs, one row each (the main job's summary): setup, robot-caused collisions, passer-by
+// contacts, min clearance to people, mean/max following error, ripple, pass.
+std::string FormatSummaryTable(std::span<const metrics::RunMetrics> runs);
+
+// Everything in RunMetrics except `series`. Infinite clearances (nothing to measure) are null.
+nlohmann::json ToJson(const metrics::RunMetrics& run);
+// Inverse of ToJson. Throws nlohmann::json::exception on a missing or mistyped member.
+metrics::RunMetrics RunMetricsFromJson(const nlohmann::json& json);
+
+// Writes ToJson(run) indented. Throws std::runtime_error if the file cannot be written.
+void WriteJson(const std::string& path, const metrics::RunMetrics& run);
+
+// One row per sample: time, person pose, per robot pose/speed/mode/role/following error/
+// clearances/lateral deviation, per passer-by position, formation health. Needs the metrics'
+// series (MetricsOptions::keep_time_series); throws std::invalid_argument if it does not match.
+void WriteTimeSeriesCsv(std::ostream& out, const metrics::Recording& recording,
+                        const metrics::RunMetrics& run);
+void WriteTimeSeriesCsv(const std::string& path, const metrics::Recording& recording,
+                        const metrics::RunMetrics& run);
+
+// ---- Plots --------------------------------------------------------------------------------------
+
+struct PlotOptions {
+  double pixels_per_m = 80.0;
+  int margin_px = 40;
+  std::string title;     // default: the recording's name
+  bool legend = true;
+  double font_scale = 0.5;
+};
+
+// The trajectory plot of one run. `run` (optional) supplies the collisions to mark.
+// Throws std::invalid_argument on an empty recording or a non-positive scale.
+cv::Mat RenderTrajectory(const metrics::Recording& recording, const world::SceneDescription& scene,
+                         const metrics::RunMetrics* run, const PlotOptions& options = {});
+
+// Throws std::runtime_error if the PNG cannot be written.
+void WritePng(const std::string& path, const cv::Mat& image);
+void WriteTrajectoryPng(const std::string& path, const metrics::Recording& recording,
+                        const world::SceneDescription& scene, const metrics::RunMetrics* run,
+                        const PlotOptions& options = {});
+
+// One panel of the Figure-10 figure.
+struct PanelEntry {
+  std::string title;  // e.g. "(a) no obstacles"
+  const metrics::Recording* recording = nullptr;
+  const world::SceneDescription* scene = nullptr;
+  const metrics::RunMetrics* run = nullptr;  // optional
+};
+
+// The panels in a grid (`columns` wide, row-major, like the paper's Figure 10 for a … h), one
+// shared legend and scale bar, and a title. Throws std::invalid_argument without entries or with
+// a null recording/scene.
+cv::Mat RenderPanel(std::span<const PanelEntry> entries, const std::string& title,
+                    int columns = 2, double pixels_per_m = 45.0);
+void WritePanelPng(const std::string& path, std::span<const PanelEntry> entries,
+                   const std::string& title, int columns = 2, double pixels_per_m = 45.0);
+
+}  // namespace swarmcare::report

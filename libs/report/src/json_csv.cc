@@ -1,0 +1,202 @@
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <ostream>
+#include <stdexcept>
+
+#include "swarmcare/report/report.h"
+
+namespace swarmcare::report {
+
+namespace {
+
+using nlohmann::json;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// JSON has no infinity: an infinite clearance ("nothing to measure") is written as null.
+json Number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+double NumberOf(const json& j) { return j.is_null() ? kInf : j.get<double>(); }
+
+json RobotJson(const metrics::RobotMetrics& m) {
+  json modes = json::object();
+  for (int i = 0; i < metrics::kRobotModeCount; ++i)
+    modes[metrics::RobotModeName(static_cast<metrics::RobotMode>(i))] = m.time_in_mode_s[static_cast<std::size_t>(i)];
+  return {{"mean_following_error_m", m.mean_following_error_m},
+          {"max_following_error_m", m.max_following_error_m},
+          {"min_clearance_obstacles_m", Number(m.min_clearance_obstacles_m)},
+          {"min_clearance_person_m", Number(m.min_clearance_person_m)},
+          {"min_clearance_passers_by_m", Number(m.min_clearance_passers_by_m)},
+          {"min_clearance_robots_m", Number(m.min_clearance_robots_m)},
+          {"ripple_rms_m", m.ripple_rms_m},
+          {"max_lateral_deviation_m", m.max_lateral_deviation_m},
+          {"time_in_mode_s", modes},
+          {"target_lost_s", m.target_lost_s},
+          {"robot_caused_collisions", m.robot_caused_collisions},
+          {"passer_by_contacts", m.passer_by_contacts},
+          {"other_contacts", m.other_contacts}};
+}
+
+metrics::RobotMetrics RobotFromJson(const json& j) {
+  metrics::RobotMetrics m;
+  m.mean_following_error_m = j.at("mean_following_error_m").get<double>();
+  m.max_following_error_m = j.at("max_following_error_m").get<double>();
+  m.min_clearance_obstacles_m = NumberOf(j.at("min_clearance_obstacles_m"));
+  m.min_clearance_person_m = NumberOf(j.at("min_clearance_person_m"));
+  m.min_clearance_passers_by_m = NumberOf(j.at("min_clearance_passers_by_m"));
+  m.min_clearance_robots_m = NumberOf(j.at("min_clearance_robots_m"));
+  m.ripple_rms_m = j.at("ripple_rms_m").get<double>();
+  m.max_lateral_deviation_m = j.at("max_lateral_deviation_m").get<double>();
+  for (int i = 0; i < metrics::kRobotModeCount; ++i)
+    m.time_in_mode_s[static_cast<std::size_t>(i)] =
+        j.at("time_in_mode_s").at(metrics::RobotModeName(static_cast<metrics::RobotMode>(i))).get<double>();
+  m.target_lost_s = j.at("target_lost_s").get<double>();
+  m.robot_caused_collisions = j.at("robot_caused_collisions").get<int>();
+  m.passer_by_contacts = j.at("passer_by_contacts").get<int>();
+  m.other_contacts = j.at("other_contacts").get<int>();
+  return m;
+}
+
+template <typename Enum, int Count>
+Enum EnumFromName(const std::string& name, const char* (*namer)(Enum), const char* what) {
+  for (int i = 0; i < Count; ++i)
+    if (name == namer(static_cast<Enum>(i))) return static_cast<Enum>(i);
+  throw std::invalid_argument(std::string("report: unknown ") + what + " '" + name + "'");
+}
+
+}  // namespace
+
+json ToJson(const metrics::RunMetrics& run) {
+  json robots = json::array();
+  for (const metrics::RobotMetrics& m : run.robots) robots.push_back(RobotJson(m));
+  json collisions = json::array();
+  for (const metrics::CollisionEvent& e : run.collisions)
+    collisions.push_back({{"robot", e.robot},
+                          {"start_time_s", e.start_time_s},
+                          {"duration_s", e.duration_s},
+                          {"what", metrics::ContactKindName(e.what)},
+                          {"what_index", e.what_index},
+                          {"max_penetration_m", e.max_penetration_m},
+                          {"cause", metrics::CollisionCauseName(e.cause)}});
+  json stops = json::array();
+  for (const metrics::ProtectiveStopEvent& e : run.protective_stops)
+    stops.push_back({{"robot", e.robot},
+                     {"passer_by", e.passer_by},
+                     {"enter_time_s", e.enter_time_s},
+                     {"stopped", e.stopped},
+                     {"reaction_time_s", e.reaction_time_s},
+                     {"inside_duration_s", e.inside_duration_s},
+                     {"left", e.left}});
+  json intervals = json::array();
+  for (const metrics::Interval& i : run.team.unhealthy_intervals)
+    intervals.push_back({{"start_time_s", i.start_time_s}, {"end_time_s", i.end_time_s}});
+  json criteria = json::array();
+  for (const metrics::CriterionResult& c : run.criteria)
+    criteria.push_back({{"name", c.name}, {"limit", c.limit}, {"measured", Number(c.measured)}, {"passed", c.passed}});
+  return {{"name", run.name},
+          {"duration_s", run.duration_s},
+          {"sample_count", run.sample_count},
+          {"passed", run.passed},
+          {"first_failure", run.FirstFailure()},
+          {"robots", robots},
+          {"team", {{"formation_health", run.team.formation_health}, {"unhealthy_intervals", intervals}}},
+          {"collisions", collisions},
+          {"protective_stops", stops},
+          {"criteria", criteria}};
+}
+
+metrics::RunMetrics RunMetricsFromJson(const json& j) {
+  metrics::RunMetrics run;
+  run.name = j.at("name").get<std::string>();
+  run.duration_s = j.at("duration_s").get<double>();
+  run.sample_count = j.at("sample_count").get<int>();
+  run.passed = j.at("passed").get<bool>();
+  for (const json& r : j.at("robots")) run.robots.push_back(RobotFromJson(r));
+  run.team.formation_health = j.at("team").at("formation_health").get<double>();
+  for (const json& i : j.at("team").at("unhealthy_intervals"))
+    run.team.unhealthy_intervals.push_back({i.at("start_time_s").get<double>(), i.at("end_time_s").get<double>()});
+  for (const json& c : j.at("collisions")) {
+    metrics::CollisionEvent e;
+    e.robot = c.at("robot").get<int>();
+    e.start_time_s = c.at("start_time_s").get<double>();
+    e.duration_s = c.at("duration_s").get<double>();
+    e.what = EnumFromName<metrics::ContactKind, 6>(c.at("what").get<std::string>(), metrics::ContactKindName,
+                                                   "contact kind");
+    e.what_index = c.at("what_index").get<int>();
+    e.max_penetration_m = c.at("max_penetration_m").get<double>();
+    e.cause = EnumFromName<metrics::CollisionCause, 3>(c.at("cause").get<std::string>(),
+                                                       metrics::CollisionCauseName, "collision cause");
+    run.collisions.push_back(e);
+  }
+  for (const json& s : j.at("protective_stops")) {
+    metrics::ProtectiveStopEvent e;
+    e.robot = s.at("robot").get<int>();
+    e.passer_by = s.at("passer_by").get<int>();
+    e.enter_time_s = s.at("enter_time_s").get<double>();
+    e.stopped = s.at("stopped").get<bool>();
+    e.reaction_time_s = s.at("reaction_time_s").get<double>();
+    e.inside_duration_s = s.at("inside_duration_s").get<double>();
+    e.left = s.at("left").get<bool>();
+    run.protective_stops.push_back(e);
+  }
+  for (const json& c : j.at("criteria"))
+    run.criteria.push_back({c.at("name").get<std::string>(), c.at("limit").get<double>(),
+                            NumberOf(c.at("measured")), c.at("passed").get<bool>()});
+  return run;
+}
+
+void WriteJson(const std::string& path, const metrics::RunMetrics& run) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << ToJson(run).dump(2) << "\n";
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+void WriteTimeSeriesCsv(std::ostream& out, const metrics::Recording& recording, const metrics::RunMetrics& run) {
+  const std::size_t n = recording.samples.size();
+  const std::size_t robots = static_cast<std::size_t>(recording.info.robot_count);
+  const metrics::TimeSeries& s = run.series;
+  if (s.time_s.size() != n || s.following_error_m.size() != robots || s.formation_healthy.size() != n)
+    throw std::invalid_argument("report: the metrics' time series does not match the recording "
+                                "(compute them with MetricsOptions::keep_time_series)");
+  out << "time_s,person_x_m,person_y_m,person_heading_rad";
+  for (std::size_t r = 0; r < robots; ++r) {
+    const std::string p = "robot" + std::to_string(r) + "_";
+    out << ',' << p << "x_m," << p << "y_m," << p << "heading_rad," << p << "speed_mps," << p << "mode," << p
+        << "role," << p << "following_error_m," << p << "clearance_obstacles_m," << p << "clearance_people_m,"
+        << p << "lateral_deviation_m";
+  }
+  for (int p = 0; p < recording.info.passer_by_count; ++p)
+    out << ",passer" << p << "_x_m,passer" << p << "_y_m";
+  out << ",formation_healthy\n";
+  auto value = [&](double v) {
+    if (std::isfinite(v)) out << v;  // empty cell: not defined at this sample
+  };
+  out.precision(9);
+  for (std::size_t k = 0; k < n; ++k) {
+    const metrics::Sample& sample = recording.samples[k];
+    out << sample.time_s << ',' << sample.person.x_m << ',' << sample.person.y_m << ',' << sample.person.heading_rad;
+    for (std::size_t r = 0; r < robots; ++r) {
+      const metrics::RobotSample& rs = sample.robots[r];
+      out << ',' << rs.pose.x_m << ',' << rs.pose.y_m << ',' << rs.pose.heading_rad << ',' << rs.speed_mps << ','
+          << metrics::RobotModeName(rs.mode) << ',' << metrics::RobotRoleName(rs.role) << ',';
+      value(s.following_error_m[r][k]);
+      out << ',';
+      value(s.clearance_obstacles_m[r][k]);
+      out << ',';
+      value(s.clearance_people_m[r][k]);
+      out << ',';
+      value(s.lateral_deviation_m[r][k]);
+    }
+    for (const metrics::PasserBySample& p : sample.passers_by) out << ',' << p.position_m.x << ',' << p.position_m.y;
+    out << ',' << (s.formation_healthy[k] ? 1 : 0) << '\n';
+  }
+}
+
+void WriteTimeSeriesCsv(const std::string& path, const metrics::Recording& recording, const metrics::RunMetrics& run) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  WriteTimeSeriesCsv(out, recording, run);
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace swarmcare::report

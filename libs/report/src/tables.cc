@@ -1,0 +1,91 @@
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "swarmcare/report/report.h"
+
+namespace swarmcare::report {
+
+namespace {
+
+std::string Fixed(double value, int decimals = 3) {
+  if (std::isinf(value)) return value > 0 ? "-" : "-inf";
+  if (std::isnan(value)) return "nan";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+std::string Pad(const std::string& text, std::size_t width) {
+  // Left-aligned, counted in bytes (all our text is ASCII).
+  return text.size() >= width ? text : text + std::string(width - text.size(), ' ');
+}
+
+std::string Row(const std::vector<std::string>& cells, const std::vector<std::size_t>& widths) {
+  std::string line;
+  for (std::size_t i = 0; i < cells.size(); ++i) line += Pad(cells[i], widths[i]) + (i + 1 < cells.size() ? "  " : "");
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  return line + "\n";
+}
+
+std::string Table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> widths(header.size(), 0);
+  for (std::size_t i = 0; i < header.size(); ++i) widths[i] = header[i].size();
+  for (const auto& row : rows)
+    for (std::size_t i = 0; i < row.size() && i < widths.size(); ++i) widths[i] = std::max(widths[i], row[i].size());
+  std::string out = Row(header, widths);
+  std::size_t total = 0;
+  for (std::size_t w : widths) total += w + 2;
+  out += std::string(total > 2 ? total - 2 : 0, '-') + "\n";
+  for (const auto& row : rows) out += Row(row, widths);
+  return out;
+}
+
+std::string Verdict(const metrics::RunMetrics& run) {
+  return run.passed ? "PASS" : "FAIL (" + run.FirstFailure() + ")";
+}
+
+}  // namespace
+
+std::string FormatRunTable(const metrics::RunMetrics& run) {
+  std::string out = "run: " + run.name + "  (" + Fixed(run.duration_s, 1) + " s, " +
+                    std::to_string(run.sample_count) + " samples)\n";
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t r = 0; r < run.robots.size(); ++r) {
+    const metrics::RobotMetrics& m = run.robots[r];
+    rows.push_back({std::to_string(r), Fixed(m.mean_following_error_m), Fixed(m.max_following_error_m),
+                    Fixed(m.min_clearance_obstacles_m), Fixed(m.min_clearance_person_m),
+                    Fixed(m.min_clearance_passers_by_m), Fixed(m.min_clearance_robots_m),
+                    Fixed(m.ripple_rms_m), std::to_string(m.robot_caused_collisions),
+                    std::to_string(m.passer_by_contacts),
+                    Fixed(m.time_in_mode_s[1], 1) + "/" + Fixed(m.time_in_mode_s[2], 1) + "/" +
+                        Fixed(m.time_in_mode_s[3] + m.time_in_mode_s[4], 1),
+                    Fixed(m.target_lost_s, 1)});
+  }
+  out += Table({"robot", "mean_err_m", "max_err_m", "clr_obst_m", "clr_person_m", "clr_passers_m",
+                "clr_robots_m", "ripple_m", "caused", "pb_contacts", "follow/avoid/stop_s", "lost_s"},
+               rows);
+  out += "formation health: " + Fixed(100.0 * run.team.formation_health, 1) + " %, " +
+         std::to_string(run.collisions.size()) + " contact event(s), " +
+         std::to_string(run.protective_stops.size()) + " protective-stop event(s), worst reaction " +
+         Fixed(run.WorstProtectiveStopReaction(), 2) + " s\n";
+  for (const metrics::CriterionResult& c : run.criteria)
+    out += "  " + std::string(c.passed ? "ok   " : "FAIL ") + c.name + ": measured " + Fixed(c.measured) +
+           ", limit " + Fixed(c.limit) + "\n";
+  out += "verdict: " + Verdict(run) + "\n";
+  return out;
+}
+
+std::string FormatSummaryTable(std::span<const metrics::RunMetrics> runs) {
+  std::vector<std::vector<std::string>> rows;
+  for (const metrics::RunMetrics& run : runs)
+    rows.push_back({run.name, std::to_string(run.RobotCausedCollisions()), std::to_string(run.PasserByContacts()),
+                    Fixed(run.MinClearanceToPeople()), Fixed(run.MinClearanceToPerson()),
+                    Fixed(run.WorstMeanFollowingError()), Fixed(run.MaxFollowingError()), Fixed(run.WorstRipple()),
+                    Verdict(run)});
+  return Table({"setup", "collisions", "pb_contacts", "min_clr_people_m", "min_clr_person_m", "mean_err_m",
+                "max_err_m", "ripple_m", "pass"},
+               rows);
+}
+
+}  // namespace swarmcare::report
