@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <map>
 #include <mutex>
@@ -22,6 +23,7 @@ namespace {
 
 using dds::Check;
 using dds::Entity;
+using Clock = std::chrono::steady_clock;
 
 // Cyclone lends at most this many samples per take/read call.
 constexpr std::int32_t kLoanBatch = 64;
@@ -50,29 +52,38 @@ class LoanGuard {
   std::int32_t count_;
 };
 
-// Matched-count bookkeeping shared by readers and writers: the listener updates it and wakes
-// WaitFor*.
+// Wakes WaitForReaders/WaitForWriters when the listener reports a match change. The count
+// itself is always queried from Cyclone (thread-safe), so a listener call racing with the
+// query can never leave a stale count behind; the wait is sliced as a second safety net.
 struct MatchWaiter {
   std::mutex mutex;
   std::condition_variable changed;
-  std::uint32_t matched = 0;
+  std::uint64_t generation = 0;
 
-  void Set(std::uint32_t count) {
+  void Notify() {
     {
       std::lock_guard lock(mutex);
-      matched = count;
+      ++generation;
     }
     changed.notify_all();
   }
 
-  bool WaitFor(std::uint32_t count, Duration timeout) {
+  template <class Query>
+  bool WaitFor(std::uint32_t count, Duration timeout, Query current_count) {
+    const bool forever = timeout >= std::chrono::hours(24);
+    const auto end = Clock::now() + (forever ? Duration::zero() : timeout);
     std::unique_lock lock(mutex);
-    auto ready = [&] { return matched >= count; };
-    if (timeout >= std::chrono::hours(24)) {
-      changed.wait(lock, ready);
-      return true;
+    while (true) {
+      const std::uint64_t seen = generation;
+      lock.unlock();
+      if (current_count() >= count) return true;
+      lock.lock();
+      const auto now = Clock::now();
+      if (!forever && now >= end) return false;
+      const Duration slice = forever ? Duration(std::chrono::milliseconds(20))
+                                     : std::min<Duration>(end - now, std::chrono::milliseconds(20));
+      changed.wait_for(lock, slice, [&] { return generation != seen; });
     }
-    return changed.wait_for(lock, std::max(timeout, Duration::zero()), ready);
   }
 };
 
@@ -108,14 +119,14 @@ class DdsWriter final : public Writer<M> {
   }
 
   bool WaitForReaders(std::uint32_t count, Duration timeout) override {
-    match_.Set(MatchedReaders());
-    return match_.WaitFor(count, timeout);
+    return match_.WaitFor(count, timeout, [this] { return MatchedReaders(); });
   }
 
  private:
   static void OnPublicationMatched(dds_entity_t, const dds_publication_matched_status_t status,
                                    void* self) {
-    static_cast<DdsWriter*>(self)->match_.Set(status.current_count);
+    (void)status;
+    static_cast<DdsWriter*>(self)->match_.Notify();
   }
 
   TopicId id_;
@@ -187,11 +198,12 @@ class DdsReader final : public Reader<M>, public DdsReaderHandles {
   bool WaitForData(Duration timeout) override { return waitset_.Wait(timeout) > 0; }
 
   bool WaitForWriters(std::uint32_t count, Duration timeout) override {
-    dds_subscription_matched_status_t status;
-    Check(dds_get_subscription_matched_status(reader_.get(), &status),
-          "dds_get_subscription_matched_status");
-    match_.Set(status.current_count);
-    return match_.WaitFor(count, timeout);
+    return match_.WaitFor(count, timeout, [this] {
+      dds_subscription_matched_status_t status;
+      Check(dds_get_subscription_matched_status(reader_.get(), &status),
+            "dds_get_subscription_matched_status");
+      return status.current_count;
+    });
   }
 
   ReaderStatus Status() const override {
@@ -263,7 +275,8 @@ class DdsReader final : public Reader<M>, public DdsReaderHandles {
 
   static void OnSubscriptionMatched(dds_entity_t, const dds_subscription_matched_status_t status,
                                     void* arg) {
-    static_cast<DdsReader*>(arg)->match_.Set(status.current_count);
+    (void)status;
+    static_cast<DdsReader*>(arg)->match_.Notify();
   }
 
   TopicId id_;

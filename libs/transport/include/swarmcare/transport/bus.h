@@ -17,6 +17,8 @@
 // Not emulated in-process: deadline-missed events (the counter stays 0) and liveliness loss of a
 // live writer; in-process a writer is alive from creation to destruction.
 //
+// Timeouts: Duration values; kInfinite (or anything of a day or more) waits forever, 0 polls.
+//
 // Threads: a Reader or Writer is used by one thread at a time; different endpoints may be used
 // from different threads. Callbacks (ReaderOptions) run on a DDS listener thread for DdsBus and on
 // the thread that created/destroyed the writer for InProcessBus: keep them short, thread-safe, and
