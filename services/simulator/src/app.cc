@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 
+#include "swarmcare/config/robot_config.h"
 #include "swarmcare/config/text_config.h"
 #include "swarmcare/simulator/simulator.h"
 #include "swarmcare/transport/cyclone_config.h"
@@ -140,6 +141,16 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
   if (!problems.empty()) {
     err << "swarmcare-simulator: bad configuration:\n";
     for (const std::string& problem : problems) err << "  " << problem << '\n';
+    return kExitBadConfiguration;
+  }
+
+  // Robot configurations before DDS: a bad file must not cost a participant on the domain.
+  try {
+    for (const TeamSetup& team : setup.teams) {
+      for (const RobotSetup& robot : team.robots) config::LoadRobotConfig(robot.config_path);
+    }
+  } catch (const config::ConfigError& e) {
+    err << "swarmcare-simulator: bad robot configuration: " << e.what() << '\n';
     return kExitBadConfiguration;
   }
 
