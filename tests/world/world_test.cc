@@ -329,7 +329,7 @@ TEST(DepthRenderer, NoiseStatisticsMatchQuadraticModel) {
     DepthFrame clean, noisy;
     renderer.RenderNoiseless(scene, {0, 0, 0}, mount, 0.0, &clean);
     renderer.Render(scene, {0, 0, 0}, mount, 0.0, &noisy);
-    double sum = 0, sum2 = 0;
+    double sum = 0, sum2 = 0, sum4 = 0;
     int n = 0, dropped = 0, valid_clean = 0;
     for (std::size_t i = 0; i < clean.data.size(); ++i) {
       if (clean.data[i] != static_cast<std::uint16_t>(distance * 1000)) continue;  // wall pixels only
@@ -341,6 +341,7 @@ TEST(DepthRenderer, NoiseStatisticsMatchQuadraticModel) {
       const double e = double(noisy.data[i]) - double(clean.data[i]);
       sum += e;
       sum2 += e * e;
+      sum4 += e * e * e * e;
       ++n;
     }
     ASSERT_GT(n, 100000);
@@ -348,8 +349,13 @@ TEST(DepthRenderer, NoiseStatisticsMatchQuadraticModel) {
     // Rounding to whole millimetres adds 1/12 mm² (Sheppard).
     const double expected_std = std::sqrt(sigma_mm * sigma_mm + 1.0 / 12.0);
     const double mean = sum / n, std_dev = std::sqrt(sum2 / n - mean * mean);
-    EXPECT_NEAR(std_dev, expected_std, 0.02 * expected_std) << "at " << distance << " m";
+    // Sampling error of a Gaussian's standard deviation: σ/√(2n); allow 5 of them.
+    EXPECT_NEAR(std_dev, expected_std, 5 * expected_std / std::sqrt(2.0 * n)) << "at " << distance << " m";
     EXPECT_NEAR(mean, 0.0, 5 * expected_std / std::sqrt(double(n)));
+    // Gaussian shape: kurtosis 3 (sampling error √(24/n) ≈ 0.01; the ±3.7σ table cut lowers it
+    // slightly).
+    const double kurtosis = (sum4 / n) / (std_dev * std_dev * std_dev * std_dev);
+    EXPECT_NEAR(kurtosis, 3.0, 0.1) << "at " << distance << " m";
     const double p = model.speckle_dropout_probability;
     const double dropout = double(dropped) / valid_clean;
     EXPECT_NEAR(dropout, p, 5 * std::sqrt(p * (1 - p) / valid_clean));
