@@ -316,6 +316,26 @@ TEST(DepthRenderer, SetupHViewSeesTablesPeopleAndRobots) {
   EXPECT_LT(centre_low, 1000);
 }
 
+// The example scenes are what the paper-setups.md text says, and the snapshot's movers stand free.
+TEST(ExampleScenes, HomeWallsDoorwayAndSetupHSnapshot) {
+  const SceneDescription home = PaperHomeDescription();
+  ASSERT_EQ(home.walls.size(), 6u);
+  const Scene walls(home);
+  // Through the doorway (x = 5, y = 3) a ray crosses to the far wall; at y = 1 it meets x = 5.
+  EXPECT_NEAR(walls.CastRay({1, 3}, {1, 0}, 1.0, 20).range_m, 9.0, 1e-12);
+  EXPECT_NEAR(walls.CastRay({1, 1}, {1, 0}, 1.0, 20).range_m, 4.0, 1e-12);
+  // A person (r 0.25) fits through the 1.2 m doorway with 0.35 m to spare on each side.
+  EXPECT_NEAR(Clearance(walls, {{5, 3}, 0.25, 0, 1.7}).clearance_m, 0.35, 1e-12);
+  const SetupHSnapshot h = BuildSetupHSnapshot();
+  EXPECT_EQ(SetupHDescription().tables.size(), 5u);
+  for (int id : {h.person_body_id, h.leader_body_id, h.follower_body_id, h.passer_by_body_ids[0],
+                 h.passer_by_body_ids[1], h.passer_by_body_ids[2]}) {
+    const Primitive& body = h.scene.Cylinder(id);
+    EXPECT_FALSE(InCollision(h.scene, {body.a, body.radius_m, body.z_min_m, body.z_max_m, id}))
+        << BodyKindName(body.kind) << " " << id;
+  }
+}
+
 // ---- Noise, dropouts, determinism ----------------------------------------------------------------
 
 TEST(DepthRenderer, NoiseStatisticsMatchQuadraticModel) {

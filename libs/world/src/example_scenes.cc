@@ -42,7 +42,7 @@ SetupHSnapshot BuildSetupHSnapshot() {
   s.follower_body_id = s.scene.AddCylinder(
       BodyKind::kRobot, {s.follower_pose.x_m, s.follower_pose.y_m}, kPaperRobotRadiusM,
       kPaperRobotHeightM);
-  const Vec2 passers[3] = {{3.0, 2.2}, {6.1, 3.3}, {8.6, 2.8}};
+  const Vec2 passers[3] = {{2.8, 2.45}, {6.1, 3.3}, {8.6, 2.8}};
   const Vec2 velocities[3] = {{0.0, 1.0}, {-1.0, 0.0}, {0.0, -0.9}};
   for (int i = 0; i < 3; ++i) {
     s.passer_by_body_ids[i] = s.scene.AddCylinder(BodyKind::kPasserBy, passers[i],
