@@ -58,3 +58,35 @@ TEST(FollowingLaw, Slots) {
 
 }  // namespace
 }  // namespace swarmcare::control
+
+#include "swarmcare/control/trail.h"
+
+namespace swarmcare::control {
+namespace {
+
+TEST(Trail, PointBehindFollowsThePathAroundACorner) {
+  Trail trail;
+  for (int i = 0; i <= 100; ++i) trail.Add({0.02 * i, 0.0});  // 2 m east
+  for (int i = 1; i <= 50; ++i) trail.Add({2.0, 0.02 * i});   // then 1 m north
+  EXPECT_NEAR(trail.length_m(), 3.0, 1e-9);
+  const auto on_leg = trail.PointBehind(0.5);
+  ASSERT_TRUE(on_leg);
+  EXPECT_NEAR(on_leg->position.x, 2.0, 1e-9);
+  EXPECT_NEAR(on_leg->position.y, 0.5, 1e-9);
+  EXPECT_NEAR(on_leg->heading_rad, std::numbers::pi / 2, 1e-9);
+  const auto round_corner = trail.PointBehind(1.5);  // 0.5 m before the corner, on the first leg
+  ASSERT_TRUE(round_corner);
+  EXPECT_NEAR(round_corner->position.x, 1.5, 1e-9);
+  EXPECT_NEAR(round_corner->position.y, 0.0, 1e-9);
+  EXPECT_FALSE(trail.PointBehind(3.5));
+}
+
+TEST(Trail, KeepsItsMaximumLength) {
+  Trail trail(5.0, 0.02);
+  for (int i = 0; i <= 1000; ++i) trail.Add({0.05 * i, 0.0});
+  EXPECT_LE(trail.length_m(), 5.0 + 0.05);
+  EXPECT_TRUE(trail.PointBehind(4.9));
+}
+
+}  // namespace
+}  // namespace swarmcare::control

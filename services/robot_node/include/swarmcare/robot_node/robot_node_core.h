@@ -1,0 +1,125 @@
+// The robot node's core: one robot's estimation, safety logic and control, wired to topics through
+// the transport::Bus interface, so it runs over DDS (services/robot_node/src/main.cc) and in one
+// process over the in-process bus (tests, the batch runner) alike.
+//
+// Topics (team partition; QoS from libs/transport/topics.h):
+//   reads  WheelEncoders, RfidFix (own fix; the person's tag for a leader), ProximityRanges,
+//          ObstacleScan (from its perception service) — own robot_id only —, and RobotPose of its
+//          leader (followers);
+//   writes RobotPose (the RFID-derived pose: EKF of fixes and odometry, with covariance),
+//          WheelCommand (eq 11 voltages; the lockstep reply), RobotStatus (10 Hz).
+// Every input is checked before use: non-finite values, out-of-range values, wrong sizes,
+// samples older than the newest one accepted from the same source (out of order), too old for
+// their limit, or stamped in the future are dropped, counted in RobotStatus.dropped and reported
+// through the drop callback (the service logs them, rate-limited). Nothing dropped is acted on.
+// Safety (DESIGN.md): encoders, obstacle data (proximity and, when required, Kinect scans) or the
+// target older than their limits put the robot in protective stop (brake to standstill) with the
+// reason in its status; a person inside the allowed distance (Figure 6) stops it until the person
+// has been clear for stop_hold_s. It never reads ground truth.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmcare/control/controller.h"
+#include "swarmcare/control/trail.h"
+#include "swarmcare/estimation/pose_filter.h"
+#include "swarmcare/estimation/target_tracker.h"
+#include "swarmcare/msgs/messages.h"
+#include "swarmcare/robot_node/obstacle_inputs.h"
+#include "swarmcare/robot_node/settings.h"
+#include "swarmcare/transport/bus.h"
+
+namespace swarmcare::robot_node {
+
+enum class DropReason { kNonFinite, kOutOfRange, kWrongSize, kStale, kOutOfOrder };
+const char* ToString(DropReason reason);
+
+class RobotNodeCore {
+ public:
+  using DropCallback = std::function<void(transport::TopicId, DropReason, const std::string&)>;
+
+  RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, DropCallback on_drop = {});
+
+  // Lockstep (lockstep.h): takes what arrived and says whether every input due at `tick` is held.
+  bool InputsReady(std::uint64_t tick);
+  // When not ready: the reader whose sample is still missing (to block on), else nullptr.
+  transport::ReaderBase* MissingInput(std::uint64_t tick);
+  // Real time: the input whose arrival triggers a control step (the 100 Hz encoders).
+  transport::ReaderBase* trigger() { return encoder_reader_.get(); }
+
+  // One control cycle at time now_ns (lockstep: services::TickTimeNs(tick); real time: the
+  // publisher clock, CLOCK_REALTIME ns). Takes new samples, updates the estimate, decides the mode,
+  // runs the controller and publishes.
+  void Step(std::int64_t now_ns, std::uint64_t tick);
+
+  const msgs::RobotStatus& status() const { return status_; }
+  const estimation::PoseEstimate& pose_estimate() const { return pose_filter_.estimate(); }
+  const control::ControlOutputs& last_control() const { return last_control_; }
+
+ private:
+  // One input stream (a topic, filtered to one robot and, for RFID, one kind of fix).
+  template <class T>
+  struct Input {
+    transport::TopicId topic;
+    std::vector<T> pending;          // accepted, not yet applied (lockstep: sim_tick > limit)
+    std::int64_t last_stamp_ns = -1; // newest accepted
+    std::uint64_t last_tick = 0;     // newest sim_tick seen (lockstep readiness)
+  };
+
+  void Drain(std::int64_t now_ns);
+  // Checks one sample for `input` and queues it, or drops and counts it.
+  template <class T>
+  void Accept(Input<T>& input, const T& sample, std::int64_t now_ns, double max_age_s);
+  void Drop(transport::TopicId topic, DropReason reason, const std::string& what);
+  void ApplyUpTo(std::uint64_t own_tick_limit, std::uint64_t other_tick_limit);
+
+  std::optional<control::FollowTarget> Target(std::int64_t now_ns, msgs::StopReason* stale_reason);
+  bool PersonTooClose(std::int64_t now_ns) const;
+  void Publish(std::int64_t now_ns, std::uint64_t tick, const control::ControlOutputs& out,
+               bool braking);
+
+  transport::Bus& bus_;
+  NodeSettings settings_;
+  DropCallback on_drop_;
+  control::Controller controller_;
+  estimation::PoseFilter pose_filter_;
+  estimation::TargetTracker person_tracker_;
+  control::Trail person_trail_;  // the person's filtered path (leader)
+  ObstacleInputs obstacles_;
+
+  Input<msgs::WheelEncoders> encoders_;
+  Input<msgs::RfidFix> rfid_self_;
+  Input<msgs::RfidFix> rfid_person_;
+  Input<msgs::ProximityRanges> proximity_;
+  Input<msgs::ObstacleScan> scan_;
+  Input<msgs::RobotPose> leader_pose_;
+  std::unique_ptr<transport::Reader<msgs::WheelEncoders>> encoder_reader_;
+  std::unique_ptr<transport::Reader<msgs::RfidFix>> rfid_reader_;  // own fixes and person tags
+  std::unique_ptr<transport::Reader<msgs::ProximityRanges>> proximity_reader_;
+  std::unique_ptr<transport::Reader<msgs::ObstacleScan>> scan_reader_;
+  std::unique_ptr<transport::Reader<msgs::RobotPose>> pose_reader_;  // the leader's (followers)
+
+  std::unique_ptr<transport::Writer<msgs::RobotPose>> pose_writer_;
+  std::unique_ptr<transport::Writer<msgs::WheelCommand>> command_writer_;
+  std::unique_ptr<transport::Writer<msgs::RobotStatus>> status_writer_;
+
+  msgs::WheelEncoders last_encoders_;
+  bool have_encoders_ = false;
+  std::int64_t encoder_stamp_ns_ = -1;
+  msgs::RobotPose leader_;
+  std::int64_t leader_stamp_ns_ = -1;
+  std::int64_t person_fix_stamp_ns_ = -1;
+  std::int64_t last_person_close_ns_ = std::numeric_limits<std::int64_t>::min();
+
+  msgs::RobotStatus status_;
+  control::ControlOutputs last_control_;
+  std::uint64_t steps_ = 0;
+};
+
+}  // namespace swarmcare::robot_node

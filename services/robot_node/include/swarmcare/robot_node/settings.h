@@ -1,0 +1,51 @@
+// Everything a robot node needs to know, assembled once at start-up from its node configuration
+// (robot_node.proto) and its robot configuration (robot.proto), both validated before.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "swarmcare/common/types.h"
+#include "swarmcare/config/robot_config.h"
+#include "swarmcare/config/robot_node.pb.h"
+#include "swarmcare/control/params.h"
+#include "swarmcare/estimation/pose_filter.h"
+
+namespace swarmcare::robot_node {
+
+enum class Role { kLeader, kFollower };
+
+struct NodeSettings {
+  std::uint32_t team_id = 0;
+  std::uint32_t robot_id = 1;
+  Role role = Role::kLeader;
+  std::uint32_t leader_robot_id = 0;  // followers
+  Vec2 slot_offset_m{-1.0, 0.0};      // followers: in the leader's frame
+
+  double max_obstacle_age_s = 0.1;
+  double max_encoder_age_s = 0.05;
+  double max_leader_pose_age_s = 0.1;
+  double max_person_fix_age_s = 0.35;
+  bool require_kinect = true;
+
+  double allowed_person_distance_m = 0.35;  // from the body edge
+  double person_radius_m = 0.25;
+  double moving_obstacle_speed_mps = 0.25;
+  double stop_hold_s = 0.5;
+
+  double body_radius_m = 0.2;
+  double proximity_max_range_m = 0.8;
+  estimation::PoseFilterParams pose_filter;
+  std::optional<Pose2D> initial_pose;
+  control::ControllerParams controller;
+
+  bool lockstep = false;  // simulated time: no wall clock, no DDS deadlines
+};
+
+// Throws config::ConfigError naming the field when the two files do not fit together (e.g. a
+// follower without a leader id).
+NodeSettings MakeNodeSettings(const config::RobotNodeConfig& node, const config::RobotConfig& robot,
+                              const std::string& node_origin);
+
+}  // namespace swarmcare::robot_node

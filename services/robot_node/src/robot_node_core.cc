@@ -1,0 +1,428 @@
+#include "swarmcare/robot_node/robot_node_core.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <utility>
+
+#include "swarmcare/control/following_law.h"
+#include "swarmcare/services/lockstep.h"
+
+namespace swarmcare::robot_node {
+
+namespace {
+
+using transport::TopicId;
+constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::max();
+// A sample stamped further ahead of the node's clock than this is from a broken clock or a
+// forger; accepting it would make every later genuine sample "out of order".
+constexpr double kMaxFutureS = 0.5;
+// Anything beyond this is not a position in a home or a ward.
+constexpr double kMaxCoordinateM = 1e4;
+constexpr double kMaxWheelRateRadps = 500.0;
+
+struct Problem {
+  DropReason reason;
+  std::string what;
+};
+using Check = std::optional<Problem>;
+
+bool Finite(double v) { return std::isfinite(v); }
+template <class... D>
+bool AllFinite(D... v) {
+  return (Finite(v) && ...);
+}
+
+Check CheckSample(const msgs::WheelEncoders& m) {
+  if (!AllFinite(m.left_wheel_angle_rad, m.right_wheel_angle_rad, m.left_wheel_speed_radps,
+                 m.right_wheel_speed_radps))
+    return Problem{DropReason::kNonFinite, "non-finite wheel angle or speed"};
+  if (std::abs(m.left_wheel_speed_radps) > kMaxWheelRateRadps ||
+      std::abs(m.right_wheel_speed_radps) > kMaxWheelRateRadps)
+    return Problem{DropReason::kOutOfRange, "wheel speed beyond 500 rad/s"};
+  return std::nullopt;
+}
+
+Check CheckSample(const msgs::RfidFix& m) {
+  if (!AllFinite(m.x_m, m.y_m, m.std_dev_m))
+    return Problem{DropReason::kNonFinite, "non-finite RFID fix"};
+  if (std::abs(m.x_m) > kMaxCoordinateM || std::abs(m.y_m) > kMaxCoordinateM || m.std_dev_m < 0.0 ||
+      m.std_dev_m > 100.0)
+    return Problem{DropReason::kOutOfRange, "RFID fix position or deviation out of range"};
+  return std::nullopt;
+}
+
+Check CheckSample(const msgs::ProximityRanges& m) {
+  if (!Finite(m.max_range_m)) return Problem{DropReason::kNonFinite, "non-finite max range"};
+  if (!(m.max_range_m > 0.0) || m.max_range_m > 100.0)
+    return Problem{DropReason::kOutOfRange, "max range out of (0, 100] m"};
+  for (int i = 0; i < msgs::kProximityRangeCount; ++i) {
+    if (!m.valid[i]) continue;
+    if (!Finite(m.range_m[i])) return Problem{DropReason::kNonFinite, "non-finite range"};
+    if (m.range_m[i] < 0.0 || m.range_m[i] > m.max_range_m * 1.01)
+      return Problem{DropReason::kOutOfRange,
+                     "range " + std::to_string(m.range_m[i]) + " m outside [0, max range]"};
+  }
+  return std::nullopt;
+}
+
+Check CheckSample(const msgs::ObstacleScan& m) {
+  const std::size_t n = m.range_m.size();
+  if (m.approach_rate_raw_mps.size() != n || m.approach_rate_compensated_mps.size() != n ||
+      m.status.size() != n || n > 4096)
+    return Problem{DropReason::kWrongSize, "sector sequences of different lengths"};
+  if (!AllFinite(m.first_sector_start_rad, m.sector_width_rad, m.max_range_m))
+    return Problem{DropReason::kNonFinite, "non-finite scan geometry"};
+  if (!(m.max_range_m > 0.0) || m.max_range_m > 100.0 || m.sector_width_rad < 0.0)
+    return Problem{DropReason::kOutOfRange, "scan geometry out of range"};
+  auto check_sector = [&](msgs::SectorStatus status, double range) -> Check {
+    if (static_cast<std::uint32_t>(status) > static_cast<std::uint32_t>(msgs::SectorStatus::kOutsideFieldOfView))
+      return Problem{DropReason::kOutOfRange, "unknown sector status"};
+    if (status != msgs::SectorStatus::kObstacle) return std::nullopt;
+    if (!Finite(range)) return Problem{DropReason::kNonFinite, "non-finite sector range"};
+    if (range < 0.0 || range > m.max_range_m * 1.01)
+      return Problem{DropReason::kOutOfRange, "sector range outside [0, max range]"};
+    return std::nullopt;
+  };
+  for (int i = 0; i < 4; ++i)
+    if (auto p = check_sector(m.eq8_status[i], m.eq8_range_m[i])) return p;
+  for (std::size_t s = 0; s < n; ++s)
+    if (auto p = check_sector(m.status[s], m.range_m[s])) return p;
+  return std::nullopt;
+}
+
+Check CheckSample(const msgs::RobotPose& m) {
+  if (!AllFinite(m.x_m, m.y_m, m.heading_rad, m.linear_speed_mps, m.angular_speed_radps))
+    return Problem{DropReason::kNonFinite, "non-finite pose"};
+  for (double c : m.covariance)
+    if (!Finite(c)) return Problem{DropReason::kNonFinite, "non-finite pose covariance"};
+  if (std::abs(m.x_m) > kMaxCoordinateM || std::abs(m.y_m) > kMaxCoordinateM ||
+      std::abs(m.linear_speed_mps) > 20.0)
+    return Problem{DropReason::kOutOfRange, "pose or speed out of range"};
+  return std::nullopt;
+}
+
+bool Fresh(std::int64_t stamp_ns, std::int64_t now_ns, double max_age_s) {
+  return stamp_ns >= 0 && static_cast<double>(now_ns - stamp_ns) * 1e-9 <= max_age_s;
+}
+
+double Seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
+
+}  // namespace
+
+const char* ToString(DropReason reason) {
+  switch (reason) {
+    case DropReason::kNonFinite: return "non-finite";
+    case DropReason::kOutOfRange: return "out of range";
+    case DropReason::kWrongSize: return "wrong size";
+    case DropReason::kStale: return "stale";
+    case DropReason::kOutOfOrder: return "out of order";
+  }
+  return "?";
+}
+
+RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, DropCallback on_drop)
+    : bus_(bus),
+      settings_(settings),
+      on_drop_(std::move(on_drop)),
+      controller_(settings.controller),
+      pose_filter_(settings.pose_filter),
+      person_tracker_([&] {
+        estimation::TargetTrackerParams p;
+        p.fix_std_dev_m = settings.pose_filter.fix_std_dev_m;
+        return p;
+      }()),
+      obstacles_(0.02, 2.0) {
+  encoders_.topic = TopicId::kWheelEncoders;
+  rfid_self_.topic = TopicId::kRfidFix;
+  rfid_person_.topic = TopicId::kRfidFix;
+  proximity_.topic = TopicId::kProximityRanges;
+  scan_.topic = TopicId::kObstacleScan;
+  leader_pose_.topic = TopicId::kRobotPose;
+
+  const transport::Partition team = transport::Partition::Team(settings.team_id);
+  transport::ReaderOptions reader;
+  transport::WriterOptions writer;
+  if (settings.lockstep) {
+    // Simulated time is not wall time: no wall-clock deadlines or leases (bus.h).
+    reader.deadline = reader.liveliness_lease = transport::kInfinite;
+    writer.deadline = writer.liveliness_lease = transport::kInfinite;
+  }
+  transport::ReaderOptions deep = reader;
+  deep.history_depth = 4;  // own fix and person tag share an instance per kind; a leader may be
+                           // one tick ahead of its follower (lockstep.h)
+  encoder_reader_ = bus.CreateReader<msgs::WheelEncoders>(team, reader);
+  rfid_reader_ = bus.CreateReader<msgs::RfidFix>(team, deep);
+  proximity_reader_ = bus.CreateReader<msgs::ProximityRanges>(team, reader);
+  scan_reader_ = bus.CreateReader<msgs::ObstacleScan>(team, reader);
+  if (settings.role == Role::kFollower) pose_reader_ = bus.CreateReader<msgs::RobotPose>(team, deep);
+  pose_writer_ = bus.CreateWriter<msgs::RobotPose>(team, writer);
+  command_writer_ = bus.CreateWriter<msgs::WheelCommand>(team, writer);
+  status_writer_ = bus.CreateWriter<msgs::RobotStatus>(team, writer);
+
+  if (settings.initial_pose) pose_filter_.Initialise(*settings.initial_pose, 0.05, 0.05);
+  status_.team_id = settings.team_id;
+  status_.robot_id = settings.robot_id;
+  status_.role = settings.role == Role::kLeader ? msgs::RobotRole::kLeader : msgs::RobotRole::kFollower;
+}
+
+void RobotNodeCore::Drop(TopicId topic, DropReason reason, const std::string& what) {
+  auto& d = status_.dropped;
+  switch (reason) {
+    case DropReason::kNonFinite: ++d.non_finite; break;
+    case DropReason::kOutOfRange: ++d.out_of_range; break;
+    case DropReason::kWrongSize: ++d.wrong_size; break;
+    case DropReason::kStale: ++d.stale; break;
+    case DropReason::kOutOfOrder: ++d.out_of_order; break;
+  }
+  if (on_drop_) on_drop_(topic, reason, what);
+}
+
+template <class T>
+void RobotNodeCore::Accept(Input<T>& input, const T& sample, std::int64_t now_ns, double max_age_s) {
+  if (auto problem = CheckSample(sample)) {
+    Drop(input.topic, problem->reason, problem->what);
+    return;
+  }
+  if (sample.stamp_ns <= input.last_stamp_ns) {
+    Drop(input.topic, DropReason::kOutOfOrder,
+         "stamp " + std::to_string(sample.stamp_ns) + " not after " + std::to_string(input.last_stamp_ns));
+    return;
+  }
+  if (settings_.lockstep) {
+    // Simulated time: the sample must belong to a tick not far ahead of ours.
+    if (sample.stamp_ns != services::TickTimeNs(sample.sim_tick) ||
+        (now_ns >= 0 && sample.stamp_ns > now_ns + 2 * services::kTickPeriodNs)) {
+      Drop(input.topic, DropReason::kOutOfRange, "stamp does not match its simulation tick");
+      return;
+    }
+  } else {
+    if (Seconds(sample.stamp_ns - now_ns) > kMaxFutureS) {
+      Drop(input.topic, DropReason::kOutOfRange, "stamped in the future");
+      return;
+    }
+  }
+  if (Seconds(now_ns - sample.stamp_ns) > max_age_s) {
+    Drop(input.topic, DropReason::kStale,
+         "older than " + std::to_string(max_age_s) + " s");
+    return;
+  }
+  input.last_stamp_ns = sample.stamp_ns;
+  input.last_tick = std::max(input.last_tick, sample.sim_tick);
+  input.pending.push_back(sample);
+}
+
+void RobotNodeCore::Drain(std::int64_t now_ns) {
+  const std::uint32_t me = settings_.robot_id;
+  // A sample can arrive a little before the node's clock reaches its stamp's tick (lockstep) or
+  // be slightly older than the limit that applies at use: the acceptance limit is generous, the
+  // freshness limits are applied when deciding the mode.
+  const double accept_age_s = settings_.lockstep ? 1e9 : 1.0;
+  for (auto& s : encoder_reader_->Take())
+    if (s.data.robot_id == me) Accept(encoders_, s.data, now_ns, accept_age_s);
+  for (auto& s : rfid_reader_->Take()) {
+    if (s.data.robot_id != me) continue;
+    if (!s.data.valid) {  // a miss or dropout: no data, nothing wrong
+      auto& input = s.data.kind == msgs::RfidFixKind::kRobotSelf ? rfid_self_ : rfid_person_;
+      if (s.data.stamp_ns > input.last_stamp_ns) input.last_tick = std::max(input.last_tick, s.data.sim_tick);
+      continue;
+    }
+    Accept(s.data.kind == msgs::RfidFixKind::kRobotSelf ? rfid_self_ : rfid_person_, s.data, now_ns,
+           accept_age_s);
+  }
+  for (auto& s : proximity_reader_->Take())
+    if (s.data.robot_id == me) Accept(proximity_, s.data, now_ns, accept_age_s);
+  for (auto& s : scan_reader_->Take())
+    if (s.data.robot_id == me) Accept(scan_, s.data, now_ns, accept_age_s);
+  if (pose_reader_)
+    for (auto& s : pose_reader_->Take())
+      if (s.data.robot_id == settings_.leader_robot_id) Accept(leader_pose_, s.data, now_ns, accept_age_s);
+}
+
+void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit) {
+  auto apply = [](auto& input, std::uint64_t limit, auto&& fn) {
+    auto& q = input.pending;
+    std::size_t used = 0;
+    for (; used < q.size() && q[used].sim_tick <= limit; ++used) fn(q[used]);
+    q.erase(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(used));
+  };
+  apply(encoders_, own_limit, [&](const msgs::WheelEncoders& m) {
+    pose_filter_.PredictWheelAngles(m.right_wheel_angle_rad, m.left_wheel_angle_rad);
+    last_encoders_ = m;
+    have_encoders_ = true;
+    encoder_stamp_ns_ = m.stamp_ns;
+  });
+  apply(rfid_self_, own_limit, [&](const msgs::RfidFix& m) {
+    if (pose_filter_.UpdateFix(m.x_m, m.y_m, m.std_dev_m) == estimation::FixResult::kRejectedOutlier)
+      ++status_.dropped.out_of_range;
+  });
+  apply(rfid_person_, own_limit, [&](const msgs::RfidFix& m) {
+    if (person_tracker_.Update(Seconds(m.stamp_ns), {m.x_m, m.y_m}, m.std_dev_m)) {
+      person_fix_stamp_ns_ = m.stamp_ns;
+      person_trail_.Add(person_tracker_.state().position_m);
+    }
+  });
+  apply(proximity_, own_limit, [&](const msgs::ProximityRanges& m) { obstacles_.OnProximity(m); });
+  apply(scan_, own_limit, [&](const msgs::ObstacleScan& m) { obstacles_.OnScan(m); });
+  apply(leader_pose_, other_limit, [&](const msgs::RobotPose& m) {
+    leader_ = m;
+    leader_stamp_ns_ = m.stamp_ns;
+  });
+}
+
+bool RobotNodeCore::InputsReady(std::uint64_t tick) { return MissingInput(tick) == nullptr; }
+
+transport::ReaderBase* RobotNodeCore::MissingInput(std::uint64_t tick) {
+  using services::IsDue;
+  using services::LockstepInput;
+  Drain(services::TickTimeNs(tick));
+  if (encoders_.last_tick < tick) return encoder_reader_.get();
+  if (IsDue(LockstepInput::kProximity, tick) && proximity_.last_tick < tick) return proximity_reader_.get();
+  if (IsDue(LockstepInput::kRfid, tick)) {
+    if (rfid_self_.last_tick < tick) return rfid_reader_.get();
+    if (settings_.role == Role::kLeader && rfid_person_.last_tick < tick) return rfid_reader_.get();
+  }
+  if (settings_.require_kinect && IsDue(LockstepInput::kDepthFrame, tick) && scan_.last_tick < tick)
+    return scan_reader_.get();
+  if (pose_reader_ && tick >= 2 && leader_pose_.last_tick < tick - 1) return pose_reader_.get();
+  return nullptr;
+}
+
+std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
+                                                           msgs::StopReason* stale_reason) {
+  const Pose2D me = pose_filter_.estimate().pose;
+  if (settings_.role == Role::kFollower) {
+    if (!Fresh(leader_stamp_ns_, now_ns, settings_.max_leader_pose_age_s)) {
+      *stale_reason = msgs::StopReason::kTargetStale;
+      return std::nullopt;
+    }
+    const Pose2D leader{leader_.x_m, leader_.y_m, leader_.heading_rad};
+    return control::FollowTarget{control::SlotAtOffset(leader, settings_.slot_offset_m),
+                                 leader_.heading_rad, leader_.linear_speed_mps};
+  }
+  if (!Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s)) {
+    *stale_reason = msgs::StopReason::kTargetStale;
+    return std::nullopt;
+  }
+  const estimation::TargetState person = person_tracker_.PredictedAt(Seconds(now_ns));
+  const double speed = person.speed_mps();
+  const double distance = settings_.controller.following.following_distance_m;
+  // Walk where the person walked: the slot is `distance` behind the person along their trail.
+  // Until the trail is that long (start-up) keep the distance on the line of sight.
+  if (const auto on_trail = person_trail_.PointBehind(distance))
+    return control::FollowTarget{on_trail->position, on_trail->heading_rad, speed};
+  const double heading = speed > 0.05 ? std::atan2(person.velocity_mps.y, person.velocity_mps.x)
+                                      : me.heading_rad;
+  return control::FollowTarget{
+      control::SlotOnLineOfSight(person.position_m, {me.x_m, me.y_m}, distance), heading, speed};
+}
+
+bool RobotNodeCore::PersonTooClose(std::int64_t now_ns) const {
+  if (settings_.role == Role::kLeader &&
+      Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s)) {
+    const Pose2D me = pose_filter_.estimate().pose;
+    const Vec2 person = person_tracker_.PredictedAt(Seconds(now_ns)).position_m;
+    const double gap = Norm(person - Vec2{me.x_m, me.y_m}) - settings_.body_radius_m -
+                       settings_.person_radius_m;
+    if (gap < settings_.allowed_person_distance_m) return true;
+  }
+  return obstacles_.MovingObstacleWithin(now_ns, settings_.max_obstacle_age_s,
+                                         settings_.allowed_person_distance_m,
+                                         settings_.moving_obstacle_speed_mps, settings_.body_radius_m);
+}
+
+void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
+  Drain(now_ns);
+  if (settings_.lockstep)
+    ApplyUpTo(tick, tick >= 1 ? tick - 1 : 0);
+  else
+    ApplyUpTo(kNoLimit, kNoLimit);
+  ++steps_;
+
+  // Decide the mode: protective stop for stale inputs, stop for a person too close, else follow.
+  msgs::StopReason reason = msgs::StopReason::kNone;
+  const FusedObstacles obstacles = obstacles_.Fuse(now_ns, settings_.max_obstacle_age_s);
+  if (!pose_filter_.estimate().initialised || !have_encoders_ ||
+      !Fresh(encoder_stamp_ns_, now_ns, settings_.max_encoder_age_s)) {
+    reason = msgs::StopReason::kPoseStale;
+  } else if (!obstacles.proximity_fresh || (settings_.require_kinect && !obstacles.kinect_fresh)) {
+    reason = msgs::StopReason::kObstacleDataStale;
+  }
+  std::optional<control::FollowTarget> target;
+  if (reason == msgs::StopReason::kNone) target = Target(now_ns, &reason);
+  bool person_close = false;
+  if (reason == msgs::StopReason::kNone) {
+    if (PersonTooClose(now_ns)) last_person_close_ns_ = now_ns;
+    person_close = last_person_close_ns_ != std::numeric_limits<std::int64_t>::min() &&
+                   Seconds(now_ns - last_person_close_ns_) < settings_.stop_hold_s;
+    if (person_close) reason = msgs::StopReason::kPersonTooClose;
+  }
+
+  control::ControlInputs in;
+  in.pose = pose_filter_.estimate().pose;
+  in.measured_wheel_rates = {last_encoders_.right_wheel_speed_radps, last_encoders_.left_wheel_speed_radps};
+  in.obstacle_distance_m = obstacles.distance_m;
+  in.approach_rate_mps = obstacles.approach_rate_mps;
+  if (target) in.target = *target;
+  const control::ControlMode mode =
+      reason == msgs::StopReason::kNone ? control::ControlMode::kFollow : control::ControlMode::kProtectiveStop;
+  last_control_ = controller_.Step(in, mode);
+
+  status_.stop_reason = reason;
+  const bool avoiding = std::any_of(last_control_.shape_values.begin(), last_control_.shape_values.end(),
+                                    [](double s) { return s > 0.0; });
+  if (reason == msgs::StopReason::kPersonTooClose)
+    status_.mode = msgs::RobotMode::kStopped;
+  else if (reason != msgs::StopReason::kNone)
+    status_.mode = !pose_filter_.estimate().initialised && steps_ < 100 ? msgs::RobotMode::kStarting
+                                                                        : msgs::RobotMode::kProtectiveStop;
+  else
+    status_.mode = avoiding ? msgs::RobotMode::kAvoiding : msgs::RobotMode::kFollowing;
+  status_.health = reason == msgs::StopReason::kNone || reason == msgs::StopReason::kPersonTooClose
+                       ? msgs::RobotHealth::kOk
+                       : msgs::RobotHealth::kDegraded;
+  ++status_.control_cycles;
+  Publish(now_ns, tick, last_control_, mode == control::ControlMode::kProtectiveStop);
+}
+
+void RobotNodeCore::Publish(std::int64_t now_ns, std::uint64_t tick, const control::ControlOutputs& out,
+                            bool braking) {
+  const estimation::PoseEstimate& e = pose_filter_.estimate();
+  msgs::RobotPose pose;
+  pose.team_id = settings_.team_id;
+  pose.robot_id = settings_.robot_id;
+  pose.stamp_ns = now_ns;
+  pose.sim_tick = tick;
+  pose.x_m = e.pose.x_m;
+  pose.y_m = e.pose.y_m;
+  pose.heading_rad = e.pose.heading_rad;
+  const dynamics::BodyVelocity v = dynamics::BodyVelocityFromWheels(
+      last_encoders_.right_wheel_speed_radps, last_encoders_.left_wheel_speed_radps,
+      settings_.controller.body);
+  pose.linear_speed_mps = v.speed_mps;
+  pose.angular_speed_radps = v.turn_rate_radps;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) pose.covariance[static_cast<std::size_t>(3 * r + c)] = e.covariance(r, c);
+  if (e.initialised) pose_writer_->Write(pose);
+
+  const bool status_due = settings_.lockstep ? services::IsDue(services::LockstepInput::kRobotStatus, tick)
+                                             : (steps_ % 10 == 1);
+  if (status_due) {
+    status_.stamp_ns = now_ns;
+    status_.sim_tick = tick;
+    status_writer_->Write(status_);
+  }
+
+  // Last: in lockstep this is the reply the simulator waits for.
+  msgs::WheelCommand command;
+  command.team_id = settings_.team_id;
+  command.robot_id = settings_.robot_id;
+  command.stamp_ns = now_ns;
+  command.sim_tick = tick;
+  command.left_voltage_v = out.voltages.left_v;
+  command.right_voltage_v = out.voltages.right_v;
+  command.braking = braking;
+  command_writer_->Write(command);
+}
+
+}  // namespace swarmcare::robot_node

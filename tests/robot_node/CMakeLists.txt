@@ -1,0 +1,4 @@
+add_executable(test_robot_node test_robot_node_core.cc)
+target_link_libraries(test_robot_node PRIVATE swarmcare_robot_node_core swarmcare::dynamics GTest::gtest_main)
+swarmcare_target_defaults(test_robot_node)
+gtest_discover_tests(test_robot_node DISCOVERY_TIMEOUT 60)

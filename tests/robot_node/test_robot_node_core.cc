@@ -1,0 +1,288 @@
+// The robot node core over the in-process bus, in lockstep: the test plays the simulator (a
+// plant of eq 1-4 integrated at 1 kHz, sensors of an empty room) and checks following, the
+// protective stop, the person stop, dropped garbage and the lockstep readiness rule.
+#include "swarmcare/robot_node/robot_node_core.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "swarmcare/dynamics/plant.h"
+#include "swarmcare/services/lockstep.h"
+#include "swarmcare/transport/in_process_bus.h"
+
+namespace swarmcare::robot_node {
+namespace {
+
+using services::IsDue;
+using services::LockstepInput;
+using services::TickTimeNs;
+using transport::Partition;
+
+NodeSettings Settings(Role role = Role::kLeader) {
+  NodeSettings s;
+  s.team_id = 3;
+  s.robot_id = role == Role::kLeader ? 1 : 2;
+  s.role = role;
+  s.leader_robot_id = 1;
+  s.lockstep = true;
+  s.controller.body = {10.0, 0.2, 0.14, 0.05, 0.005, 0.05, 0.5};
+  s.controller.proximity = PaperProximityLayout(0.14);
+  s.pose_filter.wheel_radius_m = 0.05;
+  s.pose_filter.half_track_m = 0.14;
+  s.pose_filter.tag_pitch_m = 0.0;
+  return s;
+}
+
+// Plays the simulator for one robot: publishes the due samples of each tick, integrates the plant
+// with the node's command.
+struct Simulator {
+  Simulator(transport::Bus& bus, const NodeSettings& s, Pose2D start)
+      : settings(s),
+        encoders(bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(s.team_id), Lockstep())),
+        rfid(bus.CreateWriter<msgs::RfidFix>(Partition::Team(s.team_id), Lockstep())),
+        proximity(bus.CreateWriter<msgs::ProximityRanges>(Partition::Team(s.team_id), Lockstep())),
+        scans(bus.CreateWriter<msgs::ObstacleScan>(Partition::Team(s.team_id), Lockstep())),
+        commands(bus.CreateReader<msgs::WheelCommand>(Partition::Team(s.team_id), LockstepReader())) {
+    plant.x_m = start.x_m;
+    plant.y_m = start.y_m;
+    plant.heading_rad = start.heading_rad;
+  }
+  static transport::WriterOptions Lockstep() {
+    transport::WriterOptions o;
+    o.deadline = o.liveliness_lease = transport::kInfinite;
+    return o;
+  }
+  static transport::ReaderOptions LockstepReader() {
+    transport::ReaderOptions o;
+    o.deadline = o.liveliness_lease = transport::kInfinite;
+    return o;
+  }
+
+  // Publishes tick k's samples (after integrating up to t_k with the last command).
+  void PublishTick(std::uint64_t k) {
+    for (int i = 0; i < 10 && k > 1; ++i) plant = dynamics::StepPlant(plant, volts, settings.controller.body, 0.001);
+    const std::int64_t t = TickTimeNs(k);
+    const std::uint32_t team = settings.team_id, id = settings.robot_id;
+    encoders->Write({team, id, t, k, plant.wheel_angle_left_rad, plant.wheel_angle_right_rad,
+                     plant.wheel_rate_left_radps, plant.wheel_rate_right_radps});
+    if (IsDue(LockstepInput::kProximity, k)) {
+      msgs::ProximityRanges r{team, id, t, k, {0, 0, 0, 0}, {false, false, false, false}, 0.8};
+      for (int i = 0; i < 4; ++i)
+        if (std::isfinite(proximity_range_m[i])) {
+          r.range_m[i] = proximity_range_m[i];
+          r.valid[i] = true;
+        }
+      proximity->Write(r);
+    }
+    if (IsDue(LockstepInput::kRfid, k)) {
+      rfid->Write({team, id, msgs::RfidFixKind::kRobotSelf, t, k, plant.x_m, plant.y_m, 0.05, true});
+      const Vec2 p = person(t);
+      rfid->Write({team, id, msgs::RfidFixKind::kPersonTag, t, k, p.x, p.y, 0.05, true});
+    }
+    if (IsDue(LockstepInput::kDepthFrame, k) && publish_scans) {
+      msgs::ObstacleScan s;
+      s.team_id = team;
+      s.robot_id = id;
+      s.stamp_ns = t;
+      s.sim_tick = k;
+      s.eq8_status = {msgs::SectorStatus::kOutsideFieldOfView, msgs::SectorStatus::kClear,
+                      msgs::SectorStatus::kClear, msgs::SectorStatus::kOutsideFieldOfView};
+      s.max_range_m = 4.5;
+      s.sector_width_rad = 0.1;
+      s.range_m = {scan_range_m};
+      s.approach_rate_raw_mps = {scan_rate_mps};
+      s.approach_rate_compensated_mps = {scan_rate_mps};
+      s.status = {std::isfinite(scan_range_m) ? msgs::SectorStatus::kObstacle : msgs::SectorStatus::kClear};
+      scans->Write(s);
+    }
+  }
+  void TakeCommand(std::uint64_t k) {
+    for (const auto& c : commands->Take())
+      if (c.data.robot_id == settings.robot_id && c.data.sim_tick == k) {
+        volts = {c.data.right_voltage_v, c.data.left_voltage_v};
+        braking = c.data.braking;
+        got_command = true;
+      }
+  }
+  double Speed() const {
+    return dynamics::BodyVelocityFromWheels(plant.wheel_rate_right_radps, plant.wheel_rate_left_radps,
+                                            settings.controller.body).speed_mps;
+  }
+
+  NodeSettings settings;
+  dynamics::PlantState plant;
+  dynamics::WheelVoltages volts;
+  bool braking = false, got_command = false, publish_scans = true;
+  std::array<double, 4> proximity_range_m{INFINITY, INFINITY, INFINITY, INFINITY};
+  double scan_range_m = INFINITY, scan_rate_mps = 0.0;
+  std::function<Vec2(std::int64_t)> person = [](std::int64_t t) {
+    return Vec2{2.0 + 0.5 * static_cast<double>(t) * 1e-9, 1.0};
+  };
+  std::unique_ptr<transport::Writer<msgs::WheelEncoders>> encoders;
+  std::unique_ptr<transport::Writer<msgs::RfidFix>> rfid;
+  std::unique_ptr<transport::Writer<msgs::ProximityRanges>> proximity;
+  std::unique_ptr<transport::Writer<msgs::ObstacleScan>> scans;
+  std::unique_ptr<transport::Reader<msgs::WheelCommand>> commands;
+};
+
+// Runs ticks [first, last] through the node.
+void RunTicks(Simulator& sim, RobotNodeCore& node, std::uint64_t first, std::uint64_t last) {
+  for (std::uint64_t k = first; k <= last; ++k) {
+    sim.PublishTick(k);
+    ASSERT_TRUE(node.InputsReady(k)) << "tick " << k;
+    node.Step(TickTimeNs(k), k);
+    sim.got_command = false;
+    sim.TakeCommand(k);
+    ASSERT_TRUE(sim.got_command) << "no command for tick " << k;
+  }
+}
+
+TEST(RobotNode, LeaderFollowsTheWalkingPersonAtItsFollowingDistance) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 3000));  // 30 s
+  const Vec2 person = sim.person(TickTimeNs(3000));
+  const double distance = std::hypot(person.x - sim.plant.x_m, person.y - sim.plant.y_m);
+  EXPECT_NEAR(distance, 1.0, 0.1);
+  EXPECT_NEAR(sim.Speed(), 0.5, 0.1);
+  EXPECT_NEAR(sim.plant.y_m, 1.0, 0.1);
+  // The RFID-derived pose tracks the truth.
+  EXPECT_NEAR(node.pose_estimate().pose.x_m, sim.plant.x_m, 0.05);
+  EXPECT_EQ(node.status().mode, msgs::RobotMode::kFollowing);
+  EXPECT_EQ(node.status().dropped, msgs::DroppedInputCounters{});
+}
+
+TEST(RobotNode, LosingTheKinectBrakesWithin150msAndStopsWithin500ms) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 1500));
+  ASSERT_GT(sim.Speed(), 0.3);
+  ASSERT_FALSE(sim.braking);
+  // The perception service dies: no more scans. (Readiness no longer waits for them.)
+  sim.publish_scans = false;
+  const std::uint64_t last_scan_tick = 1498;  // ticks 1, 4, ..., 1498 had frames
+  int braking_tick = -1, standstill_tick = -1;
+  for (std::uint64_t k = 1501; k <= 1700; ++k) {
+    sim.PublishTick(k);
+    node.Step(TickTimeNs(k), k);
+    sim.TakeCommand(k);
+    if (sim.braking && braking_tick < 0) braking_tick = static_cast<int>(k);
+    if (braking_tick >= 0 && standstill_tick < 0 && std::abs(sim.Speed()) < 0.01) standstill_tick = static_cast<int>(k);
+  }
+  ASSERT_GE(braking_tick, 0);
+  ASSERT_GE(standstill_tick, 0);
+  const double brake_after_s = (braking_tick - static_cast<int>(last_scan_tick)) * 0.01;
+  const double stop_after_s = (standstill_tick - static_cast<int>(last_scan_tick)) * 0.01;
+  EXPECT_LE(brake_after_s, 0.15);
+  EXPECT_LE(stop_after_s, 0.5);
+  EXPECT_EQ(node.status().mode, msgs::RobotMode::kProtectiveStop);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kObstacleDataStale);
+}
+
+TEST(RobotNode, StopsWhileAPasserByApproachesInsideTheAllowedDistance) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 1000));
+  ASSERT_GT(sim.Speed(), 0.3);
+  sim.scan_range_m = 0.45;  // 0.25 m from the body edge, approaching at 1 m/s on its own
+  sim.scan_rate_mps = -1.0;
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1001, 1060));
+  EXPECT_EQ(node.status().mode, msgs::RobotMode::kStopped);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kPersonTooClose);
+  EXPECT_LT(std::abs(sim.Speed()), 0.01);
+  // Gone again: after the hold time the robot moves on.
+  sim.scan_range_m = INFINITY;
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1061, 1300));
+  EXPECT_NE(node.status().mode, msgs::RobotMode::kStopped);
+  EXPECT_GT(sim.Speed(), 0.2);
+}
+
+TEST(RobotNode, GarbageIsDroppedAndCountedWhileTheRobotKeepsWorking) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  auto garbage_encoders = bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(3), Simulator::Lockstep());
+  auto garbage_proximity = bus.CreateWriter<msgs::ProximityRanges>(Partition::Team(3), Simulator::Lockstep());
+  auto garbage_scan = bus.CreateWriter<msgs::ObstacleScan>(Partition::Team(3), Simulator::Lockstep());
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 500));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::uint64_t k = 501; k <= 1500; ++k) {
+    if (k % 50 == 0) {
+      // A rogue participant on the robot's own keys. (Published before the genuine samples of the
+      // tick and taken by the node first: with keep-last-1 a later sample displaces an earlier one.)
+      garbage_encoders->Write({3, 1, TickTimeNs(k) + 1, k, nan, 0, 0, 0});
+      garbage_proximity->Write({3, 1, TickTimeNs(k) + 2, k, {-1.0, 0, 0, 0}, {true, false, false, false}, 0.8});
+      msgs::ObstacleScan bad;
+      bad.team_id = 3;
+      bad.robot_id = 1;
+      bad.stamp_ns = TickTimeNs(k) + 3;
+      bad.sim_tick = k;
+      bad.range_m = {1.0, 2.0};
+      bad.status = {msgs::SectorStatus::kObstacle};
+      garbage_scan->Write(bad);
+      EXPECT_FALSE(node.InputsReady(k));
+      garbage_encoders->Write({3, 1, TickTimeNs(k - 20), k - 20, 0, 0, 0, 0});  // old
+      EXPECT_FALSE(node.InputsReady(k));
+    }
+    sim.PublishTick(k);
+    ASSERT_TRUE(node.InputsReady(k));
+    node.Step(TickTimeNs(k), k);
+    sim.TakeCommand(k);
+  }
+  const auto& d = node.status().dropped;
+  EXPECT_EQ(d.non_finite, 20u);
+  EXPECT_EQ(d.out_of_range, 20u);
+  EXPECT_EQ(d.wrong_size, 20u);
+  EXPECT_EQ(d.out_of_order, 20u);
+  EXPECT_GT(sim.Speed(), 0.3);  // still following
+  EXPECT_NE(node.status().mode, msgs::RobotMode::kProtectiveStop);
+}
+
+TEST(RobotNode, LockstepWaitsForEveryDueInput) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  EXPECT_FALSE(node.InputsReady(1));  // nothing yet
+  sim.publish_scans = false;
+  sim.PublishTick(1);
+  EXPECT_FALSE(node.InputsReady(1));  // tick 1 has a depth frame: the scan is due
+  sim.publish_scans = true;
+  sim.PublishTick(1);
+  EXPECT_TRUE(node.InputsReady(1));
+}
+
+TEST(RobotNode, FollowerTakesItsSlotBehindTheLeader) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings(Role::kFollower);
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  auto leader = bus.CreateWriter<msgs::RobotPose>(Partition::Team(3), Simulator::Lockstep());
+  for (std::uint64_t k = 1; k <= 3000; ++k) {
+    // The leader drives straight at 0.5 m/s from x = 2; its pose of tick k-1 is what counts.
+    const double t = static_cast<double>(k - 1) * 0.01;
+    msgs::RobotPose p{3, 1, TickTimeNs(k - 1), k - 1, 2.0 + 0.5 * t, 1.0, 0.0, 0.5, 0.0, {}};
+    if (k >= 2) leader->Write(p);
+    sim.PublishTick(k);
+    if (k >= 2) {
+      ASSERT_TRUE(node.InputsReady(k)) << k;
+    }
+    node.Step(TickTimeNs(k), k);
+    sim.TakeCommand(k);
+  }
+  const double leader_x = 2.0 + 0.5 * 29.98;
+  EXPECT_NEAR(sim.plant.x_m, leader_x - 1.0, 0.1);
+  EXPECT_NEAR(sim.plant.y_m, 1.0, 0.05);
+}
+
+}  // namespace
+}  // namespace swarmcare::robot_node
