@@ -1,0 +1,312 @@
+// Run metrics on hand-made trajectories with known answers: following error, clearances (walls,
+// table legs under a top the robot passes beneath, people, robots), ripple, collisions and who
+// caused them, protective-stop reaction times, time in mode, formation health, pass/fail.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+
+#include "swarmcare/metrics/metrics.h"
+#include "swarmcare/world/scene.h"
+
+namespace swarmcare::metrics {
+namespace {
+
+constexpr double kDt = 0.05;
+
+// n samples at kDt; fill(k, t, sample) sets the poses (robots and passers-by already sized).
+Recording Make(int n, int robots, int passers, const std::function<void(int, double, Sample&)>& fill,
+               bool inattentive = false) {
+  Recording rec;
+  rec.info.name = "hand-made";
+  rec.info.robot_count = robots;
+  rec.info.passer_by_count = passers;
+  rec.info.passer_by_radius_m.assign(static_cast<std::size_t>(passers), 0.25);
+  rec.info.passer_by_inattentive.assign(static_cast<std::size_t>(passers), inattentive);
+  for (int k = 0; k < n; ++k) {
+    Sample s;
+    s.time_s = k * kDt;
+    s.robots.resize(static_cast<std::size_t>(robots));
+    s.passers_by.resize(static_cast<std::size_t>(passers));
+    s.person = {100.0, 100.0, 0.0};  // far away unless the test places it
+    for (int p = 0; p < passers; ++p) s.passers_by[static_cast<std::size_t>(p)].position_m = {-100.0, -100.0 - 10.0 * p};
+    fill(k, s.time_s, s);
+    rec.samples.push_back(s);
+  }
+  return rec;
+}
+
+world::Scene Empty() { return world::Scene(); }
+
+TEST(Metrics, FollowingErrorMeanIsTimeWeightedAndMaxIsTheLargest) {
+  // Error 0.5 m (offset 0.3, 0.4) for the first 10 samples, then 1.0 m for the last 10.
+  const Recording rec = Make(20, 1, 0, [](int k, double, Sample& s) {
+    RobotSample& r = s.robots[0];
+    r.pose = {0.0, 0.0, 0.0};
+    r.has_slot = true;
+    r.slot_m = k < 10 ? Vec2{0.3, 0.4} : Vec2{0.6, 0.8};
+  });
+  const RunMetrics m = ComputeMetrics(rec, Empty());
+  EXPECT_NEAR(m.robots[0].mean_following_error_m, 0.75, 1e-12);
+  EXPECT_NEAR(m.robots[0].max_following_error_m, 1.0, 1e-12);
+  EXPECT_NEAR(m.series.following_error_m[0][3], 0.5, 1e-12);
+  // Samples without a slot are not counted.
+  Recording partial = rec;
+  for (int k = 10; k < 20; ++k) partial.samples[static_cast<std::size_t>(k)].robots[0].has_slot = false;
+  EXPECT_NEAR(ComputeMetrics(partial, Empty()).robots[0].mean_following_error_m, 0.5, 1e-12);
+}
+
+TEST(Metrics, ClearancesToWallsTableLegsPeopleAndRobots) {
+  // Sketch (metres): wall y = 0; robot 0 at (1, 1) r 0.2; person at (3, 1) r 0.25; passer-by at
+  // (1, 2) r 0.25; robot 1 at (1, 1.5). A dining table (1.2 × 0.6, top 0.70–0.75) is centred on
+  // robot 0: the 0.45 m robot stands under the top, so only the legs count; the nearest leg's
+  // inner corner is (0.5, 0.2) from the centre, 0.5385 m.
+  world::Scene scene;
+  scene.AddWall({-10.0, 0.0}, {10.0, 0.0}, 2.5);
+  scene.AddTable(world::DiningTable({1.0, 1.0}));
+  const Recording rec = Make(5, 2, 1, [](int, double, Sample& s) {
+    s.robots[0].pose = {1.0, 1.0, 0.0};
+    s.robots[1].pose = {1.0, 1.5 + 0.0, 0.0};
+    s.person = {3.0, 1.0, 0.0};
+    s.passers_by[0].position_m = {1.0, 2.0};
+  });
+  const RunMetrics m = ComputeMetrics(rec, scene);
+  const double leg = std::hypot(0.5, 0.2) - 0.2;
+  EXPECT_NEAR(m.robots[0].min_clearance_obstacles_m, std::min(leg, 0.8), 1e-9);
+  EXPECT_NEAR(m.robots[0].min_clearance_person_m, 2.0 - 0.45, 1e-12);
+  EXPECT_NEAR(m.robots[0].min_clearance_passers_by_m, 1.0 - 0.45, 1e-12);
+  EXPECT_NEAR(m.robots[0].min_clearance_robots_m, 0.5 - 0.4, 1e-12);
+  EXPECT_NEAR(m.robots[1].min_clearance_passers_by_m, 0.5 - 0.45, 1e-12);
+  EXPECT_NEAR(m.MinClearanceToPeople(), 0.05, 1e-12);
+  EXPECT_TRUE(m.collisions.empty());
+  // Without passers-by or other robots the clearances are +inf, not 0.
+  const Recording alone = Make(3, 1, 0, [](int, double, Sample& s) { s.robots[0].pose = {1.0, 1.0, 0.0}; });
+  EXPECT_TRUE(std::isinf(ComputeMetrics(alone, Empty()).robots[0].min_clearance_robots_m));
+  EXPECT_TRUE(std::isinf(ComputeMetrics(alone, Empty()).robots[0].min_clearance_passers_by_m));
+}
+
+TEST(Metrics, RippleIsTheLateralDistanceToTheTargetsTrail) {
+  // The person walks along y = 0 at 0.5 m/s; robot 0 (leader) follows 1 m behind, 0.1 m to the
+  // side during the first half and on the trail in the second; robot 1 follows robot 0's trail
+  // exactly, 1 m behind it.
+  const int n = 200;
+  const Recording rec = Make(n, 2, 0, [](int k, double t, Sample& s) {
+    s.person = {0.5 * t, 0.0, 0.0};
+    s.robots[0].pose = {0.5 * t - 1.0, k < 100 ? 0.1 : 0.0, 0.0};
+    s.robots[0].target = kTargetPerson;
+    s.robots[1].pose = {0.5 * t - 2.0, 0.0, 0.0};
+    s.robots[1].target = 0;
+  });
+  const RunMetrics m = ComputeMetrics(rec, Empty());
+  EXPECT_NEAR(m.robots[0].ripple_rms_m, 0.1 / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(m.robots[0].max_lateral_deviation_m, 0.1, 1e-9);
+  // Robot 1 drives along y = 0, but its target is robot 0, whose trail lies at y = 0.1 up to
+  // x = 1.45 (t = 5 s): robot 1 (at x = 0.5 t − 2) is 0.1 m off that trail until t ≈ 6.8 s, i.e.
+  // for ≈ 138 of 200 samples, and on it afterwards. (Against the person's trail it would be 0.)
+  EXPECT_NEAR(m.robots[1].ripple_rms_m, 0.1 * std::sqrt(138.0 / 200.0), 0.002);
+  // A robot without target has no ripple.
+  Recording none = rec;
+  for (Sample& s : none.samples) s.robots[0].target = kNoTarget;
+  EXPECT_DOUBLE_EQ(ComputeMetrics(none, Empty()).robots[0].ripple_rms_m, 0.0);
+}
+
+TEST(Metrics, RobotDrivingIntoAWallIsItsFault) {
+  // Robot r 0.2 drives +x at 0.5 m/s from x = 1.01 towards the wall x = 2: overlap from x > 1.8.
+  world::Scene scene;
+  const int wall = scene.AddWall({2.0, -5.0}, {2.0, 5.0}, 2.5);
+  const Recording rec = Make(60, 1, 0, [](int, double t, Sample& s) {
+    const double x = std::min(1.01 + 0.5 * t, 1.9);  // pushes 0.1 m in, then stands
+    s.robots[0].pose = {x, 0.0, 0.0};
+    s.robots[0].speed_mps = x < 1.9 ? 0.5 : 0.0;
+  });
+  const RunMetrics m = ComputeMetrics(rec, scene);
+  ASSERT_EQ(m.collisions.size(), 1u);
+  const CollisionEvent& e = m.collisions[0];
+  EXPECT_EQ(e.what, ContactKind::kWall);
+  EXPECT_EQ(e.what_index, wall);
+  EXPECT_TRUE(e.robot_caused());
+  // First overlapping sample: x = 1.01 + 0.5 t > 1.8 → t > 1.58 → t = 1.6.
+  EXPECT_NEAR(e.start_time_s, 1.6, 1e-9);
+  EXPECT_NEAR(e.duration_s, 3.0 - 1.6, 1e-9);  // until the end (last sample 2.95, weight 0.05)
+  EXPECT_NEAR(e.max_penetration_m, 0.1, 1e-9);
+  EXPECT_EQ(m.RobotCausedCollisions(), 1);
+  EXPECT_LT(m.robots[0].min_clearance_obstacles_m, 0.0);
+}
+
+TEST(Metrics, InattentivePasserByWalkingIntoAStoppedRobotIsCountedApart) {
+  // Robot stopped at (5, 3); a passer-by walks −x at 1 m/s from (7, 3) through it.
+  const Recording rec = Make(60, 1, 1, [](int, double t, Sample& s) {
+    s.robots[0].pose = {5.0, 3.0, 0.0};
+    s.robots[0].speed_mps = 0.0;
+    s.passers_by[0].position_m = {7.0 - t, 3.0};
+    s.passers_by[0].velocity_mps = {-1.0, 0.0};
+  }, /*inattentive=*/true);
+  const RunMetrics m = ComputeMetrics(rec, Empty());
+  ASSERT_EQ(m.collisions.size(), 1u);
+  EXPECT_EQ(m.collisions[0].what, ContactKind::kPasserBy);
+  EXPECT_EQ(m.collisions[0].cause, CollisionCause::kPasserByWalkedIntoStoppedRobot);
+  // Contact while |x − 5| < 0.45: t ∈ (1.55, 2.45).
+  EXPECT_NEAR(m.collisions[0].start_time_s, 1.6, 1e-9);
+  EXPECT_NEAR(m.collisions[0].duration_s, 0.85, 1e-9);
+  EXPECT_EQ(m.RobotCausedCollisions(), 0);
+  EXPECT_EQ(m.PasserByContacts(), 1);
+  // The same with the robot driving +x towards the passer-by: the robot's fault.
+  const Recording moving = Make(60, 1, 1, [](int, double t, Sample& s) {
+    s.robots[0].pose = {4.0 + 0.3 * t, 3.0, 0.0};
+    s.robots[0].speed_mps = 0.3;
+    s.passers_by[0].position_m = {7.0 - t, 3.0};
+    s.passers_by[0].velocity_mps = {-1.0, 0.0};
+  }, true);
+  const RunMetrics m2 = ComputeMetrics(moving, Empty());
+  ASSERT_FALSE(m2.collisions.empty());
+  EXPECT_EQ(m2.collisions[0].cause, CollisionCause::kRobotMovedTowards);
+  // Backing away (speed −0.3 along heading +x, i.e. moving −x) while something runs into it from
+  // the front: neither the robot's fault nor a stopped robot.
+  const Recording backing = Make(60, 1, 1, [](int, double t, Sample& s) {
+    s.robots[0].pose = {5.0 - 0.3 * t, 3.0, 0.0};
+    s.robots[0].speed_mps = -0.3;
+    s.passers_by[0].position_m = {7.0 - t, 3.0};
+    s.passers_by[0].velocity_mps = {-1.0, 0.0};
+  }, true);
+  const RunMetrics m3 = ComputeMetrics(backing, Empty());
+  ASSERT_FALSE(m3.collisions.empty());
+  EXPECT_EQ(m3.collisions[0].cause, CollisionCause::kOther);
+}
+
+TEST(Metrics, RobotsTouchingEachOtherAreTwoEvents) {
+  // Robot 0 drives into standing robot 1: robot 0 caused it, robot 1 did not.
+  const Recording rec = Make(40, 2, 0, [](int, double t, Sample& s) {
+    s.robots[0].pose = {std::min(0.5 * t, 0.7), 0.0, 0.0};
+    s.robots[0].speed_mps = 0.5 * t < 0.7 ? 0.5 : 0.0;
+    s.robots[1].pose = {1.0, 0.0, 0.0};
+  });
+  const RunMetrics m = ComputeMetrics(rec, Empty());
+  ASSERT_EQ(m.collisions.size(), 2u);
+  for (const CollisionEvent& e : m.collisions) {
+    EXPECT_EQ(e.what, ContactKind::kRobot);
+    EXPECT_EQ(e.robot_caused(), e.robot == 0);
+    EXPECT_EQ(e.what_index, 1 - e.robot);
+  }
+}
+
+TEST(Metrics, ProtectiveStopReactionTime) {
+  // A passer-by stands at (10, 0), r 0.25; the robot (r 0.2) drives +x at 0.5 m/s from x = 8.06.
+  // It is inside the allowed 0.5 m once the centres are < 0.95 m apart, x > 9.05, i.e. t > 1.98:
+  // from the sample t = 2.0. It brakes linearly from t = 2.0 and its speed reaches 0 at t = 2.6
+  // (at t = 2.55 it still does 0.042 m/s > the 0.02 m/s standstill threshold): reaction 0.6 s.
+  const Recording rec = Make(100, 1, 1, [](int, double t, Sample& s) {
+    const double t_brake = 2.0, t_stop = 2.6;
+    double speed = 0.5, x = 8.06 + 0.5 * t;
+    if (t >= t_brake - 1e-9) {
+      const double u = std::min(t, t_stop) - t_brake;
+      speed = t >= t_stop - 1e-9 ? 0.0 : 0.5 * (1.0 - u / (t_stop - t_brake));
+      x = 8.06 + 0.5 * t_brake + 0.5 * u - 0.25 * u * u / (t_stop - t_brake);
+    }
+    s.robots[0].pose = {x, 0.0, 0.0};
+    s.robots[0].speed_mps = speed;
+    s.passers_by[0].position_m = {10.0, 0.0};
+  });
+  const RunMetrics m = ComputeMetrics(rec, Empty());
+  ASSERT_EQ(m.protective_stops.size(), 1u);
+  const ProtectiveStopEvent& e = m.protective_stops[0];
+  EXPECT_NEAR(e.enter_time_s, 2.0, 1e-9);
+  EXPECT_TRUE(e.stopped);
+  EXPECT_NEAR(e.reaction_time_s, 0.6, 1e-9);
+  EXPECT_FALSE(e.left);
+  RunMetrics evaluated = m;
+  PassCriteria criteria;
+  criteria.max_protective_stop_reaction_s = 1.0;
+  Evaluate(criteria, &evaluated);
+  EXPECT_TRUE(evaluated.passed);
+  criteria.max_protective_stop_reaction_s = 0.5;
+  Evaluate(criteria, &evaluated);
+  EXPECT_FALSE(evaluated.passed);
+  EXPECT_EQ(evaluated.FirstFailure(), "max_protective_stop_reaction_s");
+  EXPECT_NEAR(evaluated.criteria[0].measured, 0.6, 1e-9);
+
+  // A robot that keeps moving while a passer-by walks past within the allowed distance for 1.5 s.
+  const Recording ignoring = Make(100, 1, 1, [](int, double t, Sample& s) {
+    s.robots[0].pose = {0.0, 0.0, 0.0};
+    s.robots[0].speed_mps = 0.3;  // say, turning on the spot is not modelled: it "moves"
+    const bool inside = t > 1.0 - 1e-9 && t < 2.5 - 1e-9;
+    s.passers_by[0].position_m = {inside ? 0.8 : 3.0, 0.0};
+  });
+  const RunMetrics m2 = ComputeMetrics(ignoring, Empty());
+  ASSERT_EQ(m2.protective_stops.size(), 1u);
+  EXPECT_FALSE(m2.protective_stops[0].stopped);
+  EXPECT_TRUE(m2.protective_stops[0].left);
+  EXPECT_NEAR(m2.protective_stops[0].inside_duration_s, 1.5, 1e-9);
+  EXPECT_NEAR(m2.WorstProtectiveStopReaction(), 1.5, 1e-9);
+}
+
+TEST(Metrics, TimeInModeTargetLostAndFormationHealth) {
+  // 20 s at 20 Hz: following for 10 s, avoiding 5 s, stopped 5 s; target lost for 2 s. Robot 1 is
+  // 0.8 m off its slot (threshold 0.5) during [5, 10): formation healthy 75 % of the time.
+  const int n = 400;
+  const Recording rec = Make(n, 2, 0, [](int k, double t, Sample& s) {
+    for (RobotSample& r : s.robots) {
+      r.has_slot = true;
+      r.slot_m = {r.pose.x_m, r.pose.y_m};
+    }
+    s.robots[0].mode = k < 200 ? RobotMode::kFollowing : (k < 300 ? RobotMode::kAvoiding : RobotMode::kStopped);
+    s.robots[0].target_lost = k >= 360;
+    if (t >= 5.0 - 1e-9 && t < 10.0 - 1e-9) s.robots[1].slot_m = {0.8, 0.0};
+  });
+  const RunMetrics m = ComputeMetrics(rec, Empty());
+  const auto& modes = m.robots[0].time_in_mode_s;
+  EXPECT_NEAR(modes[static_cast<int>(RobotMode::kFollowing)], 10.0, 1e-9);
+  EXPECT_NEAR(modes[static_cast<int>(RobotMode::kAvoiding)], 5.0, 1e-9);
+  EXPECT_NEAR(modes[static_cast<int>(RobotMode::kStopped)], 5.0, 1e-9);
+  EXPECT_NEAR(m.robots[0].target_lost_s, 2.0, 1e-9);
+  EXPECT_NEAR(m.team.formation_health, 0.75, 1e-9);
+  ASSERT_EQ(m.team.unhealthy_intervals.size(), 1u);
+  EXPECT_NEAR(m.team.unhealthy_intervals[0].start_time_s, 5.0, 1e-9);
+  EXPECT_NEAR(m.team.unhealthy_intervals[0].end_time_s, 10.0, 1e-9);
+  EXPECT_FALSE(m.series.formation_healthy[150]);
+  EXPECT_TRUE(m.series.formation_healthy[50]);
+}
+
+TEST(Metrics, EvaluateNamesTheFailingCriterion) {
+  const Recording rec = Make(20, 1, 0, [](int, double, Sample& s) {
+    s.person = {2.0, 0.0, 0.0};
+    s.robots[0].pose = {1.0, 0.0, 0.0};  // 1 − 0.45 = 0.55 m from the person
+    s.robots[0].has_slot = true;
+    s.robots[0].slot_m = {1.0, 0.2};
+  });
+  RunMetrics m = ComputeMetrics(rec, Empty());
+  PassCriteria c;
+  c.max_robot_caused_collisions = 0;
+  c.min_clearance_to_person_m = 0.3;
+  c.max_mean_following_error_m = 0.3;
+  Evaluate(c, &m);
+  EXPECT_TRUE(m.passed) << m.FirstFailure();
+  EXPECT_EQ(m.criteria.size(), 3u);
+  c.min_clearance_to_person_m = 0.6;
+  Evaluate(c, &m);
+  EXPECT_FALSE(m.passed);
+  EXPECT_EQ(m.FirstFailure(), "min_clearance_to_person_m");
+  // No criteria: a pass.
+  Evaluate(PassCriteria{}, &m);
+  EXPECT_TRUE(m.passed);
+}
+
+TEST(Metrics, InconsistentRecordingsAreRejected) {
+  EXPECT_THROW(ComputeMetrics(Recording{}, Empty()), std::invalid_argument);
+  Recording rec = Make(5, 1, 0, [](int, double, Sample&) {});
+  rec.samples[3].time_s = rec.samples[2].time_s;
+  EXPECT_THROW(ComputeMetrics(rec, Empty()), std::invalid_argument);
+  Recording wrong = Make(5, 1, 0, [](int, double, Sample&) {});
+  wrong.samples[1].robots.clear();
+  EXPECT_THROW(ComputeMetrics(wrong, Empty()), std::invalid_argument);
+}
+
+TEST(Metrics, PointPolylineDistance) {
+  const std::vector<Vec2> l{{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}};
+  EXPECT_NEAR(PointPolylineDistance({1.0, 0.5}, l), 0.5, 1e-12);
+  EXPECT_NEAR(PointPolylineDistance({3.0, 1.0}, l), 1.0, 1e-12);
+  EXPECT_NEAR(PointPolylineDistance({-3.0, 4.0}, l), 5.0, 1e-12);
+  EXPECT_NEAR(PointPolylineDistance({1.0, 1.0}, {{0.0, 0.0}}), std::sqrt(2.0), 1e-12);
+}
+
+}  // namespace
+}  // namespace swarmcare::metrics
