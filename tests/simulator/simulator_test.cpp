@@ -494,7 +494,7 @@ TEST(RealTime, PublishesAtNominalRatesWithWallClockStamps) {
   EXPECT_EQ(Listener::Data(*listen.proximity).size(), 2u * 15u);  // 50 Hz
   EXPECT_EQ(Listener::Data(*listen.rfid).size(), 4u * 3u);        // 10 Hz, two fixes per robot
   EXPECT_EQ(Listener::Data(*listen.person).size(), 3u);           // 10 Hz
-  // 30 Hz: frames at 10, 43, 76, ..., 276 ms -> 9 per robot.
+  // 30 Hz: robot 1 at 10, 43, ..., 276 ms, robot 2 shifted by half a period (26 ... 292 ms): 9 each.
   EXPECT_EQ(Listener::Data(*listen.depth).size(), 2u * 9u);
   EXPECT_TRUE(Listener::Data(*listen.ticks).empty());  // no SimTick outside lockstep
   // The held 8 V moved robot 1 ahead; robot 2 (no command) stayed.

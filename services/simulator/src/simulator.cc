@@ -368,8 +368,17 @@ RunResult Simulator::RunRealTime() {
           .count();
   const std::int64_t command_timeout_ns = options_.command_timeout.count();
   std::vector<bool> watchdog_tripped(world_.robot_count(), false);
-  std::int64_t next_frame = 0;  // index of the next 30 Hz Kinect frame
-  std::int64_t next_frame_step = 10;
+  // 30 Hz Kinect frames, robot i's shifted by i/robots of a frame period so that the renders
+  // (the dominant cost) spread over the period instead of stalling one 1 ms step.
+  const auto robot_count = static_cast<std::int64_t>(world_.robot_count());
+  std::vector<std::int64_t> frame_offset_steps(world_.robot_count());
+  std::vector<std::int64_t> next_frame(world_.robot_count(), 0);
+  std::vector<std::int64_t> next_frame_step(world_.robot_count());
+  for (std::int64_t i = 0; i < robot_count; ++i) {
+    frame_offset_steps[static_cast<std::size_t>(i)] =
+        10 + i * (1000 / kKinectRateHz) / std::max<std::int64_t>(robot_count, 1);
+    next_frame_step[static_cast<std::size_t>(i)] = frame_offset_steps[static_cast<std::size_t>(i)];
+  }
   spdlog::info("real-time run '{}': {} s, {} robots", world_.setup().name,
                world_.setup().duration_s, world_.robot_count());
 
@@ -416,10 +425,11 @@ RunResult Simulator::RunRealTime() {
       if (k % ground_truth_every_ticks_ == 0) Record(k, time_s);
       result.ticks = k;
     }
-    if (n >= next_frame_step) {
-      for (std::size_t i = 0; i < world_.robot_count(); ++i) PublishDepth(i, 0, stamp_ns, time_s);
-      ++next_frame;
-      next_frame_step = 10 + next_frame * 1000 / kKinectRateHz;
+    for (std::size_t i = 0; i < world_.robot_count(); ++i) {
+      if (n < next_frame_step[i]) continue;
+      PublishDepth(i, 0, stamp_ns, time_s);
+      ++next_frame[i];
+      next_frame_step[i] = frame_offset_steps[i] + next_frame[i] * 1000 / kKinectRateHz;
     }
   }
   result.simulated_s = static_cast<double>(std::min(n - 1, total_steps)) * kPlantStepS;

@@ -17,8 +17,9 @@
 //
 // Real time: RunRealTime() integrates at 1 kHz on the steady clock (sleeping to the schedule,
 // catching up without sleeping when late) and publishes each sensor at its nominal rate
-// (encoders 100 Hz, proximity 50 Hz, RFID and PersonPose 10 Hz, Kinect 30 Hz), stamped with
-// CLOCK_REALTIME ns of the sample's scheduled instant, sim_tick = 0. It holds each robot's
+// (encoders 100 Hz, proximity 50 Hz, RFID and PersonPose 10 Hz, Kinect 30 Hz; robot i's frames
+// shifted by i/N of a frame period to spread the renders), stamped with CLOCK_REALTIME ns of the
+// sample's scheduled instant, sim_tick = 0. It holds each robot's
 // newest valid command; a robot without a valid command for command_timeout gets zero volts (the
 // motor driver's watchdog).
 //
