@@ -29,8 +29,9 @@ struct Frame {
     return {left_px + static_cast<int>(std::lround((p.x - min_m.x) * pixels_per_m)),
             top_px + static_cast<int>(std::lround((max_m.y - p.y) * pixels_per_m))};
   }
-  int WidthPx() const { return static_cast<int>(std::ceil((max_m.x - min_m.x) * pixels_per_m)); }
-  int HeightPx() const { return static_cast<int>(std::ceil((max_m.y - min_m.y) * pixels_per_m)); }
+  // The 1e-9 keeps a rounding error from adding a pixel column (10.6 m at 80 px/m is 848 px).
+  int WidthPx() const { return static_cast<int>(std::ceil((max_m.x - min_m.x) * pixels_per_m - 1e-9)); }
+  int HeightPx() const { return static_cast<int>(std::ceil((max_m.y - min_m.y) * pixels_per_m - 1e-9)); }
 };
 
 void Extend(Vec2 p, Vec2* lo, Vec2* hi) {

@@ -1,0 +1,237 @@
+// Reports: the trajectory PNG is written, to scale, and shows the paper's colours; the Figure-10
+// panel of the eight setups; the JSON report round-trips; the CSV has one row per sample; the
+// tables name the verdict. Runs are synthetic: the person walks the shipped setup (world models),
+// the robots trace the person's trail 1 m and 2 m behind it.
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "swarmcare/metrics/metrics.h"
+#include "swarmcare/report/report.h"
+#include "swarmcare/scenario/scenario.h"
+#include "swarmcare/scenario/simulation_setup.h"
+
+namespace swarmcare::report {
+namespace {
+
+struct SyntheticRun {
+  scenario::SimulationSetup setup;
+  metrics::Recording recording;
+  metrics::RunMetrics metrics;
+};
+
+// The point at arc length s along a polyline (clamped to its ends).
+Vec2 AtArcLength(const std::vector<Vec2>& line, const std::vector<double>& arc, double s) {
+  if (s <= arc.front()) return line.front();
+  for (std::size_t i = 1; i < line.size(); ++i)
+    if (s <= arc[i]) {
+      const double u = (s - arc[i - 1]) / std::max(arc[i] - arc[i - 1], 1e-12);
+      return line[i - 1] + u * (line[i] - line[i - 1]);
+    }
+  return line.back();
+}
+
+SyntheticRun Synthetic(const std::string& id, double duration_s) {
+  SyntheticRun run;
+  run.setup = scenario::ToSimulationSetup(scenario::BuiltIn(id));
+  const scenario::SimulationSetup& setup = run.setup;
+  world::Scene scene(setup.scene);
+  scenario::PersonMotion person(setup, scene);
+  world::SocialForceModel passers(setup.social_force, setup.social_force_seed);
+  for (const world::PedestrianSpec& spec : setup.passers_by) passers.AddPedestrian(&scene, spec);
+  run.recording.info = scenario::RecordingInfoOf(setup);
+  run.recording.info.name = setup.name;
+  // The person's trail, extended 10 m backwards so the robots start on it behind the person.
+  const Vec2 heading{std::cos(setup.person.start_heading_rad), std::sin(setup.person.start_heading_rad)};
+  std::vector<Vec2> trail{setup.person.start_m - 10.0 * heading, setup.person.start_m};
+  std::vector<double> arc{0.0, 10.0};
+  const double dt = 0.01;
+  const int per_record = 5;
+  for (int k = 0; k * dt < duration_s; ++k) {
+    if (k % per_record == 0) {
+      metrics::Sample s;
+      s.time_s = k * dt;
+      s.person = person.pose();
+      s.person_velocity_mps = person.velocity_mps();
+      for (int p = 0; p < passers.size(); ++p)
+        s.passers_by.push_back({passers.agent(p).position_m, passers.agent(p).velocity_mps});
+      for (int r = 0; r < setup.team_size; ++r) {
+        const double along = arc.back() - (r + 1) * setup.spacing_m;
+        const Vec2 p = AtArcLength(trail, arc, along);
+        const Vec2 ahead = AtArcLength(trail, arc, along + 0.05);
+        metrics::RobotSample rs;
+        rs.pose = {p.x, p.y, std::atan2(ahead.y - p.y, ahead.x - p.x)};
+        rs.speed_mps = Norm(person.velocity_mps());
+        rs.mode = metrics::RobotMode::kFollowing;
+        rs.role = r == 0 ? metrics::RobotRole::kLeader : metrics::RobotRole::kFollower;
+        rs.target = r == 0 ? metrics::kTargetPerson : r - 1;
+        rs.has_slot = true;
+        rs.slot_m = p;
+        s.robots.push_back(rs);
+      }
+      run.recording.samples.push_back(s);
+    }
+    person.Step(scene, dt);
+    passers.Step(&scene, dt);
+    const Vec2 now{person.pose().x_m, person.pose().y_m};
+    if (Norm(now - trail.back()) > 1e-6) {
+      arc.push_back(arc.back() + Norm(now - trail.back()));
+      trail.push_back(now);
+    }
+  }
+  run.metrics = metrics::ComputeMetrics(run.recording, world::Scene(setup.scene), setup.metrics_options);
+  metrics::Evaluate(setup.criteria, &run.metrics);
+  return run;
+}
+
+int CountColour(const cv::Mat& image, const cv::Scalar& bgr) {
+  int count = 0;
+  for (int y = 0; y < image.rows; ++y)
+    for (int x = 0; x < image.cols; ++x) {
+      const cv::Vec3b p = image.at<cv::Vec3b>(y, x);
+      if (p[0] == bgr[0] && p[1] == bgr[1] && p[2] == bgr[2]) ++count;
+    }
+  return count;
+}
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("swarmcare_report_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+TEST(Report, TrajectoryPngIsToScaleAndShowsThePapersColours) {
+  SyntheticRun run = Synthetic("f", 20.0);
+  // Mark one robot-caused collision so the plot has to show it.
+  metrics::CollisionEvent hit;
+  hit.robot = 0;
+  hit.start_time_s = 10.0;
+  hit.duration_s = 0.2;
+  hit.cause = metrics::CollisionCause::kRobotMovedTowards;
+  run.metrics.collisions.push_back(hit);
+  PlotOptions options;
+  options.pixels_per_m = 80.0;
+  const cv::Mat image = RenderTrajectory(run.recording, run.setup.scene, &run.metrics, options);
+  // The home is 10 m wide (+0.3 m padding each side): 10.6 · 80 px plus two 40 px margins.
+  EXPECT_EQ(image.cols, static_cast<int>(std::ceil(10.6 * 80.0)) + 80);
+  EXPECT_GT(image.rows, static_cast<int>(6.6 * 80.0));
+  EXPECT_GT(CountColour(image, kPersonColour), 300);
+  EXPECT_GT(CountColour(image, kLeaderColour), 300);
+  EXPECT_GT(CountColour(image, kFollowerColour), 300);
+  EXPECT_GT(CountColour(image, kPasserByColour), 100);
+  EXPECT_GT(CountColour(image, kDiningTableColour), 1000);   // two 1.2 × 0.6 tops at 80 px/m
+  EXPECT_GT(CountColour(image, kLowTableColour), 300);       // one low table, hatched
+  EXPECT_GT(CountColour(image, kRobotCollisionColour), 20);  // the collision cross
+  const std::string path = TempPath("f.png");
+  WriteTrajectoryPng(path, run.recording, run.setup.scene, &run.metrics, options);
+  ASSERT_TRUE(std::filesystem::exists(path));
+  EXPECT_GT(std::filesystem::file_size(path), 10000u);
+  const cv::Mat back = cv::imread(path, cv::IMREAD_COLOR);
+  EXPECT_EQ(back.cols, image.cols);
+  EXPECT_EQ(CountColour(back, kLeaderColour), CountColour(image, kLeaderColour));  // PNG is lossless
+  std::filesystem::remove(path);
+  EXPECT_THROW(WritePng("/nonexistent-dir/x.png", image), std::runtime_error);
+  EXPECT_THROW(RenderTrajectory(metrics::Recording{}, run.setup.scene, nullptr), std::invalid_argument);
+}
+
+TEST(Report, Figure10PanelOfTheEightSetups) {
+  std::vector<SyntheticRun> runs;
+  for (const std::string& id : scenario::BuiltInIds()) runs.push_back(Synthetic(id, 12.0));
+  std::vector<PanelEntry> entries;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    entries.push_back({"(" + scenario::BuiltInIds()[i] + ")", &runs[i].recording, &runs[i].setup.scene, &runs[i].metrics});
+  const cv::Mat panel = RenderPanel(entries, "Figure 10: setups a-h", 2, 45.0);
+  // Two columns of 10.6 m · 45 px + 2·12 px margins.
+  EXPECT_EQ(panel.cols, 2 * (static_cast<int>(std::ceil(10.6 * 45.0)) + 24));
+  EXPECT_GT(panel.rows, 4 * static_cast<int>(6.6 * 45.0));
+  EXPECT_GT(CountColour(panel, kPersonColour), 1000);
+  EXPECT_GT(CountColour(panel, kLeaderColour), 500);
+  EXPECT_GT(CountColour(panel, kFollowerColour), 500);
+  EXPECT_GT(CountColour(panel, kLowTableColour), 200);
+  const std::string path = TempPath("panel.png");
+  WritePanelPng(path, entries, "Figure 10: setups a-h");
+  EXPECT_GT(std::filesystem::file_size(path), 30000u);
+  std::filesystem::remove(path);
+  EXPECT_THROW(RenderPanel(std::span<const PanelEntry>{}, "empty"), std::invalid_argument);
+}
+
+TEST(Report, JsonRoundTrips) {
+  SyntheticRun run = Synthetic("h", 15.0);
+  metrics::CollisionEvent contact;
+  contact.robot = 1;
+  contact.start_time_s = 3.5;
+  contact.duration_s = 0.4;
+  contact.what = metrics::ContactKind::kPasserBy;
+  contact.what_index = 2;
+  contact.max_penetration_m = 0.03;
+  contact.cause = metrics::CollisionCause::kPasserByWalkedIntoStoppedRobot;
+  run.metrics.collisions.push_back(contact);
+  run.metrics.protective_stops.push_back({0, 1, 4.0, true, 0.35, 1.2, true});
+  const nlohmann::json json = ToJson(run.metrics);
+  const metrics::RunMetrics back = RunMetricsFromJson(nlohmann::json::parse(json.dump()));
+  EXPECT_EQ(ToJson(back), json);
+  EXPECT_EQ(back.name, run.metrics.name);
+  EXPECT_EQ(back.passed, run.metrics.passed);
+  ASSERT_EQ(back.robots.size(), 2u);
+  EXPECT_DOUBLE_EQ(back.robots[1].mean_following_error_m, run.metrics.robots[1].mean_following_error_m);
+  EXPECT_EQ(back.collisions[0].cause, metrics::CollisionCause::kPasserByWalkedIntoStoppedRobot);
+  EXPECT_DOUBLE_EQ(back.protective_stops.back().reaction_time_s, 0.35);
+  EXPECT_EQ(back.criteria.size(), run.metrics.criteria.size());
+  // No passers-by: the clearance to them is +inf, written as null and read back as +inf.
+  SyntheticRun alone = Synthetic("a", 5.0);
+  const nlohmann::json j = ToJson(alone.metrics);
+  EXPECT_TRUE(j["robots"][0]["min_clearance_passers_by_m"].is_null());
+  EXPECT_TRUE(std::isinf(RunMetricsFromJson(j).robots[0].min_clearance_passers_by_m));
+  const std::string path = TempPath("run.json");
+  WriteJson(path, run.metrics);
+  std::ifstream in(path);
+  EXPECT_EQ(ToJson(RunMetricsFromJson(nlohmann::json::parse(in))), json);
+  std::filesystem::remove(path);
+  nlohmann::json broken = json;
+  broken.erase("robots");
+  EXPECT_THROW(RunMetricsFromJson(broken), nlohmann::json::exception);
+}
+
+TEST(Report, CsvHasOneRowPerSampleAndAColumnPerQuantity) {
+  const SyntheticRun run = Synthetic("g", 6.0);
+  std::ostringstream out;
+  WriteTimeSeriesCsv(out, run.recording, run.metrics);
+  std::istringstream in(out.str());
+  std::string header, line;
+  std::getline(in, header);
+  const auto columns = [](const std::string& s) { return std::count(s.begin(), s.end(), ',') + 1; };
+  // time + person (3) + 10 per robot + 2 per passer-by + formation.
+  EXPECT_EQ(columns(header), 1 + 3 + 10 * 2 + 2 * 2 + 1);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    EXPECT_EQ(columns(line), columns(header));
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<int>(run.recording.samples.size()));
+  EXPECT_NE(header.find("robot1_following_error_m"), std::string::npos);
+  metrics::RunMetrics without = run.metrics;
+  without.series = {};
+  EXPECT_THROW(WriteTimeSeriesCsv(out, run.recording, without), std::invalid_argument);
+}
+
+TEST(Report, TablesNameTheVerdict) {
+  SyntheticRun run = Synthetic("d", 10.0);
+  EXPECT_TRUE(run.metrics.passed) << FormatRunTable(run.metrics);
+  const std::string table = FormatRunTable(run.metrics);
+  EXPECT_NE(table.find("verdict: PASS"), std::string::npos) << table;
+  EXPECT_NE(table.find("max_robot_caused_collisions"), std::string::npos);
+  metrics::RunMetrics failed = run.metrics;
+  metrics::PassCriteria strict;
+  strict.min_clearance_to_person_m = 5.0;
+  metrics::Evaluate(strict, &failed);
+  EXPECT_NE(FormatRunTable(failed).find("verdict: FAIL (min_clearance_to_person_m)"), std::string::npos);
+  const std::vector<metrics::RunMetrics> runs{run.metrics, failed};
+  const std::string summary = FormatSummaryTable(runs);
+  EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 2 + 2);  // header, rule, two rows
+  EXPECT_NE(summary.find("FAIL (min_clearance_to_person_m)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace swarmcare::report
