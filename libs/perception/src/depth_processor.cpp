@@ -44,7 +44,8 @@ inline int Flag(bool condition) { return condition ? 1 : 0; }
 
 // Flying-pixel test, back-projection, height band and cone membership for one grid row.
 // code: low 3 bits the PixelLabel (0 invalid, 1 flying, 2 floor, 3 above, 4 beyond, 5 obstacle),
-// bits 4..7 inside proximity cone 0..3.
+// bits 4..7 inside cone slot 0..3 (slots: the visible proximity sectors, in order).
+template <int kCones>
 void ClassifyRow(const RowConstants& constants, float ray_x, float ray_y, float ray_z, int cols,
                  const std::uint16_t* __restrict depth_in, const std::uint16_t* __restrict left_in,
                  const std::uint16_t* __restrict right_in, const std::uint16_t* __restrict up_in,
@@ -100,8 +101,11 @@ void ClassifyRow(const RowConstants& constants, float ray_x, float ray_y, float 
       const float lateral = dy * cosine - dx * sine;
       return is_kept & Flag(ahead > 0.0f) & Flag(std::abs(lateral) <= ahead * tangent);
     };
-    const int in0 = inside(cx0, cy0, cc0, cs0, ct0), in1 = inside(cx1, cy1, cc1, cs1, ct1);
-    const int in2 = inside(cx2, cy2, cc2, cs2, ct2), in3 = inside(cx3, cy3, cc3, cs3, ct3);
+    // Only the cones the camera can see (compacted to the first kCones slots) cost anything.
+    const int in0 = kCones > 0 ? inside(cx0, cy0, cc0, cs0, ct0) : 0;
+    const int in1 = kCones > 1 ? inside(cx1, cy1, cc1, cs1, ct1) : 0;
+    const int in2 = kCones > 2 ? inside(cx2, cy2, cc2, cs2, ct2) : 0;
+    const int in3 = kCones > 3 ? inside(cx3, cy3, cc3, cs3, ct3) : 0;
     cone0 += in0;
     cone1 += in1;
     cone2 += in2;
@@ -286,18 +290,23 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
   const float inv_bin = static_cast<float>(1.0 / settings_.range_bin_m);
   const int bin_count = bin_count_;
 
-  // Proximity cones: origin, beam direction, tan(half-angle). All four slots are evaluated (a
-  // fixed trip count keeps the loop vectorisable); an invisible sector gets tan = −1, never inside.
-  float cone_x[kProximitySectors], cone_y[kProximitySectors], cone_c[kProximitySectors],
-      cone_s[kProximitySectors], cone_tan[kProximitySectors];
+  // Proximity cones: origin, beam direction, tan(half-angle), for the sectors the camera can see,
+  // compacted into the first cone_count slots (slot k is proximity sector cone_sector[k]).
+  float cone_x[kProximitySectors] = {}, cone_y[kProximitySectors] = {}, cone_c[kProximitySectors] = {},
+        cone_s[kProximitySectors] = {}, cone_tan[kProximitySectors] = {-1.0f, -1.0f, -1.0f, -1.0f};
+  int cone_sector[kProximitySectors] = {0, 0, 0, 0};
+  int cone_count = 0;
   const float tan_half = static_cast<float>(std::tan(settings_.proximity_sector_half_angle_rad));
   for (int i = 0; i < kProximitySectors; ++i) {
+    if (!proximity_visible_[static_cast<std::size_t>(i)]) continue;
     const ProximityMount& m = settings_.proximity_layout[static_cast<std::size_t>(i)];
-    cone_x[i] = static_cast<float>(m.x_m);
-    cone_y[i] = static_cast<float>(m.y_m);
-    cone_c[i] = static_cast<float>(std::cos(m.heading_rad));
-    cone_s[i] = static_cast<float>(std::sin(m.heading_rad));
-    cone_tan[i] = proximity_visible_[static_cast<std::size_t>(i)] ? tan_half : -1.0f;
+    cone_x[cone_count] = static_cast<float>(m.x_m);
+    cone_y[cone_count] = static_cast<float>(m.y_m);
+    cone_c[cone_count] = static_cast<float>(std::cos(m.heading_rad));
+    cone_s[cone_count] = static_cast<float>(std::sin(m.heading_rad));
+    cone_tan[cone_count] = tan_half;
+    cone_sector[cone_count] = i;
+    ++cone_count;
   }
 
   const float cam_x = camera_pos_[0], cam_y = camera_pos_[1], cam_z = camera_pos_[2];
@@ -381,8 +390,21 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
     const float ray_y = row_ray_[static_cast<std::size_t>(r) * 3 + 1];
     const float ray_z = row_ray_[static_cast<std::size_t>(r) * 3 + 2];
     const float* horizontal_row = horizontal_scale_.data() + static_cast<std::ptrdiff_t>(r) * cols;
-    ClassifyRow(constants, ray_x, ray_y, ray_z, cols, depth_row, left_row, right_row, up_row,
-                down_row, column_term, horizontal_row, code_row, x_row, y_row, range_row, &counts);
+    switch (cone_count) {
+#define SWARMCARE_CLASSIFY_ROW(n)                                                                  \
+  case n:                                                                                          \
+    ClassifyRow<n>(constants, ray_x, ray_y, ray_z, cols, depth_row, left_row, right_row, up_row,   \
+                   down_row, column_term, horizontal_row, code_row, x_row, y_row, range_row,       \
+                   &counts);                                                                       \
+    break;
+      SWARMCARE_CLASSIFY_ROW(0)
+      SWARMCARE_CLASSIFY_ROW(1)
+      SWARMCARE_CLASSIFY_ROW(2)
+      SWARMCARE_CLASSIFY_ROW(3)
+      default:
+      SWARMCARE_CLASSIFY_ROW(4)
+#undef SWARMCARE_CLASSIFY_ROW
+    }
     const std::uint8_t* fine_row = fine_sector_of_pixel_.data() + static_cast<std::ptrdiff_t>(r) * cols;
     std::uint8_t* label_row = nullptr;
     if constexpr (kWithLabels) label_row = labels->ptr<std::uint8_t>(r);
@@ -400,17 +422,17 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
       run_count += label >= static_cast<int>(PixelLabel::kFloor);
       if (label != static_cast<int>(PixelLabel::kObstacle)) continue;
       const float x_m = x_row[c], y_m = y_row[c];
-      for (int k = 0; k < kProximitySectors; ++k) {
+      for (int k = 0; k < cone_count; ++k) {
         if (((code >> (4 + k)) & 1) == 0) continue;
         const float dx = x_m - cone_x[k], dy = y_m - cone_y[k];
-        add_obstacle(k, std::sqrt(dx * dx + dy * dy), x_m, y_m);
+        add_obstacle(cone_sector[k], std::sqrt(dx * dx + dy * dy), x_m, y_m);
       }
       if (fine != kSectorNone) add_obstacle(fine, range_row[c], x_m, y_m);
     }
     sector_valid[run_sector] += run_count;
   }
   const int cone_valid[kProximitySectors] = {counts.cone0, counts.cone1, counts.cone2, counts.cone3};
-  for (int k = 0; k < kProximitySectors; ++k) sector_valid[k] += cone_valid[k];
+  for (int k = 0; k < cone_count; ++k) sector_valid[cone_sector[k]] += cone_valid[k];
   const int valid = counts.valid, kept = counts.kept, floor = counts.floor, above = counts.above,
             beyond = counts.beyond, obstacles = counts.obstacles;
   const int flying = valid - kept;
