@@ -599,6 +599,27 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
           return ToMillimetres(std::max(z + sigma_coeff * z * z * gauss[random >> 20], 0.001));
         };
         int k = 0;
+#if defined(__SSE2__)
+        // The same arithmetic as noisy_value, for both pixels of a pair at once.
+        const __m128d zero = _mm_setzero_pd(), sigma = _mm_set1_pd(sigma_coeff);
+        const __m128d floor_m = _mm_set1_pd(0.001), to_mm = _mm_set1_pd(1000.0);
+        const __m128d half = _mm_set1_pd(0.5), max_mm = _mm_set1_pd(65535.0);
+        for (; k + 1 < n; k += 2) {
+          const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
+          const auto r0 = static_cast<std::uint32_t>(bits), r1 = static_cast<std::uint32_t>(bits >> 32);
+          const __m128d z = _mm_set_pd(z_of[(k + 1) * H], z_of[k * H]);
+          const __m128d g = _mm_set_pd(gauss[r1 >> 20], gauss[r0 >> 20]);
+          const __m128i kept = _mm_set_epi64x(-static_cast<long long>((r1 & 0xFFFFFu) >= drop_threshold),
+                                              -static_cast<long long>((r0 & 0xFFFFFu) >= drop_threshold));
+          const __m128d keep = _mm_and_pd(_mm_cmpgt_pd(z, zero), _mm_castsi128_pd(kept));
+          const __m128d noisy_z =
+              _mm_max_pd(_mm_add_pd(z, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(sigma, z), z), g)), floor_m);
+          const __m128d mm = _mm_and_pd(keep, _mm_min_pd(_mm_add_pd(_mm_mul_pd(noisy_z, to_mm), half), max_mm));
+          const __m128i ints = _mm_cvttpd_epi32(mm);
+          row[k] = static_cast<std::uint16_t>(_mm_cvtsi128_si32(ints));
+          row[k + 1] = static_cast<std::uint16_t>(_mm_cvtsi128_si32(_mm_srli_si128(ints, 4)));
+        }
+#endif
         for (; k + 1 < n; k += 2) {
           const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
           row[k] = noisy_value(z_of[k * H], static_cast<std::uint32_t>(bits));
