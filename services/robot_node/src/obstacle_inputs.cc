@@ -38,6 +38,13 @@ void ObstacleInputs::OnProximity(const msgs::ProximityRanges& r) {
 }
 
 void ObstacleInputs::OnScan(const msgs::ObstacleScan& s) {
+  // A scan whose front sectors have no valid data (a rejected or blank frame) is not Kinect
+  // obstacle data: it does not refresh the Kinect's age, so a camera that only delivers such
+  // frames ends in the protective stop like a dead one.
+  auto has_data = [](msgs::SectorStatus st) {
+    return st == msgs::SectorStatus::kObstacle || st == msgs::SectorStatus::kClear;
+  };
+  if (!has_data(s.eq8_status[1]) && !has_data(s.eq8_status[2])) return;
   scan_ = s;
   scan_stamp_ns_ = s.stamp_ns;
 }
