@@ -468,7 +468,7 @@ TEST(RandomWalk, WaypointsReachableAndWalkCollisionFree) {
   RandomWalkParams plan;
   plan.region_min_m = {0.3, 0.3};
   plan.region_max_m = {9.7, 5.7};
-  plan.via_points_m = {{5.0, 3.0}};  // the doorway
+  plan.via_points_m = {kPaperDoorwayCentre};
   RandomWalkPlanner planner(plan, 2024);
   const Vec2 start{2.0, 3.0};
   const std::vector<Vec2> waypoints = planner.Waypoints(scene, start, 40);

@@ -19,6 +19,10 @@ inline constexpr double kPaperPersonHeightM = 1.7;
 // Outer walls 10 × 6; interior wall at x = 5 with a 1.2 m doorway at y ∈ [2.4, 3.6].
 SceneDescription PaperHomeDescription();
 
+// The doorway's centre: the via point a random walk through both rooms needs
+// (RandomWalkParams::via_points_m), since a straight segment rarely threads the door.
+inline constexpr Vec2 kPaperDoorwayCentre{5.0, 3.0};
+
 // The home plus setup h's five tables (three dining, two low); positions are this project's choice
 // (the paper gives none): room 1 dining (1.2, 1.2) and (3.5, 4.4), low (3.6, 1.8); room 2 dining
 // (6.5, 1.9) turned 90°, low (8.0, 4.5).
