@@ -291,6 +291,40 @@ TEST(Scenario, SetupDrivesTheWorldModels) {
   EXPECT_FALSE(h.criteria.max_ripple_rms_m.has_value());
 }
 
+// ScenarioWorld: every body in the scene, people moving deterministically, robots where the
+// simulator puts them, and ground-truth snapshots for the metrics.
+TEST(Scenario, ScenarioWorldHoldsEveryBodyAndIsDeterministic) {
+  const SimulationSetup h = ToSimulationSetup(BuiltIn("h"));
+  ScenarioWorld first(h), second(h);
+  EXPECT_EQ(first.scene().body_count(), 6 + 5 + 1 + 2 + 3);
+  EXPECT_EQ(first.scene().body_kind(first.person_body_id()), world::BodyKind::kPerson);
+  ASSERT_EQ(first.robot_body_ids().size(), 2u);
+  EXPECT_EQ(first.scene().body_kind(first.robot_body_ids()[1]), world::BodyKind::kRobot);
+  for (int k = 0; k < 1000; ++k) {  // 10 s; the robots stand at their starts
+    first.StepPeople(0.01);
+    second.StepPeople(0.01);
+  }
+  first.SetRobotState(0, {3.0, 3.0, 0.5}, 0.4);
+  second.SetRobotState(0, {3.0, 3.0, 0.5}, 0.4);
+  EXPECT_NEAR(first.scene().Cylinder(first.robot_body_ids()[0]).velocity_mps.x, 0.4 * std::cos(0.5), 1e-12);
+  const metrics::Sample a = first.Snapshot(10.0, std::vector<metrics::RobotSample>(2));
+  const metrics::Sample b = second.Snapshot(10.0, std::vector<metrics::RobotSample>(2));
+  ASSERT_EQ(a.passers_by.size(), 3u);
+  for (std::size_t p = 0; p < 3; ++p) {
+    EXPECT_EQ(a.passers_by[p].position_m.x, b.passers_by[p].position_m.x);
+    EXPECT_EQ(a.passers_by[p].position_m.y, b.passers_by[p].position_m.y);
+  }
+  EXPECT_EQ(a.person.x_m, b.person.x_m);
+  EXPECT_DOUBLE_EQ(a.robots[0].pose.x_m, 3.0);
+  EXPECT_DOUBLE_EQ(a.robots[0].speed_mps, 0.4);
+  EXPECT_DOUBLE_EQ(a.robots[1].pose.x_m, h.robot_start_poses[1].x_m);
+  // The person walked (0.5 m/s, slower in turns) and the passers-by moved.
+  EXPECT_GT(Norm(Vec2{a.person.x_m, a.person.y_m} - h.person.start_m), 1.0);
+  EXPECT_GT(Norm(a.passers_by[0].position_m - h.passers_by[0].start_m), 2.0);
+  EXPECT_THROW(first.SetRobotState(2, {}, 0.0), std::out_of_range);
+  EXPECT_THROW(first.Snapshot(0.0, {}), std::invalid_argument);
+}
+
 TEST(ScenarioFamily, SameSeedSameScenarioOtherSeedOther) {
   for (const char* id : {"f", "g", "h"}) {
     SCOPED_TRACE(id);

@@ -168,4 +168,53 @@ bool PersonMotion::arrived() const {
   return std::holds_alternative<world::PathWalker>(motion_) && walker().arrived();
 }
 
+ScenarioWorld::ScenarioWorld(const SimulationSetup& setup)
+    : scene_(setup.scene), person_(setup, scene_), passers_(setup.social_force, setup.social_force_seed) {
+  const Pose2D& p = person_.pose();
+  person_body_id_ = scene_.AddCylinder(world::BodyKind::kPerson, {p.x_m, p.y_m}, setup.person.radius_m,
+                                       setup.person.height_m);
+  for (const Pose2D& pose : setup.robot_start_poses) {
+    robot_body_ids_.push_back(scene_.AddCylinder(world::BodyKind::kRobot, {pose.x_m, pose.y_m},
+                                                 setup.robot_radius_m, setup.robot_height_m));
+    robot_poses_.push_back(pose);
+    robot_speeds_mps_.push_back(0.0);
+  }
+  for (const world::PedestrianSpec& spec : setup.passers_by) passers_.AddPedestrian(&scene_, spec);
+}
+
+void ScenarioWorld::StepPeople(double dt_s) {
+  person_.Step(scene_, dt_s);
+  const Pose2D& p = person_.pose();
+  scene_.SetCylinderState(person_body_id_, {p.x_m, p.y_m}, person_.velocity_mps());
+  passers_.Step(&scene_, dt_s);
+}
+
+void ScenarioWorld::SetRobotState(int index, const Pose2D& pose, double speed_mps) {
+  const std::size_t i = static_cast<std::size_t>(index);
+  if (index < 0 || i >= robot_body_ids_.size())
+    throw std::out_of_range("ScenarioWorld::SetRobotState: no robot " + std::to_string(index));
+  robot_poses_[i] = pose;
+  robot_speeds_mps_[i] = speed_mps;
+  scene_.SetCylinderState(robot_body_ids_[i], {pose.x_m, pose.y_m},
+                          speed_mps * Vec2{std::cos(pose.heading_rad), std::sin(pose.heading_rad)});
+}
+
+metrics::Sample ScenarioWorld::Snapshot(double time_s, std::vector<metrics::RobotSample> robots) const {
+  if (robots.size() != robot_body_ids_.size())
+    throw std::invalid_argument("ScenarioWorld::Snapshot: " + std::to_string(robots.size()) +
+                                " robot samples for a team of " + std::to_string(robot_body_ids_.size()));
+  metrics::Sample s;
+  s.time_s = time_s;
+  s.person = person_.pose();
+  s.person_velocity_mps = person_.velocity_mps();
+  for (int i = 0; i < passers_.size(); ++i)
+    s.passers_by.push_back({passers_.agent(i).position_m, passers_.agent(i).velocity_mps});
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    robots[i].pose = robot_poses_[i];
+    robots[i].speed_mps = robot_speeds_mps_[i];
+  }
+  s.robots = std::move(robots);
+  return s;
+}
+
 }  // namespace swarmcare::scenario

@@ -1,5 +1,7 @@
 // A scenario converted into what the world library needs, so a simulator is built in one call:
 //   SimulationSetup setup = ToSimulationSetup(scenario::LoadScenario(path));
+//   ScenarioWorld world(setup);   // scene with every body, the person's and passers-by's models
+// or piece by piece:
 //   world::Scene scene(setup.scene);                     // static geometry
 //   PersonMotion person(setup, scene);                    // the rehabilitee's motion model
 //   world::SocialForceModel passers(setup.social_force, setup.social_force_seed);
@@ -99,6 +101,44 @@ class PersonMotion {
  private:
   const world::PathWalker& walker() const;
   std::variant<world::PathWalker, world::RandomWalker> motion_;
+};
+
+// The moving world of a scenario: the scene with its static geometry, the person's cylinder, one
+// cylinder per robot (at its start pose) and the passers-by (social force), in that order of body
+// creation. The simulator moves the robots (SetRobotState, from its plant integration) and calls
+// StepPeople once per tick: the person walks, then the passers-by react to everyone's current
+// positions. Deterministic: all randomness comes from the setup's derived seeds.
+class ScenarioWorld {
+ public:
+  explicit ScenarioWorld(const SimulationSetup& setup);
+
+  // Advances the person and the passers-by by dt_s.
+  void StepPeople(double dt_s);
+  // Moves robot `index`'s cylinder (velocity along its heading). Throws std::out_of_range.
+  void SetRobotState(int index, const Pose2D& pose, double speed_mps);
+
+  world::Scene& scene() { return scene_; }
+  const world::Scene& scene() const { return scene_; }
+  const PersonMotion& person() const { return person_; }
+  const world::SocialForceModel& passers_by() const { return passers_; }
+  int person_body_id() const { return person_body_id_; }
+  const std::vector<int>& robot_body_ids() const { return robot_body_ids_; }
+  const std::vector<Pose2D>& robot_poses() const { return robot_poses_; }
+  const std::vector<double>& robot_speeds_mps() const { return robot_speeds_mps_; }
+
+  // Ground truth for the metrics: the person and passers-by now, with the caller's robot samples
+  // (pose and speed are overwritten with this world's state). Throws std::invalid_argument if
+  // robots.size() differs from the team size.
+  metrics::Sample Snapshot(double time_s, std::vector<metrics::RobotSample> robots) const;
+
+ private:
+  world::Scene scene_;
+  PersonMotion person_;
+  world::SocialForceModel passers_;
+  int person_body_id_ = -1;
+  std::vector<int> robot_body_ids_;
+  std::vector<Pose2D> robot_poses_;
+  std::vector<double> robot_speeds_mps_;
 };
 
 }  // namespace swarmcare::scenario
