@@ -1,0 +1,4 @@
+add_executable(test_launcher test_process_group.cc)
+target_link_libraries(test_launcher PRIVATE swarmcare_launcher GTest::gtest_main)
+swarmcare_target_defaults(test_launcher)
+gtest_discover_tests(test_launcher DISCOVERY_TIMEOUT 60)
