@@ -6,12 +6,13 @@ add_library(swarmcare_simulator_core
   src/simulated_world.cc
   src/ground_truth.cc
   src/simulator.cc
+  src/from_scenario.cc
   src/app.cc)
 add_library(swarmcare::simulator_core ALIAS swarmcare_simulator_core)
 target_include_directories(swarmcare_simulator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmcare_simulator_core
   PUBLIC swarmcare::world swarmcare::dynamics swarmcare::config swarmcare::transport
-         swarmcare::services_common
+         swarmcare::scenario swarmcare::services_common
   PRIVATE spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json)
 swarmcare_target_defaults(swarmcare_simulator_core)
 

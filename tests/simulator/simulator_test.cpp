@@ -25,6 +25,7 @@
 #include "swarmcare/dynamics/plant.h"
 #include "swarmcare/services/lockstep.h"
 #include "swarmcare/simulator/app.h"
+#include "swarmcare/simulator/from_scenario.h"
 #include "swarmcare/simulator/simulator.h"
 #include "swarmcare/transport/dds_bus.h"
 #include "swarmcare/transport/in_process_bus.h"
@@ -150,6 +151,41 @@ TEST(Setup, DerivedSeedsDifferPerStream) {
   EXPECT_NE(DeriveSeed(1, 1, 1, 1), DeriveSeed(2, 1, 1, 1));
 }
 
+TEST(Setup, ScenarioASameTeamAsBuiltInSetupA) {
+  const SimulationSetup from_file = LoadSetupFromScenario("built-in:a");
+  const SimulationSetup built = BuildSetupA();
+  ASSERT_EQ(from_file.teams.size(), 1u);
+  ASSERT_EQ(from_file.teams[0].robots.size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    EXPECT_NEAR(from_file.teams[0].robots[r].initial_pose.x_m, built.teams[0].robots[r].initial_pose.x_m, 1e-9);
+    EXPECT_NEAR(from_file.teams[0].robots[r].initial_pose.y_m, built.teams[0].robots[r].initial_pose.y_m, 1e-9);
+    EXPECT_EQ(from_file.teams[0].robots[r].robot_id, r + 1);
+  }
+  EXPECT_EQ(from_file.mode, SimulationMode::kLockstep);
+  EXPECT_DOUBLE_EQ(from_file.duration_s, 60.0);
+  EXPECT_DOUBLE_EQ(from_file.ground_truth_rate_hz, 20.0);  // record_period_s 0.05
+  EXPECT_TRUE(ValidateSetup(from_file).empty());
+}
+
+TEST(Setup, EveryPaperScenarioRunsAndStartsWithoutContact) {
+  for (const std::string& id : scenario::BuiltInIds()) {
+    SimulationSetup setup = LoadSetupFromScenario("built-in:" + id);
+    setup.kinect = SmallKinect();
+    transport::InProcessBus bus;
+    Simulator sim(setup, bus);
+    CommandSender nodes(bus);
+    for (std::uint64_t k = 1; k <= 5; ++k) {
+      sim.AdvanceTick();
+      for (const auto& robot : setup.teams[0].robots) nodes.Send(robot.robot_id, k, 0.0, 0.0);
+      ASSERT_TRUE(sim.AwaitReplies(1s).complete) << id;
+    }
+    for (const RobotTruth& robot : sim.ground_truth().frames.back().robots) {
+      EXPECT_FALSE(robot.collision) << id << " robot " << robot.robot_id;
+      EXPECT_GT(robot.clearance_m, 0.0) << id;
+    }
+  }
+}
+
 // ---- lockstep ---------------------------------------------------------------------------------
 
 TEST(Lockstep, DueSamplesAppearExactlyAtTheirTicks) {
@@ -201,6 +237,43 @@ TEST(Lockstep, DueSamplesAppearExactlyAtTheirTicks) {
   }
   EXPECT_EQ(sim.command_counters().accepted, 62u);
   EXPECT_EQ(sim.command_counters().dropped(), 0u);
+}
+
+TEST(Lockstep, RfidMissesArePublishedAsInvalidFixes) {
+  // Certain misses: every due fix is still published, marked invalid (lockstep.h step 3).
+  SimulationSetup setup = TestSetup();
+  setup.noise.rfid.miss_probability = 1.0;
+  setup.noise.rfid.person_dropout_probability = 1.0;
+  transport::InProcessBus bus;
+  Simulator sim(setup, bus);
+  Listener listen(bus);
+  sim.AdvanceTick();
+  auto fixes = Listener::Data(*listen.rfid);
+  ASSERT_EQ(fixes.size(), 4u);
+  for (const auto& fix : fixes) EXPECT_FALSE(fix.valid);
+  // No misses: valid fixes, the robot's own on the 0.25 m tag grid within a pitch of its
+  // position, the person's within 5 sigma of the person's start (2.5, 1).
+  setup.noise.rfid.miss_probability = 0.0;
+  setup.noise.rfid.person_dropout_probability = 0.0;
+  transport::InProcessBus bus2;
+  Simulator sim2(setup, bus2);
+  Listener listen2(bus2);
+  sim2.AdvanceTick();
+  fixes = Listener::Data(*listen2.rfid);
+  ASSERT_EQ(fixes.size(), 4u);
+  for (const auto& fix : fixes) {
+    EXPECT_TRUE(fix.valid);
+    if (fix.kind == msgs::RfidFixKind::kRobotSelf) {
+      const auto& start = setup.teams[0].robots[fix.robot_id - 1].initial_pose;
+      EXPECT_NEAR(fix.x_m, start.x_m, 0.25);
+      EXPECT_NEAR(fix.y_m, start.y_m, 0.25);
+      EXPECT_NEAR(std::remainder(fix.x_m, 0.25), 0.0, 1e-9);
+    } else {
+      EXPECT_NEAR(fix.x_m, 2.5, 5 * 0.05);
+      EXPECT_NEAR(fix.y_m, 1.0, 5 * 0.05);
+      EXPECT_DOUBLE_EQ(fix.std_dev_m, 0.05);
+    }
+  }
 }
 
 TEST(Lockstep, ConstantCommandMovesTheRobotAsStepPlantPredicts) {
@@ -547,6 +620,12 @@ TEST(CommandLine, BadConfigurationExitsWithTwoNamingTheField) {
   EXPECT_EQ(RunApp({"--robot-config", "/nonexistent/robot.pbtxt", "--domain", "141"}, &err),
             kExitBadConfiguration);
   EXPECT_NE(err.find("/nonexistent/robot.pbtxt"), std::string::npos) << err;
+  EXPECT_EQ(RunApp({"--scenario", "/nonexistent/scenario.pbtxt", "--domain", "141"}, &err),
+            kExitBadConfiguration);
+  EXPECT_NE(err.find("/nonexistent/scenario.pbtxt"), std::string::npos) << err;
+  EXPECT_EQ(RunApp({"--scenario", "built-in:a", "--teams", "2", "--domain", "141"}, &err),
+            kExitBadConfiguration);
+  EXPECT_NE(err.find("--teams"), std::string::npos) << err;
   EXPECT_EQ(RunApp({"--help"}, &err), kExitOk);
 }
 

@@ -13,6 +13,7 @@
 
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/config/text_config.h"
+#include "swarmcare/simulator/from_scenario.h"
 #include "swarmcare/simulator/simulator.h"
 #include "swarmcare/transport/cyclone_config.h"
 #include "swarmcare/transport/dds_bus.h"
@@ -72,6 +73,7 @@ struct Options {
   double reply_timeout_s = 20.0;
   double wait_for_nodes_s = 30.0;
   bool no_perception = false;
+  std::string scenario;
 };
 
 }  // namespace
@@ -110,6 +112,9 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
   app.add_option("--wait-for-nodes", o.wait_for_nodes_s,
                  "Seconds to wait for every node's endpoints before the first tick (0: do not wait)")
       ->capture_default_str();
+  app.add_option("--scenario", o.scenario,
+                 "Scenario file (.pbtxt, libs/scenario) or built-in:<a..h>; default: setup a. Its "
+                 "duration, seed and mode apply unless given on the command line");
   app.add_flag("--no-perception", o.no_perception,
                "Do not wait for DepthFrame readers (runs without perception services)");
   try {
@@ -127,16 +132,28 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
   if (!(o.wait_for_nodes_s >= 0.0 && o.wait_for_nodes_s <= 3600.0)) {
     problems.push_back("--wait-for-nodes: must be in [0, 3600] s");
   }
+  const bool from_scenario = !o.scenario.empty();
+  auto given = [&](const char* name) { return app.get_option(name)->count() > 0; };
+  if (from_scenario && given("--teams") && o.teams != 1) {
+    problems.push_back("--teams: a scenario describes one team; run one simulator per scenario");
+  }
+  if (from_scenario && given("--robot-config")) {
+    problems.push_back("--robot-config: the scenario names its robot configuration (team.robot_config)");
+  }
   SimulationSetup setup;
   try {
-    setup = BuildSetupA(o.teams, o.robot_config);
+    setup = from_scenario ? LoadSetupFromScenario(o.scenario) : BuildSetupA(o.teams, o.robot_config);
   } catch (const std::exception& e) {
     problems.push_back(e.what());
   }
-  setup.mode = o.mode == "realtime" ? SimulationMode::kRealTime : SimulationMode::kLockstep;
-  setup.duration_s = o.duration_s;
-  setup.seed = o.seed;
-  if (o.kinect == "320x240") setup.kinect = world::KinectQvgaModel();
+  if (!from_scenario || given("--mode")) {
+    setup.mode = o.mode == "realtime" ? SimulationMode::kRealTime : SimulationMode::kLockstep;
+  }
+  if (!from_scenario || given("--duration")) setup.duration_s = o.duration_s;
+  if (!from_scenario || given("--seed")) setup.seed = o.seed;
+  if (!from_scenario || given("--kinect")) {
+    setup.kinect = o.kinect == "320x240" ? world::KinectQvgaModel() : world::KinectModel{};
+  }
   for (const std::string& problem : ValidateSetup(setup)) problems.push_back(problem);
   if (!problems.empty()) {
     err << "swarmcare-simulator: bad configuration:\n";

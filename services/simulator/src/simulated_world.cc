@@ -35,7 +35,8 @@ const world::PathWalker& SimulatedWorld::Person::walker() const {
 SimulatedWorld::SimulatedWorld(const SimulationSetup& setup)
     : setup_(setup),
       scene_(setup.scene),
-      passers_by_(setup.social_force, DeriveSeed(setup.seed, 0, 0, kPassersByStream)) {
+      passers_by_(setup.social_force,
+                  setup.social_force_seed.value_or(DeriveSeed(setup.seed, 0, 0, kPassersByStream))) {
   if (auto problems = ValidateSetup(setup_); !problems.empty()) throw SetupError(problems);
 
   // People first: robots are placed after, so the body ids of static geometry and people do not
@@ -49,7 +50,7 @@ SimulatedWorld::SimulatedWorld(const SimulationSetup& setup)
       const auto& walk = std::get<RandomWalkMotion>(team.person);
       person.random_walk = std::make_unique<world::RandomWalker>(
           scene_, walk.start_m, walk.walk, walk.plan,
-          DeriveSeed(setup_.seed, team.team_id, 0, kPersonStream));
+          walk.seed.value_or(DeriveSeed(setup_.seed, team.team_id, 0, kPersonStream)));
     }
     const world::PathWalker& w = person.walker();
     person.body_id = scene_.AddCylinder(world::BodyKind::kPerson, w.position_m(),
@@ -168,14 +169,6 @@ msgs::ProximityRanges SimulatedWorld::ReadProximity(std::size_t index) {
   return m;
 }
 
-namespace {
-// RfidFix::valid lands in libs/msgs separately; until then the field is skipped.
-template <class Fix>
-void SetValid(Fix& fix, bool valid) {
-  if constexpr (requires { fix.valid; }) fix.valid = valid;
-}
-}  // namespace
-
 msgs::RfidFix SimulatedWorld::ReadRfidSelf(std::size_t index, double stamp_s) {
   SimulatedRobot& robot = robots_.at(index);
   const world::RfidReading reading =
@@ -190,7 +183,7 @@ msgs::RfidFix SimulatedWorld::ReadRfidSelf(std::size_t index, double stamp_s) {
     m.y_m = reading.position_m.y;
   }
   m.std_dev_m = FloorFixStdDev(robot.rfid->model());
-  SetValid(m, ok);
+  m.valid = ok;
   return m;
 }
 
@@ -208,7 +201,7 @@ msgs::RfidFix SimulatedWorld::ReadRfidPerson(std::size_t index, double stamp_s) 
     m.y_m = reading.position_m.y;
   }
   m.std_dev_m = robot.rfid->model().person_sigma_m;
-  SetValid(m, ok);
+  m.valid = ok;
   return m;
 }
 

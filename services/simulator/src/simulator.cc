@@ -129,7 +129,7 @@ std::string Simulator::WaitForNodes(std::chrono::nanoseconds timeout, bool expec
     check(*w.encoders, "WheelEncoders");
     check(*w.proximity, "ProximityRanges");
     check(*w.rfid, "RfidFix");
-    if (expect_perception) check(*w.depth, "DepthFrame");
+    if (expect_perception && world_.setup().kinect_enabled) check(*w.depth, "DepthFrame");
   }
   return missing;
 }
@@ -182,11 +182,14 @@ void Simulator::PublishPersonPoses(std::uint64_t tick, std::int64_t stamp_ns) {
 }
 
 void Simulator::PublishDueSamples(std::uint64_t tick, std::int64_t stamp_ns, double stamp_s) {
+  const bool kinect_enabled = world_.setup().kinect_enabled;
   for (std::size_t i = 0; i < world_.robot_count(); ++i) {
     if (IsDue(LockstepInput::kWheelEncoders, tick)) PublishEncoders(i, tick, stamp_ns, stamp_s);
     if (IsDue(LockstepInput::kProximity, tick)) PublishProximity(i, tick, stamp_ns);
     if (IsDue(LockstepInput::kRfid, tick)) PublishRfid(i, tick, stamp_ns, stamp_s);
-    if (IsDue(LockstepInput::kDepthFrame, tick)) PublishDepth(i, tick, stamp_ns, stamp_s);
+    if (kinect_enabled && IsDue(LockstepInput::kDepthFrame, tick)) {
+      PublishDepth(i, tick, stamp_ns, stamp_s);
+    }
   }
   if (IsDue(LockstepInput::kPersonPose, tick)) PublishPersonPoses(tick, stamp_ns);
 }
@@ -425,7 +428,7 @@ RunResult Simulator::RunRealTime() {
       if (k % ground_truth_every_ticks_ == 0) Record(k, time_s);
       result.ticks = k;
     }
-    for (std::size_t i = 0; i < world_.robot_count(); ++i) {
+    for (std::size_t i = 0; i < world_.robot_count() && world_.setup().kinect_enabled; ++i) {
       if (n < next_frame_step[i]) continue;
       PublishDepth(i, 0, stamp_ns, time_s);
       ++next_frame[i];

@@ -3,9 +3,9 @@
 //   swarmcare-simulator [--mode lockstep|realtime] [--duration S] [--seed N] [--teams N]
 //       [--robot-config FILE] [--kinect 640x480|320x240] [--domain ID] [--cyclone-config URI]
 //       [--out DIR] [--log-level LEVEL] [--reply-timeout S] [--wait-for-nodes S]
-//       [--no-perception]
+//       [--no-perception] [--scenario FILE|built-in:<a..h>]
 //
-// Builds setup "a" (BuildSetupA) with the overrides, opens one DDS participant (Cyclone
+// Builds setup "a" (BuildSetupA) or the scenario's setup (FromScenario) with the overrides, opens one DDS participant (Cyclone
 // configuration: --cyclone-config > CYCLONEDDS_URI > deploy/cyclonedds/loopback.xml), waits for
 // the nodes, runs, writes the ground truth and summary.json to --out, and returns the exit
 // status: 0 completed (or stopped by SIGINT/SIGTERM), 1 run failed (a node did not reply, DDS

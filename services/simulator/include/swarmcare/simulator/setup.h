@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -44,6 +45,7 @@ struct RandomWalkMotion {
   Vec2 start_m;
   world::PathWalkerParams walk;
   world::RandomWalkParams plan;
+  std::optional<std::uint64_t> seed;  // default: DeriveSeed(setup seed, team, 0, person stream)
 };
 
 using PersonMotion = std::variant<PathMotion, RandomWalkMotion>;
@@ -79,6 +81,9 @@ struct SimulationSetup {
   std::vector<TeamSetup> teams;
   std::vector<world::PedestrianSpec> passers_by;  // kind must be kPasserBy
   world::SocialForceParams social_force;
+  std::optional<std::uint64_t> social_force_seed;  // default: derived from seed
+  // false: no Kinect, no DepthFrame samples at all (nodes then expect none).
+  bool kinect_enabled = true;
   world::KinectModel kinect;  // 640x480 by default; world::KinectQvgaModel() for 320x240
   CameraMount camera_mount;   // same on every robot
   SensorNoise noise;
