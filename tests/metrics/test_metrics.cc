@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 
+#include "swarmcare/metrics/batch.h"
 #include "swarmcare/metrics/metrics.h"
 #include "swarmcare/world/scene.h"
 
@@ -306,6 +307,54 @@ TEST(Metrics, PointPolylineDistance) {
   EXPECT_NEAR(PointPolylineDistance({3.0, 1.0}, l), 1.0, 1e-12);
   EXPECT_NEAR(PointPolylineDistance({-3.0, 4.0}, l), 5.0, 1e-12);
   EXPECT_NEAR(PointPolylineDistance({1.0, 1.0}, {{0.0, 0.0}}), std::sqrt(2.0), 1e-12);
+}
+
+TEST(Batch, PercentilesInterpolateLinearly) {
+  EXPECT_DOUBLE_EQ(Percentile({3.0, 1.0, 2.0, 4.0}, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(Percentile({3.0, 1.0, 2.0, 4.0}, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(Percentile({3.0, 1.0, 2.0, 4.0}, 1.0), 4.0);
+  EXPECT_NEAR(Percentile({0.0, 10.0}, 0.95), 9.5, 1e-12);
+  EXPECT_THROW(Percentile({}, 0.5), std::invalid_argument);
+  EXPECT_THROW(Percentile({1.0}, 1.5), std::invalid_argument);
+}
+
+TEST(Batch, SummaryCountsRatesAndRanksTheWorstSeeds) {
+  // Four runs: seed 10 clean, seed 11 one robot-caused collision, seed 12 fails a criterion,
+  // seed 13 clean but with a passer-by contact (counted apart, not a collision).
+  auto run = [](int collisions, bool passed, double clearance, int contacts) {
+    RunMetrics m;
+    m.robots.resize(1);
+    m.robots[0].robot_caused_collisions = collisions;
+    m.robots[0].passer_by_contacts = contacts;
+    m.robots[0].min_clearance_person_m = clearance;
+    m.robots[0].min_clearance_passers_by_m = 10.0;
+    m.robots[0].mean_following_error_m = 0.1 * (collisions + 1);
+    m.passed = passed;
+    if (!passed) m.criteria.push_back({"max_mean_following_error_m", 0.3, 0.5, false});
+    return m;
+  };
+  const std::vector<RunMetrics> runs{run(0, true, 0.5, 0), run(1, false, 0.2, 0), run(0, false, 0.4, 0),
+                                     run(0, true, 0.6, 1)};
+  const std::vector<std::uint64_t> seeds{10, 11, 12, 13};
+  const BatchSummary s = Summarize(seeds, runs, 3);
+  EXPECT_EQ(s.runs, 4);
+  EXPECT_EQ(s.collision_free_runs, 3);
+  EXPECT_DOUBLE_EQ(s.collision_free_rate, 0.75);
+  EXPECT_EQ(s.passed_runs, 2);
+  EXPECT_EQ(s.runs_with_passer_by_contacts, 1);
+  EXPECT_DOUBLE_EQ(s.min_clearance_to_person_m.min, 0.2);
+  EXPECT_DOUBLE_EQ(s.min_clearance_to_person_m.p50, 0.45);
+  ASSERT_EQ(s.worst_seeds.size(), 3u);
+  EXPECT_EQ(s.worst_seeds[0].seed, 11u);  // the collision first
+  EXPECT_EQ(s.worst_seeds[1].seed, 12u);  // then the failure
+  EXPECT_EQ(s.worst_seeds[2].seed, 10u);  // then the smallest clearance among the passes
+  EXPECT_NE(s.worst_seeds[0].reason.find("1 robot-caused collision"), std::string::npos);
+  EXPECT_NE(s.worst_seeds[1].reason.find("fails max_mean_following_error_m"), std::string::npos);
+  // Deterministic: the same runs in the same order give the same summary.
+  const BatchSummary again = Summarize(seeds, runs, 3);
+  EXPECT_EQ(again.worst_seeds[2].seed, s.worst_seeds[2].seed);
+  EXPECT_DOUBLE_EQ(again.ripple_rms_m.mean, s.ripple_rms_m.mean);
+  EXPECT_THROW(Summarize(std::vector<std::uint64_t>{1}, runs), std::invalid_argument);
 }
 
 }  // namespace

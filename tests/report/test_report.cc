@@ -233,5 +233,23 @@ TEST(Report, TablesNameTheVerdict) {
   EXPECT_NE(summary.find("FAIL (min_clearance_to_person_m)"), std::string::npos);
 }
 
+TEST(Report, BatchSummaryTableAndJson) {
+  std::vector<metrics::RunMetrics> runs;
+  std::vector<std::uint64_t> seeds;
+  for (const char* id : {"a", "d"}) {
+    runs.push_back(Synthetic(id, 4.0).metrics);
+    seeds.push_back(runs.size());
+  }
+  runs[1].robots[0].robot_caused_collisions = 2;
+  const metrics::BatchSummary summary = metrics::Summarize(seeds, runs);
+  const std::string text = FormatBatchSummary("d_family", summary);
+  EXPECT_NE(text.find("collision-free (robot-caused) 1/2 = 50.0 %"), std::string::npos) << text;
+  EXPECT_NE(text.find("seed 2: 2 robot-caused collision(s)"), std::string::npos) << text;
+  const nlohmann::json j = ToJson(summary);
+  EXPECT_EQ(j["runs"], 2);
+  EXPECT_EQ(j["worst_seeds"][0]["seed"], 2);
+  EXPECT_DOUBLE_EQ(j["collision_free_rate"].get<double>(), 0.5);
+}
+
 }  // namespace
 }  // namespace swarmcare::report

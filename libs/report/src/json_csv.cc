@@ -144,6 +144,30 @@ metrics::RunMetrics RunMetricsFromJson(const json& j) {
   return run;
 }
 
+json ToJson(const metrics::BatchSummary& s) {
+  auto dist = [](const metrics::Distribution& d) {
+    return json{{"min", Number(d.min)}, {"p05", Number(d.p05)}, {"p50", Number(d.p50)},
+                {"p95", Number(d.p95)}, {"max", Number(d.max)},   {"mean", Number(d.mean)}};
+  };
+  json worst = json::array();
+  for (const metrics::WorstSeed& w : s.worst_seeds)
+    worst.push_back({{"seed", w.seed}, {"reason", w.reason}, {"robot_caused_collisions", w.robot_caused_collisions},
+                     {"min_clearance_to_people_m", Number(w.min_clearance_to_people_m)}});
+  return {{"runs", s.runs},
+          {"collision_free_runs", s.collision_free_runs},
+          {"collision_free_rate", s.collision_free_rate},
+          {"passed_runs", s.passed_runs},
+          {"pass_rate", s.pass_rate},
+          {"runs_with_passer_by_contacts", s.runs_with_passer_by_contacts},
+          {"worst_mean_following_error_m", dist(s.worst_mean_following_error_m)},
+          {"max_following_error_m", dist(s.max_following_error_m)},
+          {"min_clearance_to_person_m", dist(s.min_clearance_to_person_m)},
+          {"min_clearance_to_people_m", dist(s.min_clearance_to_people_m)},
+          {"ripple_rms_m", dist(s.ripple_rms_m)},
+          {"worst_protective_stop_reaction_s", s.worst_protective_stop_reaction_s},
+          {"worst_seeds", worst}};
+}
+
 void WriteJson(const std::string& path, const metrics::RunMetrics& run) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");

@@ -88,4 +88,27 @@ std::string FormatSummaryTable(std::span<const metrics::RunMetrics> runs) {
                rows);
 }
 
+std::string FormatBatchSummary(const std::string& family, const metrics::BatchSummary& s) {
+  std::string out = family + ": " + std::to_string(s.runs) + " runs, collision-free (robot-caused) " +
+                    std::to_string(s.collision_free_runs) + "/" + std::to_string(s.runs) + " = " +
+                    Fixed(100.0 * s.collision_free_rate, 1) + " %, passed " + std::to_string(s.passed_runs) + "/" +
+                    std::to_string(s.runs) + " = " + Fixed(100.0 * s.pass_rate, 1) + " %, runs with passer-by " +
+                    "contacts (counted apart) " + std::to_string(s.runs_with_passer_by_contacts) + "\n";
+  auto row = [](const std::string& name, const metrics::Distribution& d) {
+    return std::vector<std::string>{name, Fixed(d.min), Fixed(d.p05), Fixed(d.p50), Fixed(d.p95), Fixed(d.max),
+                                    Fixed(d.mean)};
+  };
+  out += Table({"quantity", "min", "p5", "p50", "p95", "max", "mean"},
+               {row("mean_following_error_m", s.worst_mean_following_error_m),
+                row("max_following_error_m", s.max_following_error_m),
+                row("min_clearance_person_m", s.min_clearance_to_person_m),
+                row("min_clearance_people_m", s.min_clearance_to_people_m), row("ripple_rms_m", s.ripple_rms_m)});
+  out += "worst protective-stop reaction: " + Fixed(s.worst_protective_stop_reaction_s, 2) + " s\n";
+  out += "worst seeds:";
+  for (const metrics::WorstSeed& w : s.worst_seeds)
+    out += "\n  seed " + std::to_string(w.seed) + ": " + w.reason + ", min clearance to people " +
+           Fixed(w.min_clearance_to_people_m) + " m";
+  return out + "\n";
+}
+
 }  // namespace swarmcare::report

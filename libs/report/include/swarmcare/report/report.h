@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "swarmcare/metrics/batch.h"
 #include "swarmcare/metrics/metrics.h"
 #include "swarmcare/metrics/recording.h"
 #include "swarmcare/world/scene.h"
@@ -44,6 +45,10 @@ std::string FormatRunTable(const metrics::RunMetrics& run);
 // Several runs, one row each (the main job's summary): setup, robot-caused collisions, passer-by
 // contacts, min clearance to people, mean/max following error, ripple, pass.
 std::string FormatSummaryTable(std::span<const metrics::RunMetrics> runs);
+
+// A batch of seeds (metrics::Summarize): rates, percentiles and the worst seeds to replay.
+std::string FormatBatchSummary(const std::string& family, const metrics::BatchSummary& summary);
+nlohmann::json ToJson(const metrics::BatchSummary& summary);
 
 // Everything in RunMetrics except `series`. Infinite clearances (nothing to measure) are null.
 nlohmann::json ToJson(const metrics::RunMetrics& run);
