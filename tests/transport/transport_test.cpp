@@ -6,7 +6,7 @@
 //
 // DDS domain ids used by this suite: 100-129 (other suites: pick another range).
 //   100-115  typed Bus semantics tests (DdsBus instantiation), one id per test (0-12 used)
-//   116-129  DDS-only tests, one id per test (116-124 used; 123-124 inside network namespaces)
+//   116-129  DDS-only tests, one id per test (116-125 used; 123-124 inside network namespaces)
 // Every participant uses deploy/cyclonedds/loopback.xml (127.0.0.1 only, no multicast).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -581,6 +581,10 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
   bool started() const { return pid_ > 0; }
+  // Sends a signal without waiting (the destructor reaps).
+  void Signal(int signal_number) {
+    if (pid_ > 0) kill(pid_, signal_number);
+  }
   void Kill() {
     kill(pid_, SIGKILL);
     waitpid(pid_, nullptr, 0);
@@ -845,6 +849,36 @@ TEST(DdsBus, LivelinessLossWhenWritersProcessIsKilled) {
   RecordProperty("kill_to_liveliness_lost_ms",
                  static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
                                       *detected).count()));
+}
+
+TEST(DdsBus, SixtyFourProcessesDiscoverEachOtherOnLoopback) {
+  // The loopback config's participant-index range must fit a full simulation: 63 writer
+  // processes plus this one on one domain, all found by unicast discovery on 127.0.0.1.
+  constexpr std::uint32_t kDomain = 125;
+  constexpr std::uint32_t kWriters = 63;
+  auto bus = MakeDdsBus(kDomain);
+  auto reader = bus->CreateReader<msgs::RobotPose>(Partition::Team(1), ReaderWithDeadline(kInfinite));
+  std::vector<std::unique_ptr<ChildProcess>> writers;
+  for (std::uint32_t robot = 1; robot <= kWriters; ++robot) {
+    writers.push_back(std::make_unique<ChildProcess>(std::vector<std::string>{
+        SWARMCARE_TEST_PEER, "pose-writer", std::to_string(kDomain), kLoopbackConfigUri, "40",
+        std::to_string(robot), "100"}));
+    ASSERT_TRUE(writers.back()->started());
+  }
+  std::set<std::uint32_t> seen;
+  const auto start = Clock::now();
+  while (seen.size() < kWriters && Clock::now() - start < 40s) {
+    reader->WaitForData(100ms);
+    for (const auto& sample : reader->Take()) seen.insert(sample.data.robot_id);
+  }
+  EXPECT_EQ(seen.size(), kWriters);
+  EXPECT_EQ(reader->Status().matched_writers, kWriters);
+  std::printf("%zu writer processes discovered in %lld ms\n", seen.size(),
+              static_cast<long long>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                         Clock::now() - start)
+                                         .count()));
+  for (auto& writer : writers) writer->Signal(SIGKILL);  // all at once, then reap
+  writers.clear();
 }
 
 TEST(DdsBus, RequestedDeadlineMissedIsCounted) {

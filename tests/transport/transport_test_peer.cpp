@@ -4,8 +4,9 @@
 //       Echoes every topic: samples read in Partition::Team(1) are written back in Team(2);
 //       SimTick samples with simulation_id 1 are written back with simulation_id 2. Exits after
 //       <seconds>.
-//   transport_test_peer pose-writer <domain> <config> <seconds>
-//       Writes a RobotPose (team 1, robot 7) every 10 ms for <seconds>, then deletes its
+//   transport_test_peer pose-writer <domain> <config> <seconds> [robot_id [period_ms]]
+//       Writes a RobotPose (team 1, robot robot_id, default 7) every period_ms (default 10) for
+//       <seconds>, then deletes its
 //       participant and exits 0 (a clean departure). Killed with SIGKILL, it is a crash.
 //   transport_test_peer probe <domain> <config> <seconds>
 //       Writes a RobotPose in Team(1) every 50 ms until an echo (from an `echo` peer) arrives in
@@ -73,16 +74,16 @@ int Echo(Bus& bus, double seconds) {
   return 0;
 }
 
-int PoseWriter(Bus& bus, double seconds) {
+int PoseWriter(Bus& bus, double seconds, std::uint32_t robot_id, int period_ms) {
   auto writer = bus.CreateWriter<msgs::RobotPose>(Partition::Team(1));
   msgs::RobotPose pose;
   pose.team_id = 1;
-  pose.robot_id = 7;
+  pose.robot_id = robot_id;
   const auto end = Clock::now() + std::chrono::duration<double>(seconds);
   while (Clock::now() < end) {
     pose.x_m += 0.01;
     writer->Write(pose);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    std::this_thread::sleep_for(std::chrono::milliseconds(period_ms));
   }
   return 0;
 }
@@ -113,8 +114,8 @@ int Probe(Bus& bus, double seconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5) {
-    std::fprintf(stderr, "usage: %s echo|pose-writer|probe <domain> <config> <seconds>\n", argv[0]);
+  if (argc < 5 || argc > 7) {
+    std::fprintf(stderr, "usage: %s echo|pose-writer|probe <domain> <config> <seconds> [robot_id [period_ms]]\n", argv[0]);
     return 2;
   }
   const std::string mode = argv[1];
@@ -126,7 +127,11 @@ int main(int argc, char** argv) {
     const double seconds = std::stod(argv[4]);
     DdsBus bus(options);
     if (mode == "echo") return Echo(bus, seconds);
-    if (mode == "pose-writer") return PoseWriter(bus, seconds);
+    if (mode == "pose-writer") {
+      return PoseWriter(bus, seconds,
+                        argc >= 6 ? static_cast<std::uint32_t>(std::stoul(argv[5])) : 7u,
+                        argc >= 7 ? std::stoi(argv[6]) : 10);
+    }
     if (mode == "probe") return Probe(bus, seconds);
     std::fprintf(stderr, "unknown mode %s\n", mode.c_str());
     return 2;
