@@ -4,6 +4,18 @@
 //
 // No DDS header here; the C API layer is in dds/entity.h.
 //
+// In a service main (one DdsBus per process; the core only sees Bus&):
+//   const transport::CycloneConfigChoice dds_config =
+//       transport::SelectCycloneConfig(flag_dds_config);   // flag > CYCLONEDDS_URI > loopback.xml
+//   spdlog::info("{}", dds_config.Describe());
+//   transport::DdsBusOptions options;
+//   options.domain_id = flag_domain_id;
+//   options.cyclone_config = dds_config.config;
+//   options.participant_name = "robot_node";
+//   transport::DdsBus bus(options);
+//   auto pose_writer = bus.CreateWriter<msgs::RobotPose>(transport::Partition::Team(team_id));
+//   auto scan_reader = bus.CreateReader<msgs::ObstacleScan>(transport::Partition::Team(team_id));
+//
 // Per reader: a DDS listener counts liveliness changes, deadline misses and matches (and calls
 // the ReaderOptions callbacks on Cyclone's listener thread); WaitForData waits on a waitset with
 // a read condition for not-yet-read samples. Take/Read use loans, converted and returned at once.
