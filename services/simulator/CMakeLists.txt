@@ -12,7 +12,7 @@ add_library(swarmcare::simulator_core ALIAS swarmcare_simulator_core)
 target_include_directories(swarmcare_simulator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmcare_simulator_core
   PUBLIC swarmcare::world swarmcare::dynamics swarmcare::config swarmcare::transport
-         swarmcare::scenario swarmcare::services_common
+         swarmcare::scenario swarmcare::metrics swarmcare::services_common
   PRIVATE spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json)
 swarmcare_target_defaults(swarmcare_simulator_core)
 

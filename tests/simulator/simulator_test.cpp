@@ -522,6 +522,46 @@ TEST(Lockstep, WritesGroundTruthAndSummary) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Lockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
+  SimulationSetup setup = TestSetup();
+  transport::InProcessBus bus;
+  Simulator sim(setup, bus);
+  CommandSender nodes(bus);
+  auto status_writer = bus.CreateWriter<msgs::RobotStatus>(Partition::Team(1));
+  sim.AdvanceTick();
+  for (std::uint32_t robot : {1u, 2u}) {
+    msgs::RobotStatus status;
+    status.team_id = 1;
+    status.robot_id = robot;
+    status.sim_tick = 1;
+    status.mode = msgs::RobotMode::kFollowing;
+    status.role = robot == 1 ? msgs::RobotRole::kLeader : msgs::RobotRole::kFollower;
+    status_writer->Write(status);
+    nodes.Send(robot, 1, 1.0, 1.0);
+  }
+  ASSERT_TRUE(sim.AwaitReplies(1s).complete);
+  sim.AdvanceTick();
+  const auto& frames = sim.ground_truth().frames;
+  ASSERT_EQ(frames.size(), 3u);
+  // Frame 1 (tick 1) only uses statuses of earlier ticks: none yet. Frame 2 has tick 1's.
+  EXPECT_FALSE(frames[1].robots[0].status_known);
+  EXPECT_TRUE(frames[2].robots[0].status_known);
+  EXPECT_EQ(frames[2].robots[0].role, msgs::RobotRole::kLeader);
+  EXPECT_EQ(frames[2].robots[1].mode, msgs::RobotMode::kFollowing);
+
+  const metrics::Recording recording = sim.MetricsRecording(0);
+  EXPECT_EQ(recording.info.robot_count, 2);
+  EXPECT_DOUBLE_EQ(recording.info.robot_radius_m, 0.2);
+  ASSERT_EQ(recording.samples.size(), 3u);
+  EXPECT_EQ(recording.samples[2].robots[0].target, metrics::kTargetPerson);
+  EXPECT_EQ(recording.samples[2].robots[1].target, 0);  // follows the leader, robot index 0
+  EXPECT_EQ(recording.samples[2].robots[1].mode, metrics::RobotMode::kFollowing);
+  EXPECT_EQ(recording.samples[1].robots[0].target, metrics::kNoTarget);
+  EXPECT_EQ(recording.samples[2].person.x_m, frames[2].people[0].x_m);
+  EXPECT_EQ(recording.samples[2].robots[0].pose.x_m, frames[2].robots[0].x_m);
+  EXPECT_DOUBLE_EQ(recording.samples[2].time_s, 0.02);
+}
+
 // ---- real time --------------------------------------------------------------------------------
 
 TEST(RealTime, PublishesAtNominalRatesWithWallClockStamps) {

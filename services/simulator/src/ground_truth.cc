@@ -31,14 +31,17 @@ void WriteGroundTruthCsv(const GroundTruthRecord& record, const std::filesystem:
   std::ofstream robots = OpenForWriting(robots_path);
   robots << "sim_tick,time_s,team_id,robot_id,x_m,y_m,heading_rad,speed_mps,turn_rate_radps,"
             "right_voltage_v,left_voltage_v,clearance_m,closest_kind,people_clearance_m,"
-            "collision,approach_speed_mps\n";
+            "collision,approach_speed_mps,status_known,mode,role,stop_reason\n";
   for (const GroundTruthFrame& frame : record.frames) {
     for (const RobotTruth& r : frame.robots) {
       robots << frame.sim_tick << ',' << frame.time_s << ',' << r.team_id << ',' << r.robot_id
              << ',' << r.x_m << ',' << r.y_m << ',' << r.heading_rad << ',' << r.speed_mps << ','
              << r.turn_rate_radps << ',' << r.right_voltage_v << ',' << r.left_voltage_v << ','
              << r.clearance_m << ',' << r.closest_kind << ',' << r.people_clearance_m << ','
-             << (r.collision ? 1 : 0) << ',' << r.approach_speed_mps << '\n';
+             << (r.collision ? 1 : 0) << ',' << r.approach_speed_mps << ','
+             << (r.status_known ? 1 : 0) << ',' << static_cast<std::uint32_t>(r.mode) << ','
+             << static_cast<std::uint32_t>(r.role) << ','
+             << static_cast<std::uint32_t>(r.stop_reason) << '\n';
     }
   }
   Close(robots, robots_path);

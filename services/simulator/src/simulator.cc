@@ -91,6 +91,10 @@ Simulator::Simulator(const SimulationSetup& setup, transport::Bus& bus, Simulato
   }
   command_reader_ =
       bus_.CreateReader<msgs::WheelCommand>(transport::Partition::AllTeams(), reader_options);
+  status_reader_ =
+      bus_.CreateReader<msgs::RobotStatus>(transport::Partition::AllTeams(), reader_options);
+  pending_status_.resize(world_.robot_count());
+  recorded_status_.resize(world_.robot_count());
 
   const std::size_t robots = world_.robot_count();
   replied_.assign(robots, true);  // tick 0 needs no reply
@@ -196,7 +200,34 @@ void Simulator::PublishDueSamples(std::uint64_t tick, std::int64_t stamp_ns, dou
 
 void Simulator::Record(std::uint64_t tick, double time_s) {
   if (!options_.record_ground_truth) return;
-  ground_truth_.frames.push_back(world_.Snapshot(tick, time_s));
+  GroundTruthFrame frame = world_.Snapshot(tick, time_s);
+  if (status_reader_) {
+    for (const auto& sample : status_reader_->Take()) {
+      const int index = world_.RobotIndex(sample.data.team_id, sample.data.robot_id);
+      if (index >= 0) pending_status_[static_cast<std::size_t>(index)].push_back(sample.data);
+    }
+  }
+  const bool lockstep = world_.setup().mode == SimulationMode::kLockstep;
+  for (std::size_t i = 0; i < pending_status_.size(); ++i) {
+    // Lockstep: a status of tick k is published before the reply of tick k, but over DDS on
+    // another writer, so only statuses of earlier ticks are certain to be here at frame k.
+    auto& pending = pending_status_[i];
+    auto usable = [&](const msgs::RobotStatus& st) { return !lockstep || st.sim_tick < tick; };
+    for (const msgs::RobotStatus& st : pending) {
+      if (usable(st) && (!recorded_status_[i] || st.sim_tick >= recorded_status_[i]->sim_tick)) {
+        recorded_status_[i] = st;
+      }
+    }
+    pending.erase(std::remove_if(pending.begin(), pending.end(), usable), pending.end());
+    if (recorded_status_[i]) {
+      RobotTruth& truth = frame.robots[i];
+      truth.status_known = true;
+      truth.mode = recorded_status_[i]->mode;
+      truth.role = recorded_status_[i]->role;
+      truth.stop_reason = recorded_status_[i]->stop_reason;
+    }
+  }
+  ground_truth_.frames.push_back(std::move(frame));
 }
 
 // ---- commands ---------------------------------------------------------------------------------
@@ -448,6 +479,63 @@ RunResult Simulator::Run() {
 }
 
 // ---- results ----------------------------------------------------------------------------------
+
+metrics::Recording Simulator::MetricsRecording(std::size_t team_index) const {
+  const SimulationSetup& setup = world_.setup();
+  const TeamSetup& team = setup.teams.at(team_index);
+  std::vector<std::size_t> members;  // robot indices of this team, in team order
+  for (std::size_t i = 0; i < world_.robot_count(); ++i) {
+    if (team_index_of_robot_[i] == team_index) members.push_back(i);
+  }
+  metrics::Recording recording;
+  metrics::RecordingInfo& info = recording.info;
+  info.name = setup.name + " (seed " + std::to_string(setup.seed) + ", team " +
+              std::to_string(team.team_id) + ")";
+  info.robot_radius_m = world_.robot(members.front()).body_radius_m;
+  info.robot_height_m = world_.robot(members.front()).body_height_m;
+  info.person_radius_m = team.person_radius_m;
+  for (const world::PedestrianSpec& spec : setup.passers_by) {
+    info.passer_by_radius_m.push_back(spec.radius_m);
+    info.passer_by_inattentive.push_back(spec.inattentive);
+  }
+  info.robot_count = static_cast<int>(members.size());
+  info.passer_by_count = static_cast<int>(setup.passers_by.size());
+
+  for (const GroundTruthFrame& frame : ground_truth_.frames) {
+    metrics::Sample sample;
+    sample.time_s = frame.time_s;
+    for (const PersonTruth& p : frame.people) {
+      if (p.passer_by_index >= 0) {
+        sample.passers_by.push_back({{p.x_m, p.y_m}, {p.vx_mps, p.vy_mps}});
+      } else if (p.team_id == team.team_id) {
+        sample.person = {p.x_m, p.y_m, p.heading_rad};
+        sample.person_velocity_mps = {p.vx_mps, p.vy_mps};
+      }
+    }
+    int leader = metrics::kNoTarget;
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      const RobotTruth& r = frame.robots[members[m]];
+      if (r.status_known && r.role == msgs::RobotRole::kLeader) leader = static_cast<int>(m);
+    }
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      const RobotTruth& r = frame.robots[members[m]];
+      metrics::RobotSample robot;
+      robot.pose = {r.x_m, r.y_m, r.heading_rad};
+      robot.speed_mps = r.speed_mps;
+      robot.mode = static_cast<metrics::RobotMode>(static_cast<std::uint32_t>(r.mode));
+      robot.role = static_cast<metrics::RobotRole>(static_cast<std::uint32_t>(r.role));
+      if (r.status_known && r.role == msgs::RobotRole::kLeader) {
+        robot.target = metrics::kTargetPerson;
+      } else if (r.status_known && r.role == msgs::RobotRole::kFollower) {
+        robot.target = leader;
+      }
+      robot.target_lost = r.status_known && r.stop_reason == msgs::StopReason::kTargetStale;
+      sample.robots.push_back(robot);
+    }
+    recording.samples.push_back(std::move(sample));
+  }
+  return recording;
+}
 
 void Simulator::WriteResults(const std::filesystem::path& dir, const RunResult& result) const {
   if (options_.record_ground_truth) WriteGroundTruthCsv(ground_truth_, dir);

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "swarmcare/msgs/messages.h"
+
 namespace swarmcare::simulator {
 
 struct RobotTruth {
@@ -31,6 +33,13 @@ struct RobotTruth {
   // Robot velocity component towards the nearest body's closest point (> 0: moving towards it),
   // so metrics can tell contacts the robot caused from a passer-by walking into a stopped robot.
   double approach_speed_mps = 0.0;
+  // What the robot's node last reported in RobotStatus (lockstep: the newest with sim_tick <
+  // this frame's tick, so the record does not depend on arrival order); status_known = false
+  // before the first one.
+  bool status_known = false;
+  msgs::RobotMode mode = msgs::RobotMode::kStarting;
+  msgs::RobotRole role = msgs::RobotRole::kUnassigned;
+  msgs::StopReason stop_reason = msgs::StopReason::kNone;
   bool operator==(const RobotTruth&) const = default;
 };
 
@@ -61,7 +70,8 @@ struct GroundTruthRecord {
 
 // Writes <dir>/robots.csv (sim_tick,time_s,team_id,robot_id,x_m,y_m,heading_rad,speed_mps,
 // turn_rate_radps,right_voltage_v,left_voltage_v,clearance_m,closest_kind,people_clearance_m,
-// collision,approach_speed_mps) and <dir>/people.csv (sim_tick,time_s,team_id,passer_by_index,
+// collision,approach_speed_mps,status_known,mode,role,stop_reason; the last three as the
+// msgs enums' numeric values) and <dir>/people.csv (sim_tick,time_s,team_id,passer_by_index,
 // x_m,y_m,heading_rad,vx_mps,vy_mps), numbers with 17 significant digits (round-trip exact).
 // Creates dir. Throws std::runtime_error when a file cannot be written.
 void WriteGroundTruthCsv(const GroundTruthRecord& record, const std::filesystem::path& dir);

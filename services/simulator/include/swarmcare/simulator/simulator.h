@@ -7,7 +7,9 @@
 //     33.3 Hz in lockstep), PersonPose (ground truth, 10 Hz);
 //   writes SimTick in Partition::Simulation() (lockstep only);
 //   reads WheelCommand from Partition::AllTeams() (keep-last 16 per robot so a burst of garbage
-//     cannot push a valid reply out; lockstep: no deadline, infinite lease).
+//     cannot push a valid reply out; lockstep: no deadline, infinite lease);
+//   reads RobotStatus from Partition::AllTeams(), only to record each robot's mode and role in
+//     the ground truth (never acted on).
 //
 // Lockstep (services/common lockstep.h, followed step by step): AdvanceTick() performs steps 1-4
 // for tick k = last + 1 — integrates every plant from t_{k-1} to t_k at 1 kHz holding the command
@@ -36,9 +38,11 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "swarmcare/metrics/recording.h"
 #include "swarmcare/msgs/messages.h"
 #include "swarmcare/simulator/ground_truth.h"
 #include "swarmcare/simulator/setup.h"
@@ -129,6 +133,13 @@ class Simulator {
   const SimulatedWorld& world() const { return world_; }
   const SimulationSetup& setup() const { return world_.setup(); }
 
+  // The ground truth of team `team_index` (setup order) as libs/metrics' Recording: poses,
+  // speeds, the person, every passer-by, modes and roles from RobotStatus; target: the person
+  // for a robot reporting the leader role, the team's leader (by its reported role) for a
+  // follower. Slots are not known to the simulator: has_slot stays false, the caller fills
+  // slot_m/has_slot (e.g. from the formation) before metrics::ComputeMetrics.
+  metrics::Recording MetricsRecording(std::size_t team_index) const;
+
   // Writes ground truth (WriteGroundTruthCsv) and <dir>/summary.json (setup name, mode, seed,
   // outcome, ticks, command counters, per robot minimum clearance and collision count).
   void WriteResults(const std::filesystem::path& dir, const RunResult& result) const;
@@ -155,6 +166,9 @@ class Simulator {
   std::vector<std::unique_ptr<TeamWriters>> team_writers_;
   std::unique_ptr<transport::Writer<msgs::SimTick>> tick_writer_;
   std::unique_ptr<transport::Reader<msgs::WheelCommand>> command_reader_;
+  std::unique_ptr<transport::Reader<msgs::RobotStatus>> status_reader_;
+  std::vector<std::vector<msgs::RobotStatus>> pending_status_;  // per robot, arrival order
+  std::vector<std::optional<msgs::RobotStatus>> recorded_status_;  // per robot
   std::vector<std::size_t> team_index_of_robot_;
 
   std::uint64_t tick_ = 0;
