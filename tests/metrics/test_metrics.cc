@@ -111,6 +111,34 @@ TEST(Metrics, RippleIsTheLateralDistanceToTheTargetsTrail) {
   EXPECT_DOUBLE_EQ(ComputeMetrics(none, Empty()).robots[0].ripple_rms_m, 0.0);
 }
 
+// The ripple uses a grid index over the trail; it must equal the brute-force distance to the whole
+// polyline (backward extension included) at every sample, for a wiggly trail that crosses itself.
+TEST(Metrics, RippleIndexEqualsBruteForce) {
+  const int n = 1500;
+  auto person_at = [](double t) {
+    return Vec2{3.0 * std::cos(0.21 * t) + 0.4 * std::sin(1.7 * t), 2.0 * std::sin(0.33 * t)};
+  };
+  const Recording rec = Make(n, 1, 0, [&](int, double t, Sample& s) {
+    const Vec2 p = person_at(t), ahead = person_at(t + 0.01);
+    s.person = {p.x, p.y, std::atan2(ahead.y - p.y, ahead.x - p.x)};
+    s.robots[0].pose = {p.x + 0.7 * std::cos(0.9 * t) - 0.5, p.y + 0.6 * std::sin(1.3 * t), 0.0};
+    s.robots[0].target = kTargetPerson;
+  });
+  const RunMetrics m = ComputeMetrics(rec, Empty());
+  const Pose2D& p0 = rec.samples.front().person;
+  std::vector<Vec2> trail{{p0.x_m - 100.0 * std::cos(p0.heading_rad), p0.y_m - 100.0 * std::sin(p0.heading_rad)}};
+  double sum_sq = 0.0;
+  for (int k = 0; k < n; ++k) {
+    const Sample& s = rec.samples[static_cast<std::size_t>(k)];
+    trail.push_back({s.person.x_m, s.person.y_m});
+    const double expected = PointPolylineDistance({s.robots[0].pose.x_m, s.robots[0].pose.y_m}, trail);
+    ASSERT_NEAR(m.series.lateral_deviation_m[0][static_cast<std::size_t>(k)], expected, 1e-12) << "sample " << k;
+    sum_sq += expected * expected;
+  }
+  EXPECT_NEAR(m.robots[0].ripple_rms_m, std::sqrt(sum_sq / n), 1e-12);
+  EXPECT_GT(m.robots[0].ripple_rms_m, 0.05);  // the test is not trivially zero
+}
+
 TEST(Metrics, RobotDrivingIntoAWallIsItsFault) {
   // Robot r 0.2 drives +x at 0.5 m/s from x = 1.01 towards the wall x = 2: overlap from x > 1.8.
   world::Scene scene;

@@ -6,6 +6,7 @@
 #include <map>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 
 #include "swarmcare/world/geometry.h"
 
@@ -74,6 +75,85 @@ Vec2 Unit(Vec2 v) {
   const double n = Norm(v);
   return n > 0.0 ? (1.0 / n) * v : Vec2{0.0, 0.0};
 }
+
+// A growing polyline (a target's trail) with a uniform grid over its segments, so the distance
+// from a point to the whole trail costs about the segments near the point instead of all of them
+// (a 120 s trail at 100 Hz has 12 000). Exact: rings of cells are searched outwards until the
+// ring's distance exceeds the best distance found. The first segment (the 100 m backward
+// extension) is always checked directly instead of being put into ~400 cells.
+class TrailIndex {
+ public:
+  static constexpr double kCellM = 0.5;
+
+  void Add(Vec2 p) {
+    points_.push_back(p);
+    if (points_.size() < 2) return;
+    const int segment = static_cast<int>(points_.size()) - 2;
+    if (segment == 0) return;  // the backward extension
+    const Vec2 a = points_[points_.size() - 2], b = p;
+    const int x0 = Cell(std::min(a.x, b.x)), x1 = Cell(std::max(a.x, b.x));
+    const int y0 = Cell(std::min(a.y, b.y)), y1 = Cell(std::max(a.y, b.y));
+    for (int x = x0; x <= x1; ++x)
+      for (int y = y0; y <= y1; ++y) cells_[Key(x, y)].push_back(segment);
+    min_cell_x_ = std::min(min_cell_x_, x0);
+    max_cell_x_ = std::max(max_cell_x_, x1);
+    min_cell_y_ = std::min(min_cell_y_, y0);
+    max_cell_y_ = std::max(max_cell_y_, y1);
+  }
+
+  double Distance(Vec2 q) const {
+    if (points_.empty()) return kInf;
+    if (points_.size() == 1) return Norm(q - points_[0]);
+    double best_sq = SegmentDistanceSquared(q, 0);
+    if (cells_.empty()) return std::sqrt(best_sq);
+    const int cx = Cell(q.x), cy = Cell(q.y);
+    // Rings beyond the indexed area hold nothing; stop there at the latest.
+    const int max_ring = std::max({std::abs(cx - min_cell_x_), std::abs(cx - max_cell_x_),
+                                   std::abs(cy - min_cell_y_), std::abs(cy - max_cell_y_)});
+    for (int ring = 0; ring <= max_ring; ++ring) {
+      // Every point of a cell on ring r is at least (r − 1)·cell away from q (q lies in ring 0).
+      const double ring_gap = (ring - 1) * kCellM;
+      if (ring_gap > 0.0 && ring_gap * ring_gap > best_sq) break;
+      for (int x = cx - ring; x <= cx + ring; ++x) {
+        const bool edge_column = x == cx - ring || x == cx + ring;
+        for (int y = cy - ring; y <= cy + ring; y += edge_column ? 1 : 2 * ring) {
+          if (CellDistanceSquared(q, x, y) < best_sq) {
+            const auto it = cells_.find(Key(x, y));
+            if (it != cells_.end())
+              for (int segment : it->second) best_sq = std::min(best_sq, SegmentDistanceSquared(q, segment));
+          }
+          if (ring == 0) break;
+        }
+      }
+    }
+    return std::sqrt(best_sq);
+  }
+
+ private:
+  // Squared distance from q to segment i (points i, i + 1); no hypot in the inner loop.
+  double SegmentDistanceSquared(Vec2 q, int i) const {
+    const Vec2 a = points_[static_cast<std::size_t>(i)], b = points_[static_cast<std::size_t>(i) + 1];
+    const Vec2 ab = b - a, aq = q - a;
+    const double length_sq = Dot(ab, ab);
+    const double u = length_sq > 0.0 ? std::clamp(Dot(aq, ab) / length_sq, 0.0, 1.0) : 0.0;
+    const Vec2 d = aq - u * ab;
+    return Dot(d, d);
+  }
+  // Squared distance from q to the square of cell (x, y).
+  static double CellDistanceSquared(Vec2 q, int x, int y) {
+    const double dx = std::max({x * kCellM - q.x, 0.0, q.x - (x + 1) * kCellM});
+    const double dy = std::max({y * kCellM - q.y, 0.0, q.y - (y + 1) * kCellM});
+    return dx * dx + dy * dy;
+  }
+  static int Cell(double v) { return static_cast<int>(std::floor(v / kCellM)); }
+  static std::int64_t Key(int x, int y) {
+    return (static_cast<std::int64_t>(x) << 32) ^ static_cast<std::int64_t>(static_cast<std::uint32_t>(y));
+  }
+  std::vector<Vec2> points_;
+  std::unordered_map<std::int64_t, std::vector<int>> cells_;
+  int min_cell_x_ = std::numeric_limits<int>::max(), max_cell_x_ = std::numeric_limits<int>::min();
+  int min_cell_y_ = std::numeric_limits<int>::max(), max_cell_y_ = std::numeric_limits<int>::min();
+};
 
 }  // namespace
 
@@ -163,14 +243,14 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
       obstacles.push_back(&p);
 
   // Trails of the person and of each robot, for the ripple.
-  std::vector<Vec2> person_trail;
-  std::vector<std::vector<Vec2>> robot_trail(static_cast<std::size_t>(robot_count));
+  TrailIndex person_trail;
+  std::vector<TrailIndex> robot_trail(static_cast<std::size_t>(robot_count));
   {
     const Pose2D& p0 = samples.front().person;
-    person_trail.push_back(PositionOf(p0) - kTrailBackExtensionM * HeadingOf(p0));
+    person_trail.Add(PositionOf(p0) - kTrailBackExtensionM * HeadingOf(p0));
     for (int r = 0; r < robot_count; ++r) {
       const Pose2D& q0 = samples.front().robots[static_cast<std::size_t>(r)].pose;
-      robot_trail[static_cast<std::size_t>(r)].push_back(PositionOf(q0) -
+      robot_trail[static_cast<std::size_t>(r)].Add(PositionOf(q0) -
                                                          kTrailBackExtensionM * HeadingOf(q0));
     }
   }
@@ -195,9 +275,9 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
   for (std::size_t k = 0; k < n; ++k) {
     const Sample& s = samples[k];
     const Vec2 person = PositionOf(s.person);
-    person_trail.push_back(person);
+    person_trail.Add(person);
     for (int r = 0; r < robot_count; ++r)
-      robot_trail[static_cast<std::size_t>(r)].push_back(
+      robot_trail[static_cast<std::size_t>(r)].Add(
           PositionOf(s.robots[static_cast<std::size_t>(r)].pose));
 
     bool healthy = robot_count > 0;
@@ -224,12 +304,12 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
       }
 
       // Ripple: lateral deviation from the target's trail.
-      const std::vector<Vec2>* trail = nullptr;
+      const TrailIndex* trail = nullptr;
       if (robot.target == kTargetPerson) trail = &person_trail;
       else if (robot.target >= 0 && robot.target < robot_count && robot.target != r)
         trail = &robot_trail[static_cast<std::size_t>(robot.target)];
       if (trail != nullptr) {
-        const double lateral = PointPolylineDistance(c, *trail);
+        const double lateral = trail->Distance(c);
         ripple_sq[ri] += lateral * lateral;
         ++ripple_count[ri];
         m.max_lateral_deviation_m = std::max(m.max_lateral_deviation_m, lateral);
