@@ -25,9 +25,8 @@ using dds::Check;
 using dds::Entity;
 using Clock = std::chrono::steady_clock;
 
-// Cyclone lends at most this many samples per take/read call.
+// Cyclone lends at most this many samples per take/read call (also the most one Read returns).
 constexpr std::int32_t kLoanBatch = 64;
-constexpr std::int32_t kReadLimit = 64;
 
 // Releases the loaned samples of one dds_take/dds_read call, also when conversion throws.
 class LoanGuard {
@@ -189,8 +188,9 @@ class DdsReader final : public Reader<M>, public DdsReaderHandles {
 
   std::vector<Sample<M>> Read(std::size_t max_samples) override {
     std::vector<Sample<M>> out;
+    if (max_samples == 0) return out;
     const auto limit =
-        static_cast<std::int32_t>(std::min<std::size_t>(kReadLimit, max_samples));
+        static_cast<std::int32_t>(std::min<std::size_t>(kLoanBatch, max_samples));
     Collect(&dds_read, "dds_read", limit, out);
     return out;
   }
@@ -229,18 +229,20 @@ class DdsReader final : public Reader<M>, public DdsReaderHandles {
   // Cyclone handed out (valid or not).
   std::int32_t Collect(CollectFn fn, const char* call, std::int32_t limit,
                        std::vector<Sample<M>>& out) {
-    std::vector<void*> samples(static_cast<std::size_t>(limit), nullptr);
-    std::vector<dds_sample_info_t> infos(static_cast<std::size_t>(limit));
-    const std::int32_t count = Check(fn(reader_.get(), samples.data(), infos.data(),
-                                        static_cast<size_t>(limit), static_cast<uint32_t>(limit)),
-                                     call);
-    LoanGuard loan(reader_.get(), samples.data(), count);
+    // Reused buffers (a reader is used by one thread at a time); samples[0] = nullptr asks
+    // Cyclone for a loan.
+    loan_samples_.fill(nullptr);
+    const std::int32_t count =
+        Check(fn(reader_.get(), loan_samples_.data(), loan_infos_.data(),
+                 static_cast<size_t>(limit), static_cast<uint32_t>(limit)),
+              call);
+    LoanGuard loan(reader_.get(), loan_samples_.data(), count);
     for (std::int32_t i = 0; i < count; ++i) {
-      const dds_sample_info_t& info = infos[static_cast<std::size_t>(i)];
+      const dds_sample_info_t& info = loan_infos_[static_cast<std::size_t>(i)];
       if (!info.valid_data) continue;  // instance-state notification (disposed / no writers)
       Sample<M> sample;
       dds::FromDds(*static_cast<const typename dds::DdsType<M>::C*>(
-                       samples[static_cast<std::size_t>(i)]),
+                       loan_samples_[static_cast<std::size_t>(i)]),
                    sample.data);
       sample.info.source_timestamp_ns = info.source_timestamp;
       sample.info.writer_id = info.publication_handle;
@@ -289,6 +291,8 @@ class DdsReader final : public Reader<M>, public DdsReaderHandles {
   dds::WaitSet waitset_;
   Entity reader_;
   dds_entity_t unread_condition_ = 0;  // child of reader_
+  std::array<void*, kLoanBatch> loan_samples_{};
+  std::array<dds_sample_info_t, kLoanBatch> loan_infos_{};
 };
 
 class DdsWaitSet final : public ReaderWaitSet {
