@@ -1,85 +1,83 @@
 #include "swarmcare/robot_node/obstacle_inputs.h"
 
-#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace swarmcare::robot_node {
 
 namespace {
+
 constexpr double kNothing = std::numeric_limits<double>::infinity();
 
-bool Fresh(std::int64_t stamp_ns, std::int64_t now_ns, double max_age_s) {
-  return stamp_ns >= 0 && static_cast<double>(now_ns - stamp_ns) * 1e-9 <= max_age_s;
+perception::SectorStatus ToPerception(msgs::SectorStatus s) {
+  switch (s) {
+    case msgs::SectorStatus::kObstacle: return perception::SectorStatus::kObstacle;
+    case msgs::SectorStatus::kClear: return perception::SectorStatus::kClear;
+    case msgs::SectorStatus::kNoData: return perception::SectorStatus::kNoData;
+    case msgs::SectorStatus::kOutsideFieldOfView: return perception::SectorStatus::kOutsideFieldOfView;
+  }
+  return perception::SectorStatus::kNoData;
 }
+
+bool HasData(msgs::SectorStatus s) {
+  return s == msgs::SectorStatus::kObstacle || s == msgs::SectorStatus::kClear;
+}
+
 }  // namespace
 
-ObstacleInputs::ObstacleInputs(double tau_s, double clip_mps) : tau_s_(tau_s), clip_mps_(clip_mps) {}
+ObstacleInputs::ObstacleInputs(const fusion::SectorFusionSettings& settings) : fusion_(settings) {}
 
 void ObstacleInputs::OnProximity(const msgs::ProximityRanges& r) {
-  if (proximity_stamp_ns_ >= 0) {
-    const double dt = static_cast<double>(r.stamp_ns - proximity_stamp_ns_) * 1e-9;
-    for (int k = 0; k < 2; ++k) {
-      const int i = k + 1;
-      if (dt > 0.0 && dt < 0.5 && r.valid[i] && proximity_.valid[i]) {
-        const double raw = std::clamp((r.range_m[i] - proximity_.range_m[i]) / dt, -clip_mps_, clip_mps_);
-        const double alpha = tau_s_ > 0.0 ? dt / (tau_s_ + dt) : 1.0;
-        proximity_rate_mps_[k] = proximity_rate_valid_[k]
-                                     ? proximity_rate_mps_[k] + alpha * (raw - proximity_rate_mps_[k])
-                                     : raw;
-        proximity_rate_valid_[k] = true;
-      } else {
-        proximity_rate_mps_[k] = 0.0;
-        proximity_rate_valid_[k] = false;
-      }
-    }
-  }
-  proximity_ = r;
-  proximity_stamp_ns_ = r.stamp_ns;
+  const double stamp_s = static_cast<double>(r.stamp_ns) * 1e-9;
+  for (std::size_t i = 0; i < 4; ++i) proximity_[i] = {r.valid[i] ? r.range_m[i] : kNothing, true, stamp_s};
 }
 
 void ObstacleInputs::OnScan(const msgs::ObstacleScan& s) {
-  // A scan whose front sectors have no valid data (a rejected or blank frame) is not Kinect
-  // obstacle data: it does not refresh the Kinect's age, so a camera that only delivers such
-  // frames ends in the protective stop like a dead one.
-  auto has_data = [](msgs::SectorStatus st) {
-    return st == msgs::SectorStatus::kObstacle || st == msgs::SectorStatus::kClear;
-  };
-  if (!has_data(s.eq8_status[1]) && !has_data(s.eq8_status[2])) return;
+  if (!HasData(s.eq8_status[1]) && !HasData(s.eq8_status[2])) return;
+  perception::PerceptionResult result;
+  result.stamp_s = static_cast<double>(s.stamp_ns) * 1e-9;
+  for (std::size_t i = 0; i < 4; ++i) {
+    perception::SectorReading& sector = result.proximity_sectors[i];
+    sector.status = ToPerception(s.eq8_status[i]);
+    sector.range_m = sector.status == perception::SectorStatus::kObstacle ? s.eq8_range_m[i]
+                                                                          : std::nan("");
+    sector.approach_rate_raw_mps = s.eq8_approach_rate_raw_mps[i];
+    sector.rate_valid = std::isfinite(sector.approach_rate_raw_mps);
+    sector.approach_rate_compensated_mps = s.eq8_approach_rate_compensated_mps[i];
+    sector.compensated_rate_valid = std::isfinite(sector.approach_rate_compensated_mps);
+  }
+  kinect_ = result;
   scan_ = s;
   scan_stamp_ns_ = s.stamp_ns;
 }
 
-FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double max_age_s) const {
-  FusedObstacles f;
-  f.proximity_fresh = Fresh(proximity_stamp_ns_, now_ns, max_age_s);
-  f.kinect_fresh = Fresh(scan_stamp_ns_, now_ns, max_age_s);
-  for (int i = 0; i < 4; ++i) {
-    f.distance_m[i] = kNothing;
-    if (f.proximity_fresh && proximity_.valid[i]) f.distance_m[i] = proximity_.range_m[i];
+FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mps,
+                                    double yaw_rate_radps) {
+  perception::EgoMotion ego;
+  ego.forward_speed_mps = forward_speed_mps;
+  ego.yaw_rate_radps = yaw_rate_radps;
+  ego.valid = std::isfinite(forward_speed_mps) && std::isfinite(yaw_rate_radps);
+  const fusion::FusedRanges fused =
+      fusion_.Fuse(static_cast<double>(now_ns) * 1e-9, proximity_, kinect_ ? &*kinect_ : nullptr, ego);
+  FusedObstacles out;
+  out.all_valid = true;
+  for (std::size_t i = 0; i < 4; ++i) {
+    out.all_valid = out.all_valid && fused[i].valid;
+    out.distance_m[i] = fused[i].valid ? fused[i].range_m : 0.0;  // invalid: treated as touching
   }
-  for (int k = 0; k < 2; ++k) {
-    const int i = k + 1;
-    f.approach_rate_mps[k] =
-        f.proximity_fresh && proximity_rate_valid_[k] && proximity_.valid[i] ? proximity_rate_mps_[k] : 0.0;
-    if (!f.kinect_fresh) continue;
-    if (scan_.eq8_status[i] == msgs::SectorStatus::kObstacle &&
-        scan_.eq8_range_m[i] < f.distance_m[i]) {
-      f.distance_m[i] = scan_.eq8_range_m[i];
-      const double rate = scan_.eq8_approach_rate_compensated_mps[i];
-      f.approach_rate_mps[k] = std::isfinite(rate) ? std::clamp(rate, -clip_mps_, clip_mps_) : 0.0;
-    }
-  }
-  return f;
+  out.approach_rate_mps = {fused[1].approach_rate_mps, fused[2].approach_rate_mps};
+  out.kinect_fresh = fused[1].kinect_fresh && fused[2].kinect_fresh;
+  return out;
 }
 
 bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s, double distance_m,
                                           double speed_mps, double body_radius_m) const {
-  if (!Fresh(scan_stamp_ns_, now_ns, max_age_s)) return false;
+  if (scan_stamp_ns_ < 0 || static_cast<double>(now_ns - scan_stamp_ns_) * 1e-9 > max_age_s) return false;
   auto moving_close = [&](msgs::SectorStatus status, double range, double rate, double from_edge) {
     return status == msgs::SectorStatus::kObstacle && std::isfinite(rate) && rate < -speed_mps &&
            range - from_edge < distance_m;
   };
-  for (int i = 1; i <= 2; ++i)  // sensor sectors start at the front corners: ranges from the edge
+  for (std::size_t i = 1; i <= 2; ++i)  // sensor sectors start at the front corners: ranges from the edge
     if (moving_close(scan_.eq8_status[i], scan_.eq8_range_m[i],
                      scan_.eq8_approach_rate_compensated_mps[i], 0.0))
       return true;

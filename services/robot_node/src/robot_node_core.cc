@@ -132,7 +132,13 @@ RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, 
         p.fix_std_dev_m = settings.pose_filter.fix_std_dev_m;
         return p;
       }()),
-      obstacles_(0.02, 2.0) {
+      obstacles_([&] {
+        fusion::SectorFusionSettings f;
+        f.proximity_max_age_s = settings.max_obstacle_age_s;
+        f.kinect_max_age_s = settings.max_obstacle_age_s;
+        f.proximity_layout = settings.controller.proximity;
+        return f;
+      }()) {
   encoders_.topic = TopicId::kWheelEncoders;
   rfid_self_.topic = TopicId::kRfidFix;
   rfid_person_.topic = TopicId::kRfidFix;
@@ -341,11 +347,14 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
 
   // Decide the mode: protective stop for stale inputs, stop for a person too close, else follow.
   msgs::StopReason reason = msgs::StopReason::kNone;
-  const FusedObstacles obstacles = obstacles_.Fuse(now_ns, settings_.max_obstacle_age_s);
+  const dynamics::BodyVelocity own = dynamics::BodyVelocityFromWheels(
+      last_encoders_.right_wheel_speed_radps, last_encoders_.left_wheel_speed_radps,
+      settings_.controller.body);
+  const FusedObstacles obstacles = obstacles_.Fuse(now_ns, own.speed_mps, own.turn_rate_radps);
   if (!pose_filter_.estimate().initialised || !have_encoders_ ||
       !Fresh(encoder_stamp_ns_, now_ns, settings_.max_encoder_age_s)) {
     reason = msgs::StopReason::kPoseStale;
-  } else if (!obstacles.proximity_fresh || (settings_.require_kinect && !obstacles.kinect_fresh)) {
+  } else if (!obstacles.all_valid || (settings_.require_kinect && !obstacles.kinect_fresh)) {
     reason = msgs::StopReason::kObstacleDataStale;
   }
   std::optional<control::FollowTarget> target;
