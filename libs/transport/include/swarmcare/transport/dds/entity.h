@@ -85,7 +85,8 @@ std::unique_ptr<Qos> MakeQos(const QosPolicy& policy, std::int32_t ownership_str
 
 // A participant and, through a per-process reference count, the Cyclone domain it lives in:
 // the first participant of a domain id creates the domain with `cyclone_config` (XML or
-// "file://..." list, see cyclone_config.h); later ones share it; the last one deletes it.
+// "file://..." list, see cyclone_config.h); later ones share it (their config is not applied
+// again: one process, one configuration per domain); the last one deletes it.
 class Participant {
  public:
   Participant(std::uint32_t domain_id, const std::string& cyclone_config,
