@@ -1,6 +1,5 @@
 #include "swarmcare/simulator/app.h"
 
-#include <signal.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -15,49 +14,13 @@
 #include "swarmcare/config/text_config.h"
 #include "swarmcare/simulator/from_scenario.h"
 #include "swarmcare/simulator/simulator.h"
-#include "swarmcare/transport/cyclone_config.h"
+#include "swarmcare/services/runtime.h"
 #include "swarmcare/transport/dds_bus.h"
 #include "swarmcare/transport/errors.h"
 
 namespace swarmcare::simulator {
 
 namespace {
-
-// Set by the signal handler, read by the run loop (an atomic store is async-signal-safe when the
-// atomic is lock-free, which static_assert checks).
-std::atomic<Simulator*> g_running_simulator{nullptr};
-std::atomic<bool> g_stop_signalled{false};
-static_assert(std::atomic<Simulator*>::is_always_lock_free);
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void HandleStopSignal(int) {
-  g_stop_signalled.store(true);
-  if (Simulator* sim = g_running_simulator.load()) sim->RequestStop();
-}
-
-// Installs the handlers and restores the previous ones on destruction.
-class StopSignals {
- public:
-  StopSignals() {
-    g_stop_signalled.store(false);
-    struct sigaction action {};
-    action.sa_handler = HandleStopSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~StopSignals() {
-    g_running_simulator.store(nullptr);
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
-};
 
 struct Options {
   std::string mode = "lockstep";
@@ -66,10 +29,8 @@ struct Options {
   std::uint32_t teams = 1;
   std::string robot_config;
   std::string kinect = "640x480";
-  std::uint32_t domain_id = 0;
-  std::string cyclone_config;
+  services::CommonOptions common;  // --domain, --dds-config, --log-level
   std::string out_dir;
-  std::string log_level = "info";
   double reply_timeout_s = 20.0;
   double wait_for_nodes_s = 30.0;
   bool no_perception = false;
@@ -97,15 +58,8 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
   app.add_option("--kinect", o.kinect, "Kinect resolution")
       ->check(CLI::IsMember({"640x480", "320x240"}))
       ->capture_default_str();
-  app.add_option("--domain", o.domain_id, "DDS domain id")
-      ->check(CLI::Range(0u, 230u))
-      ->capture_default_str();
-  app.add_option("--cyclone-config", o.cyclone_config,
-                 "Cyclone configuration (file or XML); default: CYCLONEDDS_URI, else loopback.xml");
   app.add_option("--out", o.out_dir, "Folder for robots.csv, people.csv, summary.json");
-  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error, critical, off")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
-      ->capture_default_str();
+  services::AddCommonOptions(&app, &o.common);
   app.add_option("--reply-timeout", o.reply_timeout_s,
                  "Lockstep: wall-clock seconds to wait for one tick's WheelCommands")
       ->capture_default_str();
@@ -123,7 +77,7 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
     const int code = app.exit(e, out, err);
     return code == 0 ? kExitOk : kExitBadConfiguration;
   }
-  spdlog::set_level(spdlog::level::from_str(o.log_level));
+  services::SetUpLogging("simulator", o.common.log_level);
 
   std::vector<std::string> problems;
   if (!(o.reply_timeout_s > 0.0 && o.reply_timeout_s <= 3600.0)) {
@@ -171,21 +125,15 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
     return kExitBadConfiguration;
   }
 
-  StopSignals signals;
+  services::InstallStopSignals();
   std::unique_ptr<transport::DdsBus> bus;
   std::unique_ptr<Simulator> simulator;
   try {
-    const transport::CycloneConfigChoice choice = transport::SelectCycloneConfig(
-        o.cyclone_config.empty() ? std::nullopt : std::optional<std::string>(o.cyclone_config));
-    spdlog::info("DDS domain {}, configuration from {}", o.domain_id, choice.Describe());
-    transport::DdsBusOptions bus_options;
-    bus_options.domain_id = o.domain_id;
-    bus_options.cyclone_config = choice.config;
-    bus_options.participant_name = "swarmcare-simulator";
-    bus = std::make_unique<transport::DdsBus>(bus_options);
+    bus = services::CreateDdsBus(o.common, "swarmcare-simulator");
     SimulatorOptions options;
     options.reply_timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::chrono::duration<double>(o.reply_timeout_s));
+    options.stop_requested = services::StopRequested;
     simulator = std::make_unique<Simulator>(setup, *bus, options);
   } catch (const transport::ConfigError& e) {
     err << "swarmcare-simulator: bad configuration: " << e.what() << '\n';
@@ -203,8 +151,6 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
     err << "swarmcare-simulator: cannot start: " << e.what() << '\n';
     return kExitRunFailed;
   }
-  g_running_simulator.store(simulator.get());
-  if (g_stop_signalled.load()) simulator->RequestStop();
 
   try {
     if (o.wait_for_nodes_s > 0.0) {
@@ -215,11 +161,11 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
                                 std::chrono::duration<double>(o.wait_for_nodes_s));
       std::string missing = "?";
       // Short waits so a signal is seen promptly.
-      while (!g_stop_signalled.load() && std::chrono::steady_clock::now() < deadline) {
+      while (!services::StopRequested() && std::chrono::steady_clock::now() < deadline) {
         missing = simulator->WaitForNodes(std::chrono::milliseconds(250), !o.no_perception);
         if (missing.empty()) break;
       }
-      if (g_stop_signalled.load()) {
+      if (services::StopRequested()) {
         spdlog::info("stopped before the run started");
         return kExitOk;
       }

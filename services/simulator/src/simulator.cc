@@ -302,7 +302,7 @@ ReplyWait Simulator::AwaitReplies(std::chrono::nanoseconds timeout) {
       return wait;
     }
     const auto now = SteadyClock::now();
-    if (stop_requested_.load() || now >= deadline) break;
+    if (Stopping() || now >= deadline) break;
     // Short slices so a stop request is seen promptly.
     const auto slice = std::min<std::chrono::nanoseconds>(
         std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - now),
@@ -316,6 +316,10 @@ ReplyWait Simulator::AwaitReplies(std::chrono::nanoseconds timeout) {
     }
   }
   return wait;
+}
+
+bool Simulator::Stopping() const {
+  return stop_requested_.load() || (options_.stop_requested && options_.stop_requested());
 }
 
 // ---- lockstep ---------------------------------------------------------------------------------
@@ -356,14 +360,14 @@ RunResult Simulator::RunLockstep() {
   spdlog::info("lockstep run '{}': {} ticks ({} s simulated), {} robots", world_.setup().name,
                total_ticks, world_.setup().duration_s, world_.robot_count());
   while (tick_ < total_ticks) {
-    if (stop_requested_.load()) {
+    if (Stopping()) {
       result.outcome = RunResult::Outcome::kStopped;
       break;
     }
     const std::uint64_t k = AdvanceTick();
     const ReplyWait wait = AwaitReplies(options_.reply_timeout);
     if (!wait.complete) {
-      if (stop_requested_.load()) {
+      if (Stopping()) {
         result.outcome = RunResult::Outcome::kStopped;
       } else {
         result.outcome = RunResult::Outcome::kReplyTimeout;
@@ -418,7 +422,7 @@ RunResult Simulator::RunRealTime() {
 
   std::int64_t n = 1;
   for (; n <= total_steps; ++n) {
-    if (stop_requested_.load()) {
+    if (Stopping()) {
       result.outcome = RunResult::Outcome::kStopped;
       break;
     }

@@ -37,6 +37,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -58,6 +59,9 @@ struct SimulatorOptions {
   // Real time: zero volts for a robot whose last valid command is older than this.
   std::chrono::nanoseconds command_timeout = std::chrono::milliseconds(500);
   bool record_ground_truth = true;
+  // Polled by the run loops (e.g. services::StopRequested, set by SIGINT/SIGTERM); a true
+  // answer ends the run with kStopped, as RequestStop() does.
+  std::function<bool()> stop_requested;
 };
 
 struct CommandCounters {
@@ -159,6 +163,7 @@ class Simulator {
   // Checks one command; on acceptance returns the robot index, else counts and returns -1.
   int CheckCommand(const msgs::WheelCommand& command);
   void CountDrop(DropReason reason, const msgs::WheelCommand& command, const char* detail);
+  bool Stopping() const;
 
   SimulatedWorld world_;
   transport::Bus& bus_;
