@@ -325,6 +325,47 @@ TEST(Scenario, ScenarioWorldHoldsEveryBodyAndIsDeterministic) {
   EXPECT_THROW(first.Snapshot(0.0, {}), std::invalid_argument);
 }
 
+// Slots from the formation: the leader 1 m behind the person, the follower 1 m behind the leader
+// (COLUMN, spacing 1); a follower 0.3 m to the side of its slot has a 0.3 m following error.
+TEST(Scenario, FormationSlotsFillARecording) {
+  const SimulationSetup d = ToSimulationSetup(BuiltIn("d"));
+  metrics::Recording rec;
+  rec.info = RecordingInfoOf(d);
+  for (int k = 0; k < 10; ++k) {
+    metrics::Sample s;
+    s.time_s = 0.1 * k;
+    s.person = {7.5 - 0.05 * k, 3.0, std::numbers::pi};  // walking −x
+    metrics::RobotSample leader, follower;
+    leader.role = metrics::RobotRole::kLeader;
+    leader.target = metrics::kTargetPerson;
+    leader.pose = {s.person.x_m + 1.0, 3.0, std::numbers::pi};
+    follower.role = metrics::RobotRole::kFollower;
+    follower.target = 0;
+    follower.pose = {s.person.x_m + 2.0, 3.3, std::numbers::pi};
+    s.robots = {leader, follower};
+    rec.samples.push_back(s);
+  }
+  rec.samples[5].robots[1].has_slot = true;  // a recorded slot is kept
+  rec.samples[5].robots[1].slot_m = {100.0, 100.0};
+  FillFormationSlots(d, &rec);
+  const metrics::RobotSample& l = rec.samples[3].robots[0];
+  const metrics::RobotSample& f = rec.samples[3].robots[1];
+  ASSERT_TRUE(l.has_slot && f.has_slot);
+  EXPECT_NEAR(Norm(Vec2{l.pose.x_m, l.pose.y_m} - l.slot_m), 0.0, 1e-12);
+  EXPECT_NEAR(Norm(Vec2{f.pose.x_m, f.pose.y_m} - f.slot_m), 0.3, 1e-12);
+  EXPECT_DOUBLE_EQ(rec.samples[5].robots[1].slot_m.x, 100.0);
+  // The wedge: follower 1 on the leader's left arm, i.e. to the person's left behind the leader.
+  SimulationSetup wedge = d;
+  wedge.formation = Team::WEDGE;
+  metrics::Recording w = rec;
+  for (metrics::Sample& s : w.samples)
+    for (metrics::RobotSample& r : s.robots) r.has_slot = false;
+  FillFormationSlots(wedge, &w);
+  const Vec2 slot = w.samples[0].robots[1].slot_m;
+  EXPECT_NEAR(slot.x, 7.5 + 1.0 + std::sqrt(3.0) / 2.0, 1e-12);  // behind the leader (−x walk)
+  EXPECT_NEAR(slot.y, 3.0 - 0.5, 1e-12);                           // left of a −x walker is −y
+}
+
 TEST(ScenarioFamily, SameSeedSameScenarioOtherSeedOther) {
   for (const char* id : {"f", "g", "h"}) {
     SCOPED_TRACE(id);

@@ -137,6 +137,37 @@ metrics::RecordingInfo RecordingInfoOf(const SimulationSetup& setup) {
   return info;
 }
 
+void FillFormationSlots(const SimulationSetup& setup, metrics::Recording* recording) {
+  const int robots = recording->info.robot_count;
+  if (robots < 1) return;
+  const std::vector<Vec2> offsets = FormationSlotOffsets(setup.formation, robots, setup.spacing_m);
+  for (metrics::Sample& s : recording->samples) {
+    // Slot index per robot: the leader 0, followers 1, 2, … in robot order; −1 without a role.
+    std::vector<int> slot(static_cast<std::size_t>(robots), -1);
+    int next = 1;
+    for (int r = 0; r < robots; ++r) {
+      const metrics::RobotRole role = s.robots[static_cast<std::size_t>(r)].role;
+      if (role == metrics::RobotRole::kLeader) slot[static_cast<std::size_t>(r)] = 0;
+      else if (role == metrics::RobotRole::kFollower && next < robots) slot[static_cast<std::size_t>(r)] = next++;
+    }
+    for (int r = 0; r < robots; ++r) {
+      metrics::RobotSample& robot = s.robots[static_cast<std::size_t>(r)];
+      const int k = slot[static_cast<std::size_t>(r)];
+      if (robot.has_slot || k < 0) continue;
+      const Vec2 offset = offsets[static_cast<std::size_t>(k)];
+      if (robot.target == metrics::kTargetPerson) {
+        robot.slot_m = RobotToWorld(s.person, offset);
+        robot.has_slot = true;
+      } else if (robot.target >= 0 && robot.target < robots && robot.target != r &&
+                 slot[static_cast<std::size_t>(robot.target)] >= 0) {
+        const Vec2 target_offset = offsets[static_cast<std::size_t>(slot[static_cast<std::size_t>(robot.target)])];
+        robot.slot_m = RobotToWorld(s.robots[static_cast<std::size_t>(robot.target)].pose, offset - target_offset);
+        robot.has_slot = true;
+      }
+    }
+  }
+}
+
 namespace {
 std::variant<world::PathWalker, world::RandomWalker> MakeMotion(const SimulationSetup& setup,
                                                                  const world::Scene& scene) {

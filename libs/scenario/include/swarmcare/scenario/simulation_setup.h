@@ -88,6 +88,14 @@ SimulationSetup ToSimulationSetup(const LoadedScenario& loaded);
 // The info block of a recording of this setup (body sizes, passer-by flags).
 metrics::RecordingInfo RecordingInfoOf(const SimulationSetup& setup);
 
+// Fills the slots of a recording that has none (has_slot = false) from the scenario's formation,
+// so the following error can be measured without the supervisor's slot stream: per sample the
+// leader (role kLeader) takes slot 0, the followers (kFollower) slots 1, 2, … in robot order, and
+// a robot's slot is its offset (FormationSlotOffsets) in the frame of its recorded target: the
+// person (offset as is) or the robot it follows (offset relative to that robot's slot). Robots
+// without a role or target keep has_slot = false. Samples that already have a slot are kept.
+void FillFormationSlots(const SimulationSetup& setup, metrics::Recording* recording);
+
 // The rehabilitee's motion: a PathWalker on the scenario's path or a seeded RandomWalker.
 class PersonMotion {
  public:
