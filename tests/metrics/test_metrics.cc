@@ -327,6 +327,8 @@ TEST(Metrics, InconsistentRecordingsAreRejected) {
   Recording wrong = Make(5, 1, 0, [](int, double, Sample&) {});
   wrong.samples[1].robots.clear();
   EXPECT_THROW(ComputeMetrics(wrong, Empty()), std::invalid_argument);
+  Recording bad_mode = Make(5, 1, 0, [](int, double, Sample& s) { s.robots[0].mode = static_cast<RobotMode>(7); });
+  EXPECT_THROW(ComputeMetrics(bad_mode, Empty()), std::invalid_argument);
 }
 
 TEST(Metrics, PointPolylineDistance) {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 #include <unordered_map>
 
@@ -35,6 +36,9 @@ void CheckRecording(const Recording& recording) {
     if (s.robots.size() != static_cast<std::size_t>(info.robot_count) ||
         s.passers_by.size() != static_cast<std::size_t>(info.passer_by_count))
       throw std::invalid_argument("metrics: a sample's robot or passer-by count differs from the info");
+    for (const RobotSample& r : s.robots)
+      if (static_cast<int>(r.mode) >= kRobotModeCount)
+        throw std::invalid_argument("metrics: unknown robot mode " + std::to_string(static_cast<int>(r.mode)));
   }
 }
 

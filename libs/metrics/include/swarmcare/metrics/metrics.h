@@ -19,6 +19,8 @@
 // - formation health: a sample is healthy if every robot has a slot and is within
 //   formation_threshold_m of it; the health is the time-weighted fraction of healthy samples.
 // - time weights: each sample counts for the time to the next one (the last for the one before).
+// Cost: linear in samples × (robots × (static primitives + passers-by + robots)); the ripple uses a
+// grid index over each trail (bench_metrics: 45 ms for 120 s at 100 Hz, two robots, setup h).
 #pragma once
 
 #include <array>
@@ -158,7 +160,8 @@ struct RunMetrics {
 
 // Computes everything but the criteria. `static_scene` supplies the obstacles (only walls, tables
 // and boxes are used, so a simulator may pass its live scene). Throws std::invalid_argument on an
-// empty or inconsistent recording (sample sizes, non-increasing time).
+// empty or inconsistent recording (sample sizes, non-increasing time, a mode value outside
+// RobotMode).
 RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static_scene,
                           const MetricsOptions& options = {});
 
