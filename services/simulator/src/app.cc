@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/config/text_config.h"
@@ -33,6 +34,7 @@ struct Options {
   std::string out_dir;
   double reply_timeout_s = 20.0;
   double wait_for_nodes_s = 30.0;
+  double settle_s = 1.0;
   bool no_perception = false;
   std::string scenario;
 };
@@ -69,6 +71,11 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
   app.add_option("--scenario", o.scenario,
                  "Scenario file (.pbtxt, libs/scenario) or built-in:<a..h>; default: setup a. Its "
                  "duration, seed and mode apply unless given on the command line");
+  app.add_option("--settle", o.settle_s,
+                 "Seconds to wait after every node matched before the first tick: discovery is "
+                 "asymmetric, and a node's reader that has not yet matched the simulator's writer "
+                 "loses tick 1's volatile samples (depth frames are best-effort)")
+      ->capture_default_str();
   app.add_flag("--no-perception", o.no_perception,
                "Do not wait for DepthFrame readers (runs without perception services)");
   try {
@@ -83,6 +90,7 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
   if (!(o.reply_timeout_s > 0.0 && o.reply_timeout_s <= 3600.0)) {
     problems.push_back("--reply-timeout: must be in (0, 3600] s");
   }
+  if (!(o.settle_s >= 0.0 && o.settle_s <= 60.0)) problems.push_back("--settle: must be in [0, 60] s");
   if (!(o.wait_for_nodes_s >= 0.0 && o.wait_for_nodes_s <= 3600.0)) {
     problems.push_back("--wait-for-nodes: must be in [0, 3600] s");
   }
@@ -173,6 +181,13 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
         err << "swarmcare-simulator: nodes missing after " << o.wait_for_nodes_s
             << " s: " << missing << '\n';
         return kExitRunFailed;
+      }
+      spdlog::info("every node matched; settling {} s before tick 1", o.settle_s);
+      const auto settle_end = std::chrono::steady_clock::now() +
+                              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(o.settle_s));
+      while (!services::StopRequested() && std::chrono::steady_clock::now() < settle_end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
     }
     const RunResult result = simulator->Run();

@@ -3,7 +3,7 @@
 //   swarmcare-simulator [--mode lockstep|realtime] [--duration S] [--seed N] [--teams N]
 //       [--robot-config FILE] [--kinect 640x480|320x240] [--domain ID] [--dds-config URI]
 //       [--out DIR] [--log-level LEVEL] [--reply-timeout S] [--wait-for-nodes S]
-//       [--no-perception] [--scenario FILE|built-in:<a..h>]
+//       [--settle S] [--no-perception] [--scenario FILE|built-in:<a..h>]
 //
 // Builds setup "a" (BuildSetupA) or the scenario's setup (FromScenario) with the overrides, opens one DDS participant (Cyclone
 // configuration: --dds-config > CYCLONEDDS_URI > deploy/cyclonedds/loopback.xml; the options
