@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "run_command.h"
 #include "stability_command.h"
 
 int main(int argc, char** argv) {
@@ -15,6 +16,14 @@ int main(int argc, char** argv) {
       "(every W and D in the sensing band, with and without a wall ahead, every speed up to "
       "v_max). Exit: 0 stable, 1 unstable, 2 bad input, 3 not applicable/neutral.");
   swarmcare::cli::AddStabilityOptions(stability_cmd, &stability);
+  swarmcare::cli::RunOptions run;
+  CLI::App* run_cmd = app.add_subcommand(
+      "run",
+      "Run a scenario as separate processes on this machine (simulator, per robot a robot node "
+      "and a perception service; DDS on loopback) or, with --in-process, in this process. Stops "
+      "every child at the end, on Ctrl-C, or when one dies. Exit: 0 completed, 1 a process "
+      "failed, 2 bad input, 130 interrupted.");
+  swarmcare::cli::AddRunOptions(run_cmd, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -22,5 +31,6 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   if (stability_cmd->parsed()) return swarmcare::cli::RunStability(stability, std::cout, std::cerr);
+  if (run_cmd->parsed()) return swarmcare::cli::RunRun(run, std::cout, std::cerr);
   return 2;
 }

@@ -1,0 +1,69 @@
+// Running a simulation setup: as separate processes on this machine (the simulator, per robot a
+// robot node and a perception service, over DDS), or in one process over the in-process bus with
+// the same service cores (tests, the batch runner). Both take the same plan (plan.h).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "swarmcare/launcher/plan.h"
+#include "swarmcare/launcher/process_group.h"
+#include "swarmcare/simulator/simulator.h"
+
+namespace swarmcare::launcher {
+
+// Where the service executables are: $SWARMCARE_BIN_DIR/<name> if set, else the build tree's.
+struct Executables {
+  std::string simulator, robot_node, perception;
+  static Executables FromBuild();
+};
+
+struct ProcessRunOptions {
+  std::string scenario;            // scenario file or built-in:<a..h>; empty: setup a
+  std::uint32_t teams = 1;         // without a scenario: copies of setup a
+  std::optional<std::string> mode; // lockstep | realtime (default: the scenario's)
+  std::optional<double> duration_s;
+  std::optional<std::uint64_t> seed;
+  std::uint32_t domain_id = 0;
+  std::string dds_config;          // passed to every child as CYCLONEDDS_URI (empty: loopback.xml)
+  std::filesystem::path out_dir;   // per-child logs, node configurations, ground truth, summary
+  std::string log_level = "info";
+  std::string kinect = "640x480";
+  Executables executables = Executables::FromBuild();
+  // Called once every child is running (tests use it to kill or stop one of them).
+  std::function<void(ProcessGroup&, const std::map<std::string, pid_t>&)> on_started;
+};
+
+struct ProcessRunResult {
+  int exit_code = 0;                    // 0: the simulator finished its run
+  std::string message;                  // what went wrong (which child died, ...)
+  std::vector<ExitInfo> exits;          // every child, in the order they ended
+  std::filesystem::path summary_path;   // <out>/summary.json when written
+};
+
+// Builds the setup the same way the simulator executable does (simulator/app.cc).
+simulator::SimulationSetup LoadSetup(const std::string& scenario, std::uint32_t teams);
+
+// Starts every process, waits for the simulator to finish, stops every child (also when one dies
+// early, which is reported, or when stop_requested() becomes true).
+ProcessRunResult RunAsProcesses(const ProcessRunOptions& options,
+                                const std::function<bool()>& stop_requested = {});
+
+// The same setup in one process, lockstep, the same service cores over the in-process bus.
+class InProcessRun {
+ public:
+  explicit InProcessRun(const simulator::SimulationSetup& setup);
+  ~InProcessRun();
+  simulator::RunResult Run();
+  const simulator::Simulator& simulator() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace swarmcare::launcher

@@ -1,0 +1,77 @@
+#include <stdexcept>
+
+#include "swarmcare/config/robot_config.h"
+#include "swarmcare/launcher/run.h"
+#include "swarmcare/perception_service/settings.h"
+#include "swarmcare/robot_node/robot_node_core.h"
+#include "swarmcare/services/lockstep.h"
+#include "swarmcare/transport/in_process_bus.h"
+
+namespace swarmcare::launcher {
+
+struct InProcessRun::Impl {
+  explicit Impl(const simulator::SimulationSetup& s) : setup(s) {
+    if (setup.mode != simulator::SimulationMode::kLockstep)
+      throw std::invalid_argument("an in-process run is lockstep only");
+    transport::InProcessBus::Options bus_options;
+    // SampleInfo stamps from simulated time, so even those are reproducible.
+    bus_options.clock_ns = [this] { return services::TickTimeNs(sim ? sim->current_tick() : 0); };
+    bus = std::make_unique<transport::InProcessBus>(bus_options);
+    simulator::SimulatorOptions sim_options;
+    sim = std::make_unique<simulator::Simulator>(setup, *bus, sim_options);
+    for (const RobotPlan& plan : PlanNodes(setup)) {
+      const config::RobotConfig robot = config::LoadRobotConfig(plan.node.robot_config());
+      robot_node::NodeSettings node = robot_node::MakeNodeSettings(plan.node, robot, "plan");
+      node.lockstep = true;
+      nodes.push_back(std::make_unique<robot_node::RobotNodeCore>(*bus, node));
+      if (plan.with_perception) {
+        perception_service::ServiceSettings p =
+            perception_service::MakeServiceSettings(plan.perception, robot, "plan");
+        p.lockstep = true;
+        perceptions.push_back(std::make_unique<perception_service::PerceptionServiceCore>(*bus, p));
+      }
+    }
+  }
+
+  simulator::RunResult Run() {
+    const auto total = static_cast<std::uint64_t>(std::llround(setup.duration_s / 0.01));
+    simulator::RunResult result;
+    while (sim->current_tick() < total) {
+      const std::uint64_t k = sim->AdvanceTick();
+      for (auto& p : perceptions) p->Poll();
+      // Leaders before followers is not needed for determinism (followers read their leader's
+      // pose of tick k-1, lockstep.h); plan order is kept anyway.
+      for (auto& n : nodes) {
+        if (!n->InputsReady(k))
+          throw std::logic_error("in-process run: a node lacks its inputs at tick " + std::to_string(k));
+        n->Step(services::TickTimeNs(k), k);
+      }
+      if (!sim->PollReplies())
+        throw std::logic_error("in-process run: replies incomplete at tick " + std::to_string(k));
+    }
+    result.ticks = sim->current_tick();
+    result.simulated_s = static_cast<double>(result.ticks) * 0.01;
+    return result;
+  }
+
+  simulator::SimulationSetup setup;
+  std::unique_ptr<transport::InProcessBus> bus;
+  std::unique_ptr<simulator::Simulator> sim;
+  std::vector<std::unique_ptr<robot_node::RobotNodeCore>> nodes;
+  std::vector<std::unique_ptr<perception_service::PerceptionServiceCore>> perceptions;
+};
+
+InProcessRun::InProcessRun(const simulator::SimulationSetup& setup)
+    : impl_(std::make_unique<Impl>(setup)) {}
+InProcessRun::~InProcessRun() {
+  // Endpoints before their bus.
+  if (impl_) {
+    impl_->nodes.clear();
+    impl_->perceptions.clear();
+    impl_->sim.reset();
+  }
+}
+simulator::RunResult InProcessRun::Run() { return impl_->Run(); }
+const simulator::Simulator& InProcessRun::simulator() const { return *impl_->sim; }
+
+}  // namespace swarmcare::launcher

@@ -1,0 +1,119 @@
+#include <google/protobuf/text_format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
+#include "swarmcare/launcher/run.h"
+#include "swarmcare/simulator/from_scenario.h"
+
+namespace swarmcare::launcher {
+
+namespace {
+
+void WriteText(const std::filesystem::path& path, const google::protobuf::Message& message,
+               const std::string& header) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(message, &text);
+  std::ofstream out(path);
+  out << header << text;
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::string Env(const char* name) {
+  const char* v = std::getenv(name);
+  return v ? v : "";
+}
+
+}  // namespace
+
+Executables Executables::FromBuild() {
+  const std::string dir = Env("SWARMCARE_BIN_DIR");
+  if (!dir.empty())
+    return {dir + "/swarmcare-simulator", dir + "/swarmcare-robot-node", dir + "/swarmcare-perception"};
+  return {SWARMCARE_SIMULATOR_EXE, SWARMCARE_ROBOT_NODE_EXE, SWARMCARE_PERCEPTION_EXE};
+}
+
+simulator::SimulationSetup LoadSetup(const std::string& scenario, std::uint32_t teams) {
+  return scenario.empty() ? simulator::BuildSetupA(teams) : simulator::LoadSetupFromScenario(scenario);
+}
+
+ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<bool()>& stop_requested) {
+  ProcessRunResult result;
+  simulator::SimulationSetup setup = LoadSetup(o.scenario, o.teams);
+  if (o.mode) setup.mode = *o.mode == "realtime" ? simulator::SimulationMode::kRealTime
+                                                 : simulator::SimulationMode::kLockstep;
+  const bool lockstep = setup.mode == simulator::SimulationMode::kLockstep;
+  std::filesystem::create_directories(o.out_dir / "logs");
+  std::filesystem::create_directories(o.out_dir / "config");
+
+  std::map<std::string, std::string> env;
+  if (!o.dds_config.empty()) env["CYCLONEDDS_URI"] = o.dds_config;
+  const std::string domain = std::to_string(o.domain_id);
+  auto child = [&](const std::string& name, std::vector<std::string> argv) {
+    return ChildSpec{name, std::move(argv), env, (o.out_dir / "logs" / (name + ".log")).string()};
+  };
+
+  ProcessGroup group;
+  std::map<std::string, pid_t> pids;
+  const std::string header = "# written by swarmcare run for this run; see robot_node.proto\n";
+  for (const RobotPlan& plan : PlanNodes(setup)) {
+    const std::string id = std::to_string(plan.team_id) + "-" + std::to_string(plan.robot_id);
+    const auto node_file = o.out_dir / "config" / ("robot-node-" + id + ".pbtxt");
+    WriteText(node_file, plan.node, header);
+    std::vector<std::string> argv{o.executables.robot_node, "--config", node_file.string(), "--domain",
+                                  domain, "--log-level", o.log_level};
+    if (lockstep) argv.push_back("--lockstep");
+    pids["robot-node-" + id] = group.Start(child("robot-node-" + id, argv));
+    if (plan.with_perception) {
+      const auto perception_file = o.out_dir / "config" / ("perception-" + id + ".pbtxt");
+      WriteText(perception_file, plan.perception, header);
+      std::vector<std::string> pargv{o.executables.perception, "--config", perception_file.string(),
+                                     "--domain", domain, "--log-level", o.log_level};
+      if (lockstep) pargv.push_back("--lockstep");
+      pids["perception-" + id] = group.Start(child("perception-" + id, pargv));
+    }
+  }
+  std::vector<std::string> sim_argv{o.executables.simulator, "--domain", domain, "--out",
+                                    o.out_dir.string(), "--log-level", o.log_level,
+                                    "--mode", lockstep ? "lockstep" : "realtime"};
+  if (!o.scenario.empty()) {
+    sim_argv.insert(sim_argv.end(), {"--scenario", o.scenario});
+  } else {
+    sim_argv.insert(sim_argv.end(), {"--teams", std::to_string(o.teams), "--kinect", o.kinect});
+  }
+  if (o.duration_s) sim_argv.insert(sim_argv.end(), {"--duration", std::to_string(*o.duration_s)});
+  if (o.seed) sim_argv.insert(sim_argv.end(), {"--seed", std::to_string(*o.seed)});
+  const pid_t sim_pid = group.Start(child("simulator", sim_argv));
+  pids["simulator"] = sim_pid;
+  spdlog::info("started {} processes; logs in {}", pids.size(), (o.out_dir / "logs").string());
+  if (o.on_started) o.on_started(group, pids);
+
+  while (true) {
+    if (stop_requested && stop_requested()) {
+      result.exit_code = 130;
+      result.message = "interrupted";
+      break;
+    }
+    const auto exit = group.WaitAny(std::chrono::milliseconds(100));
+    if (!exit) continue;
+    result.exits.push_back(*exit);
+    if (exit->name == "simulator") {
+      result.exit_code = exit->signaled ? 128 + exit->signal : exit->exit_code;
+      if (result.exit_code != 0) result.message = "the simulator " + exit->Describe();
+      break;
+    }
+    // Any other child ending before the simulator is a failure of the run.
+    result.exit_code = 1;
+    result.message = exit->name + " " + exit->Describe() + " during the run (log: " +
+                     (o.out_dir / "logs" / (exit->name + ".log")).string() + ")";
+    spdlog::error("{}", result.message);
+    break;
+  }
+  for (auto& e : group.StopAll()) result.exits.push_back(e);
+  if (std::filesystem::exists(o.out_dir / "summary.json")) result.summary_path = o.out_dir / "summary.json";
+  return result;
+}
+
+}  // namespace swarmcare::launcher
