@@ -562,6 +562,29 @@ TEST(Lockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
   EXPECT_DOUBLE_EQ(recording.samples[2].time_s, 0.02);
 }
 
+TEST(Lockstep, WaitForNodesNamesWhatIsMissing) {
+  transport::InProcessBus bus;
+  Simulator sim(TestSetup(), bus);
+  const std::string missing = sim.WaitForNodes(20ms, /*expect_perception=*/true);
+  EXPECT_NE(missing.find("WheelCommand writers: 0 of 2"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("team 1 DepthFrame readers: 0 of 2"), std::string::npos) << missing;
+  // Two nodes (each: sensor readers, then its command writer) and two perception services.
+  std::vector<std::unique_ptr<transport::ReaderBase>> readers;
+  std::vector<std::unique_ptr<CommandSender>> writers;
+  for (int robot = 0; robot < 2; ++robot) {
+    readers.push_back(bus.CreateReader<msgs::WheelEncoders>(Partition::Team(1)));
+    readers.push_back(bus.CreateReader<msgs::ProximityRanges>(Partition::Team(1)));
+    readers.push_back(bus.CreateReader<msgs::RfidFix>(Partition::Team(1)));
+    writers.push_back(std::make_unique<CommandSender>(bus));
+  }
+  EXPECT_EQ(sim.WaitForNodes(20ms, /*expect_perception=*/false), "");
+  EXPECT_NE(sim.WaitForNodes(20ms, /*expect_perception=*/true), "");
+  for (int robot = 0; robot < 2; ++robot) {
+    readers.push_back(bus.CreateReader<msgs::DepthFrame>(Partition::Team(1)));
+  }
+  EXPECT_EQ(sim.WaitForNodes(20ms, /*expect_perception=*/true), "");
+}
+
 // ---- real time --------------------------------------------------------------------------------
 
 TEST(RealTime, PublishesAtNominalRatesWithWallClockStamps) {
@@ -614,6 +637,32 @@ TEST(RealTime, PublishesAtNominalRatesWithWallClockStamps) {
   const auto& last = sim.ground_truth().frames.back();
   EXPECT_GT(last.robots[0].x_m, setup.teams[0].robots[0].initial_pose.x_m + 0.01);
   EXPECT_EQ(last.robots[1].x_m, setup.teams[0].robots[1].initial_pose.x_m);
+}
+
+TEST(RealTime, WatchdogCutsTheMotorsOfASilentNode) {
+  SimulationSetup setup = TestSetup();
+  setup.mode = SimulationMode::kRealTime;
+  setup.duration_s = 0.7;
+  transport::InProcessBus bus;
+  SimulatorOptions options;
+  options.command_timeout = 300ms;
+  Simulator sim(setup, bus, options);
+  CommandSender nodes(bus);
+  msgs::WheelCommand command;
+  command.team_id = 1;
+  command.robot_id = 1;
+  command.stamp_ns = 1;
+  command.left_voltage_v = 8.0;
+  command.right_voltage_v = 8.0;
+  nodes.writer->Write(command);  // the only command: accepted at 1 ms, then silence
+  sim.RunRealTime();
+  const auto& frames = sim.ground_truth().frames;  // 100 Hz, frame i at i * 10 ms
+  ASSERT_EQ(frames.size(), 71u);
+  EXPECT_EQ(frames[25].robots[0].left_voltage_v, 8.0);   // 250 ms: still held
+  EXPECT_EQ(frames[35].robots[0].left_voltage_v, 0.0);   // 350 ms: > 300 ms since the command
+  EXPECT_EQ(sim.world().robot(0).held_voltages.right_v, 0.0);
+  // Without drive the wheels' damping brakes the robot (eq 4).
+  EXPECT_LT(frames[70].robots[0].speed_mps, frames[30].robots[0].speed_mps);
 }
 
 TEST(RealTime, OlderCommandsAreOutOfOrder) {
