@@ -4,7 +4,7 @@
 // the real-time loop, the command line, and one lockstep run over DDS on loopback that must give
 // the same trajectories as the in-process run.
 //
-// DDS domain ids of this suite: 140-149 (140: LockstepOverDdsMatchesInProcess; 141: the
+// DDS domain ids of this suite: 140-149 (140: SimulatorDds.LockstepOverDdsMatchesInProcess; 141: the
 // command-line test, which must fail before it creates a participant). Every DDS
 // participant uses deploy/cyclonedds/loopback.xml (127.0.0.1 only, multicast off).
 #include <gtest/gtest.h>
@@ -107,7 +107,7 @@ std::pair<double, double> DriveVoltages(std::uint32_t robot_id, std::uint64_t ti
 
 // ---- setup ------------------------------------------------------------------------------------
 
-TEST(Setup, SetupAIsValidAndPlacesTheTeamBehindThePerson) {
+TEST(SimulatorSetup, SetupAIsValidAndPlacesTheTeamBehindThePerson) {
   const SimulationSetup setup = BuildSetupA();
   EXPECT_TRUE(ValidateSetup(setup).empty());
   ASSERT_EQ(setup.teams.size(), 1u);
@@ -130,7 +130,7 @@ TEST(Setup, SetupAIsValidAndPlacesTheTeamBehindThePerson) {
   EXPECT_EQ(three.teams[2].team_id, 3u);
 }
 
-TEST(Setup, ProblemsNameTheField) {
+TEST(SimulatorSetup, ProblemsNameTheField) {
   SimulationSetup setup = BuildSetupA();
   setup.teams[0].robots[1].robot_id = setup.teams[0].robots[0].robot_id;
   setup.ground_truth_rate_hz = 30.0;
@@ -144,14 +144,14 @@ TEST(Setup, ProblemsNameTheField) {
   EXPECT_THROW({ Simulator sim(setup, bus); }, SetupError);
 }
 
-TEST(Setup, DerivedSeedsDifferPerStream) {
+TEST(SimulatorSetup, DerivedSeedsDifferPerStream) {
   EXPECT_EQ(DeriveSeed(1, 1, 1, 1), DeriveSeed(1, 1, 1, 1));
   EXPECT_NE(DeriveSeed(1, 1, 1, 1), DeriveSeed(1, 1, 2, 1));
   EXPECT_NE(DeriveSeed(1, 1, 1, 1), DeriveSeed(1, 1, 1, 2));
   EXPECT_NE(DeriveSeed(1, 1, 1, 1), DeriveSeed(2, 1, 1, 1));
 }
 
-TEST(Setup, ScenarioASameTeamAsBuiltInSetupA) {
+TEST(SimulatorSetup, ScenarioASameTeamAsBuiltInSetupA) {
   const SimulationSetup from_file = LoadSetupFromScenario("built-in:a");
   const SimulationSetup built = BuildSetupA();
   ASSERT_EQ(from_file.teams.size(), 1u);
@@ -167,7 +167,7 @@ TEST(Setup, ScenarioASameTeamAsBuiltInSetupA) {
   EXPECT_TRUE(ValidateSetup(from_file).empty());
 }
 
-TEST(Setup, EveryPaperScenarioRunsAndStartsWithoutContact) {
+TEST(SimulatorSetup, EveryPaperScenarioRunsAndStartsWithoutContact) {
   for (const std::string& id : scenario::BuiltInIds()) {
     SimulationSetup setup = LoadSetupFromScenario("built-in:" + id);
     setup.kinect = SmallKinect();
@@ -188,7 +188,7 @@ TEST(Setup, EveryPaperScenarioRunsAndStartsWithoutContact) {
 
 // ---- lockstep ---------------------------------------------------------------------------------
 
-TEST(Lockstep, DueSamplesAppearExactlyAtTheirTicks) {
+TEST(SimulatorLockstep, DueSamplesAppearExactlyAtTheirTicks) {
   transport::InProcessBus bus;
   Simulator sim(TestSetup(), bus);
   Listener listen(bus);
@@ -239,7 +239,7 @@ TEST(Lockstep, DueSamplesAppearExactlyAtTheirTicks) {
   EXPECT_EQ(sim.command_counters().dropped(), 0u);
 }
 
-TEST(Lockstep, RfidMissesArePublishedAsInvalidFixes) {
+TEST(SimulatorLockstep, RfidMissesArePublishedAsInvalidFixes) {
   // Certain misses: every due fix is still published, marked invalid (lockstep.h step 3).
   SimulationSetup setup = TestSetup();
   setup.noise.rfid.miss_probability = 1.0;
@@ -276,7 +276,7 @@ TEST(Lockstep, RfidMissesArePublishedAsInvalidFixes) {
   }
 }
 
-TEST(Lockstep, ConstantCommandMovesTheRobotAsStepPlantPredicts) {
+TEST(SimulatorLockstep, ConstantCommandMovesTheRobotAsStepPlantPredicts) {
   SimulationSetup setup = TestSetup();
   setup.noise.encoders.sigma_radps = 0.0;
   setup.noise.encoders.slip_start_probability = 0.0;
@@ -330,7 +330,7 @@ TEST(Lockstep, ConstantCommandMovesTheRobotAsStepPlantPredicts) {
   EXPECT_EQ(truth.frames.back().robots[0].right_voltage_v, 6.0);
 }
 
-TEST(Lockstep, DoesNotAdvanceWithoutEveryRobotsCommand) {
+TEST(SimulatorLockstep, DoesNotAdvanceWithoutEveryRobotsCommand) {
   transport::InProcessBus bus;
   Simulator sim(TestSetup(), bus);
   Listener listen(bus);
@@ -349,7 +349,7 @@ TEST(Lockstep, DoesNotAdvanceWithoutEveryRobotsCommand) {
   EXPECT_EQ(Listener::Data(*listen.ticks).size(), 2u);
 }
 
-TEST(Lockstep, RunReportsTheHungRobotByName) {
+TEST(SimulatorLockstep, RunReportsTheHungRobotByName) {
   SimulationSetup setup = TestSetup();
   setup.duration_s = 1.0;
   transport::InProcessBus bus;
@@ -437,7 +437,7 @@ SimulationSetup BusySetup(std::uint64_t seed) {
   return setup;
 }
 
-TEST(Lockstep, SameSeedGivesBitIdenticalSamplesAndGroundTruth) {
+TEST(SimulatorLockstep, SameSeedGivesBitIdenticalSamplesAndGroundTruth) {
   constexpr std::uint64_t kTicks = 120;
   const Recording first = RecordRun(BusySetup(7), kTicks);
   const Recording second = RecordRun(BusySetup(7), kTicks);
@@ -457,7 +457,7 @@ TEST(Lockstep, SameSeedGivesBitIdenticalSamplesAndGroundTruth) {
   EXPECT_FALSE(first.depth == other.depth);
 }
 
-TEST(Lockstep, BadCommandsAreDroppedCountedAndNeverActedOn) {
+TEST(SimulatorLockstep, BadCommandsAreDroppedCountedAndNeverActedOn) {
   transport::InProcessBus bus;
   Simulator sim(TestSetup(), bus);
   CommandSender nodes(bus);
@@ -490,7 +490,7 @@ TEST(Lockstep, BadCommandsAreDroppedCountedAndNeverActedOn) {
   EXPECT_EQ(sim.ground_truth().frames.back().robots[0].right_voltage_v, 3.0);
 }
 
-TEST(Lockstep, WritesGroundTruthAndSummary) {
+TEST(SimulatorLockstep, WritesGroundTruthAndSummary) {
   SimulationSetup setup = TestSetup();
   setup.duration_s = 0.2;
   setup.ground_truth_rate_hz = 50.0;
@@ -522,7 +522,7 @@ TEST(Lockstep, WritesGroundTruthAndSummary) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(Lockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
+TEST(SimulatorLockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
   SimulationSetup setup = TestSetup();
   transport::InProcessBus bus;
   Simulator sim(setup, bus);
@@ -562,7 +562,7 @@ TEST(Lockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
   EXPECT_DOUBLE_EQ(recording.samples[2].time_s, 0.02);
 }
 
-TEST(Lockstep, WaitForNodesNamesWhatIsMissing) {
+TEST(SimulatorLockstep, WaitForNodesNamesWhatIsMissing) {
   transport::InProcessBus bus;
   Simulator sim(TestSetup(), bus);
   const std::string missing = sim.WaitForNodes(20ms, /*expect_perception=*/true);
@@ -587,7 +587,7 @@ TEST(Lockstep, WaitForNodesNamesWhatIsMissing) {
 
 // ---- real time --------------------------------------------------------------------------------
 
-TEST(RealTime, PublishesAtNominalRatesWithWallClockStamps) {
+TEST(SimulatorRealTime, PublishesAtNominalRatesWithWallClockStamps) {
   SimulationSetup setup = TestSetup();
   setup.mode = SimulationMode::kRealTime;
   setup.duration_s = 0.3;
@@ -639,7 +639,7 @@ TEST(RealTime, PublishesAtNominalRatesWithWallClockStamps) {
   EXPECT_EQ(last.robots[1].x_m, setup.teams[0].robots[1].initial_pose.x_m);
 }
 
-TEST(RealTime, WatchdogCutsTheMotorsOfASilentNode) {
+TEST(SimulatorRealTime, WatchdogCutsTheMotorsOfASilentNode) {
   SimulationSetup setup = TestSetup();
   setup.mode = SimulationMode::kRealTime;
   setup.duration_s = 0.7;
@@ -665,7 +665,7 @@ TEST(RealTime, WatchdogCutsTheMotorsOfASilentNode) {
   EXPECT_LT(frames[70].robots[0].speed_mps, frames[30].robots[0].speed_mps);
 }
 
-TEST(RealTime, OlderCommandsAreOutOfOrder) {
+TEST(SimulatorRealTime, OlderCommandsAreOutOfOrder) {
   SimulationSetup setup = TestSetup();
   setup.mode = SimulationMode::kRealTime;
   setup.duration_s = 0.02;
@@ -699,7 +699,7 @@ int RunApp(std::vector<std::string> args, std::string* err_text) {
   return code;
 }
 
-TEST(CommandLine, BadConfigurationExitsWithTwoNamingTheField) {
+TEST(SimulatorCommandLine, BadConfigurationExitsWithTwoNamingTheField) {
   std::string err;
   EXPECT_EQ(RunApp({"--duration", "-1"}, &err), kExitBadConfiguration);
   EXPECT_NE(err.find("duration_s"), std::string::npos) << err;
@@ -720,7 +720,7 @@ TEST(CommandLine, BadConfigurationExitsWithTwoNamingTheField) {
 
 // ---- DDS --------------------------------------------------------------------------------------
 
-TEST(Dds, LockstepOverDdsMatchesInProcess) {
+TEST(SimulatorDds, LockstepOverDdsMatchesInProcess) {
   SimulationSetup setup = TestSetup();
   setup.duration_s = 0.5;  // 50 ticks
   const std::string config = std::string("file://") + SWARMCARE_TEST_LOOPBACK_CONFIG;
