@@ -1,6 +1,7 @@
 #include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
@@ -89,8 +90,18 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
   pids["simulator"] = sim_pid;
   spdlog::info("started {} processes; logs in {}", pids.size(), (o.out_dir / "logs").string());
   if (o.on_started) o.on_started(group, pids);
+  const auto started = std::chrono::steady_clock::now();
+  std::vector<bool> sent(o.signals.size(), false);
 
   while (true) {
+    for (std::size_t i = 0; i < o.signals.size(); ++i) {
+      if (sent[i] || std::chrono::steady_clock::now() - started < o.signals[i].after) continue;
+      const auto it = pids.find(o.signals[i].child);
+      if (it == pids.end()) throw std::invalid_argument("no child named " + o.signals[i].child);
+      spdlog::info("sending signal {} to {}", o.signals[i].signal, o.signals[i].child);
+      group.Signal(it->second, o.signals[i].signal);
+      sent[i] = true;
+    }
     if (stop_requested && stop_requested()) {
       result.exit_code = 130;
       result.message = "interrupted";
@@ -103,6 +114,10 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
       result.exit_code = exit->signaled ? 128 + exit->signal : exit->exit_code;
       if (result.exit_code != 0) result.message = "the simulator " + exit->Describe();
       break;
+    }
+    if (std::find(o.may_exit.begin(), o.may_exit.end(), exit->name) != o.may_exit.end()) {
+      spdlog::info("{} {} (expected)", exit->name, exit->Describe());
+      continue;
     }
     // Any other child ending before the simulator is a failure of the run.
     result.exit_code = 1;

@@ -273,6 +273,7 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
   apply(leader_pose_, other_limit, [&](const msgs::RobotPose& m) {
     leader_ = m;
     leader_stamp_ns_ = m.stamp_ns;
+    leader_trail_.Add({m.x_m, m.y_m});
   });
 }
 
@@ -303,6 +304,12 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
       return std::nullopt;
     }
     const Pose2D leader{leader_.x_m, leader_.y_m, leader_.heading_rad};
+    // A column slot (straight behind) is taken along the leader's trail, like the leader takes
+    // the person's: the follower walks where the leader drove and does not swing round at
+    // corners. Other slots (wedge, line abreast) are rigid offsets in the leader's frame.
+    if (settings_.slot_offset_m.y == 0.0 && settings_.slot_offset_m.x < 0.0)
+      if (const auto on_trail = leader_trail_.PointBehind(-settings_.slot_offset_m.x))
+        return control::FollowTarget{on_trail->position, on_trail->heading_rad, leader_.linear_speed_mps};
     return control::FollowTarget{control::SlotAtOffset(leader, settings_.slot_offset_m),
                                  leader_.heading_rad, leader_.linear_speed_mps};
   }
@@ -378,13 +385,15 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   last_control_ = controller_.Step(in, mode);
 
   status_.stop_reason = reason;
+  // Until every input has been there once the robot is starting up (and held still), not in a
+  // protective stop.
+  if (reason == msgs::StopReason::kNone || reason == msgs::StopReason::kPersonTooClose) started_ = true;
   const bool avoiding = std::any_of(last_control_.shape_values.begin(), last_control_.shape_values.end(),
                                     [](double s) { return s > 0.0; });
   if (reason == msgs::StopReason::kPersonTooClose)
     status_.mode = msgs::RobotMode::kStopped;
   else if (reason != msgs::StopReason::kNone)
-    status_.mode = !pose_filter_.estimate().initialised && steps_ < 100 ? msgs::RobotMode::kStarting
-                                                                        : msgs::RobotMode::kProtectiveStop;
+    status_.mode = started_ ? msgs::RobotMode::kProtectiveStop : msgs::RobotMode::kStarting;
   else
     status_.mode = avoiding ? msgs::RobotMode::kAvoiding : msgs::RobotMode::kFollowing;
   status_.health = reason == msgs::StopReason::kNone || reason == msgs::StopReason::kPersonTooClose

@@ -27,8 +27,8 @@ struct ReferenceModelParams {
 
 // E11 following law (see following_law.h).
 struct FollowingParams {
-  double k_rho_per_s = 1.0;
-  double k_theta_nm_per_rad = 3.0;
+  double k_rho_per_s = 3.0;
+  double k_theta_nm_per_rad = 6.0;
   double following_distance_m = 1.0;
   double heading_blend_radius_m = 0.15;
 };

@@ -5,7 +5,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <chrono>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,7 +36,17 @@ struct ProcessRunOptions {
   std::string log_level = "info";
   std::string kinect = "640x480";
   Executables executables = Executables::FromBuild();
-  // Called once every child is running (tests use it to kill or stop one of them).
+  // Signals to send to children during the run, by child name, at wall-clock offsets from the
+  // start (fault-injection tests: kill -9 a perception service, SIGSTOP a node, ...).
+  struct ScheduledSignal {
+    std::string child;
+    int signal = 0;
+    std::chrono::milliseconds after{0};
+  };
+  std::vector<ScheduledSignal> signals;
+  // Children that may end before the simulator without failing the run (e.g. the one killed).
+  std::vector<std::string> may_exit;
+  // Called once every child is running.
   std::function<void(ProcessGroup&, const std::map<std::string, pid_t>&)> on_started;
 };
 

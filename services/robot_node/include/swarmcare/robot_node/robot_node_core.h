@@ -91,6 +91,8 @@ class RobotNodeCore {
   estimation::PoseFilter pose_filter_;
   estimation::TargetTracker person_tracker_;
   control::Trail person_trail_;  // the person's filtered path (leader)
+  control::Trail leader_trail_;  // the leader's path (column followers)
+  bool started_ = false;         // every input was there at least once
   ObstacleInputs obstacles_;
 
   Input<msgs::WheelEncoders> encoders_;
