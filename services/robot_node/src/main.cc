@@ -48,14 +48,16 @@ int RunLockstep(robot_node::RobotNodeCore& core, transport::Bus& bus) {
 }
 
 int RunRealTime(robot_node::RobotNodeCore& core) {
-  // Event-driven: a control step as soon as new encoder data arrives (100 Hz from the drivers or
-  // the simulator), and at the latest every 10 ms so stale inputs still lead to a stop.
+  // Event-driven: a control step as soon as new encoder data of this robot arrives (100 Hz from
+  // the drivers or the simulator; a teammate's encoders wake the reader too but do not step), and
+  // at the latest every 10 ms so stale inputs still lead to a stop.
   auto next = std::chrono::steady_clock::now();
   while (!services::StopRequested()) {
     const auto now = std::chrono::steady_clock::now();
     const auto wait = next > now ? next - now : std::chrono::nanoseconds(0);
     const bool data = core.trigger()->WaitForData(std::chrono::duration_cast<std::chrono::nanoseconds>(wait));
-    if (!data && std::chrono::steady_clock::now() < next) continue;
+    const bool own_encoders = data && core.NewOwnEncoders(services::RealtimeNowNs());
+    if (!own_encoders && std::chrono::steady_clock::now() < next) continue;
     core.Step(services::RealtimeNowNs(), 0);
     next = std::chrono::steady_clock::now() + services::kTickPeriod;
   }

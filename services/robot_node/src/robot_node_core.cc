@@ -277,6 +277,12 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
   });
 }
 
+bool RobotNodeCore::NewOwnEncoders(std::int64_t now_ns) {
+  Drain(now_ns);
+  // Real time applies everything pending at each step, so pending encoders are new since the last.
+  return !encoders_.pending.empty();
+}
+
 bool RobotNodeCore::InputsReady(std::uint64_t tick) { return MissingInput(tick) == nullptr; }
 
 transport::ReaderBase* RobotNodeCore::MissingInput(std::uint64_t tick) {

@@ -52,6 +52,11 @@ class RobotNodeCore {
   transport::ReaderBase* MissingInput(std::uint64_t tick);
   // Real time: the input whose arrival triggers a control step (the 100 Hz encoders).
   transport::ReaderBase* trigger() { return encoder_reader_.get(); }
+  // Real time, after trigger() woke up: takes what arrived (checked as Step does, at now_ns) and
+  // says whether a new encoder sample of THIS robot is among it, i.e. whether a control step is
+  // due. The encoder reader also holds the teammates' samples (one team partition), so its wake-up
+  // alone would run a step per teammate's encoder too (200 Hz instead of 100 Hz in a team of two).
+  bool NewOwnEncoders(std::int64_t now_ns);
 
   // One control cycle at time now_ns (lockstep: services::TickTimeNs(tick); real time: the
   // publisher clock, CLOCK_REALTIME ns). Takes new samples, updates the estimate, decides the mode,
