@@ -104,3 +104,27 @@ TEST(Controller, ProtectiveStopReachesStandstillWithin500ms) {
 
 }  // namespace
 }  // namespace swarmcare::control
+
+namespace swarmcare::control {
+namespace {
+
+TEST(Controller, NonFiniteInputsNeverReachTheIntegrators) {
+  Controller controller(Params());
+  ControlInputs in = Clear();
+  in.target = {{2.0, 0.0}, 0.0, 0.5};
+  in.approach_rate_mps = {std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::infinity()};
+  ControlOutputs out = controller.Step(in, ControlMode::kFollow);
+  EXPECT_TRUE(std::isfinite(out.voltages.left_v) && std::isfinite(out.voltages.right_v));
+  in.measured_wheel_rates.left_radps = std::numeric_limits<double>::quiet_NaN();
+  out = controller.Step(in, ControlMode::kFollow);
+  EXPECT_EQ(out.voltages.left_v, 0.0);
+  EXPECT_EQ(out.voltages.right_v, 0.0);
+  in = Clear();
+  in.target = {{2.0, 0.0}, 0.0, 0.5};
+  out = controller.Step(in, ControlMode::kFollow);
+  EXPECT_TRUE(std::isfinite(out.voltages.left_v));
+  EXPECT_GT(out.voltages.left_v, 0.0);  // drives again, from a clean state
+}
+
+}  // namespace
+}  // namespace swarmcare::control

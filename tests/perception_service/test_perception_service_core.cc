@@ -43,9 +43,14 @@ msgs::DepthFrame ToMsg(const DepthFrame& f, std::uint64_t tick) {
 }
 
 struct Rig {
+  static transport::WriterOptions FrameWriter(bool lockstep) {
+    transport::WriterOptions o;  // lockstep: reliable frames, as the simulator offers them
+    if (lockstep) o.reliability = transport::Reliability::kReliable;
+    return o;
+  }
   explicit Rig(bool lockstep)
       : core(bus, Settings(lockstep)),
-        frames(bus.CreateWriter<msgs::DepthFrame>(Partition::Team(2))),
+        frames(bus.CreateWriter<msgs::DepthFrame>(Partition::Team(2), FrameWriter(lockstep))),
         encoders(bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(2))),
         scans(bus.CreateReader<msgs::ObstacleScan>(Partition::Team(2))) {}
   transport::InProcessBus bus;

@@ -305,5 +305,67 @@ TEST(RobotNode, RealTimeStepIsDueOnlyForItsOwnEncoders) {
   EXPECT_EQ(node.status().control_cycles, 1u);
 }
 
+TEST(RobotNode, StaleEncodersCutTheMotorsInsteadOfPushingAgainstAFrozenReading) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 1500));
+  ASSERT_GT(sim.Speed(), 0.3);
+  // The encoder feed dies; everything else keeps coming.
+  auto silent = std::move(sim.encoders);
+  sim.encoders = bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(99), Simulator::Lockstep());
+  double min_speed = 1.0;
+  for (std::uint64_t k = 1501; k <= 1800; ++k) {
+    sim.PublishTick(k);
+    node.Step(TickTimeNs(k), k);
+    sim.TakeCommand(k);
+    min_speed = std::min(min_speed, sim.Speed());
+    if (k > 1510) {
+      EXPECT_EQ(sim.volts.left_v, 0.0) << k;
+      EXPECT_EQ(sim.volts.right_v, 0.0) << k;
+    }
+  }
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kPoseStale);
+  EXPECT_GE(min_speed, -0.01) << "the robot must never be driven backwards";
+  EXPECT_LT(std::abs(sim.Speed()), 0.05);
+}
+
+TEST(RobotNode, ForgedFutureSamplesImplausibleRatesAndWheelJumpsAreDropped) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  auto forger = bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(3), Simulator::Lockstep());
+  auto forged_scan = bus.CreateWriter<msgs::ObstacleScan>(Partition::Team(3), Simulator::Lockstep());
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 500));
+  // Lockstep: a sample of a later tick is never legitimate while tick 501 is awaited.
+  forger->Write({3, 1, TickTimeNs(510), 510, 0, 0, -20.0, -20.0});
+  EXPECT_FALSE(node.InputsReady(501));
+  EXPECT_EQ(node.status().dropped.out_of_range, 1u);
+  // A wheel-angle jump of 1000 rad in 10 ms.
+  forger->Write({3, 1, TickTimeNs(500) + 1, 500, 1000.0, 1000.0, 5.0, 5.0});
+  EXPECT_FALSE(node.InputsReady(501));
+  EXPECT_GE(node.status().dropped.out_of_range, 2u);
+  // A scan whose approach rate is finite but absurd (F2 would be infinite).
+  msgs::ObstacleScan bad;
+  bad.team_id = 3;
+  bad.robot_id = 1;
+  bad.stamp_ns = TickTimeNs(500) + 2;
+  bad.sim_tick = 500;
+  bad.max_range_m = 4.5;
+  bad.eq8_status = {msgs::SectorStatus::kOutsideFieldOfView, msgs::SectorStatus::kObstacle,
+                    msgs::SectorStatus::kObstacle, msgs::SectorStatus::kOutsideFieldOfView};
+  bad.eq8_range_m = {0, 1.0, 1.0, 0};
+  bad.eq8_approach_rate_compensated_mps = {0, -1e308, -1e308, 0};
+  forged_scan->Write(bad);
+  EXPECT_FALSE(node.InputsReady(501));
+  EXPECT_GE(node.status().dropped.out_of_range, 3u);
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 501, 1000));
+  EXPECT_TRUE(std::isfinite(sim.volts.left_v));
+  EXPECT_GT(sim.Speed(), 0.3);
+  EXPECT_NEAR(node.pose_estimate().pose.x_m, sim.plant.x_m, 0.1);
+}
+
 }  // namespace
 }  // namespace swarmcare::robot_node

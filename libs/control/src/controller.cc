@@ -1,5 +1,7 @@
 #include "swarmcare/control/controller.h"
 
+#include <cmath>
+
 namespace swarmcare::control {
 
 Controller::Controller(const ControllerParams& params)
@@ -12,7 +14,23 @@ void Controller::Reset() {
   reference_ = {};
 }
 
-ControlOutputs Controller::Step(const ControlInputs& in, ControlMode mode) {
+ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
+  // Non-finite inputs never reach the integrators: an unknown distance counts as touching (the
+  // shape function's rule for NaN), an unknown approach rate as no approach, a broken pose or
+  // wheel rate as a reason to stop.
+  ControlInputs in = raw;
+  for (double& rate : in.approach_rate_mps)
+    if (!std::isfinite(rate)) rate = 0.0;
+  const bool feedback_ok = std::isfinite(in.measured_wheel_rates.right_radps) &&
+                           std::isfinite(in.measured_wheel_rates.left_radps) &&
+                           std::isfinite(in.pose.x_m) && std::isfinite(in.pose.y_m) &&
+                           std::isfinite(in.pose.heading_rad) && std::isfinite(in.target.slot.x) &&
+                           std::isfinite(in.target.slot.y) && std::isfinite(in.target.heading_rad) &&
+                           std::isfinite(in.target.speed_mps);
+  if (!feedback_ok) {
+    Reset();
+    return {};  // zero volts
+  }
   ControlOutputs out;
   for (int i = 0; i < 4; ++i) out.shape_values[i] = shape_.Value(in.obstacle_distance_m[i]);
   out.virtual_forces = ComputeVirtualForces(out.shape_values, in.approach_rate_mps,
@@ -36,6 +54,10 @@ ControlOutputs Controller::Step(const ControlInputs& in, ControlMode mode) {
   out.wheel_references =
       WheelReferences(reference_.speed_mps, reference_.turn_rate_radps, params_.body);
   out.voltages = pi_.Step(out.wheel_references, in.measured_wheel_rates, params_.control_period_s);
+  if (!std::isfinite(out.voltages.right_v) || !std::isfinite(out.voltages.left_v)) {
+    Reset();
+    out.voltages = {};
+  }
   return out;
 }
 

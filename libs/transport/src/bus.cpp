@@ -52,6 +52,7 @@ QosPolicy Bus::ReaderQos(TopicId id, const ReaderOptions& options) {
     qos.history = History::kKeepLast;
     qos.history_depth = *options.history_depth;
   }
+  if (options.reliability) qos.reliability = *options.reliability;
   return qos;
 }
 
@@ -70,6 +71,7 @@ QosPolicy Bus::WriterQos(TopicId id, const WriterOptions& options) {
                                 std::string(TopicOf(id).topic_name) +
                                 ", which has shared ownership");
   }
+  if (options.reliability) qos.reliability = *options.reliability;
   return qos;
 }
 

@@ -80,7 +80,9 @@ PerceptionServiceCore::PerceptionServiceCore(transport::Bus& bus, const ServiceS
   }
   transport::ReaderOptions encoders = reader;
   encoders.history_depth = 8;  // lockstep: the node may run a tick ahead of its frames
-  frame_reader_ = bus.CreateReader<msgs::DepthFrame>(team, reader);
+  transport::ReaderOptions frames = reader;
+  if (settings.lockstep) frames.reliability = transport::Reliability::kReliable;  // lockstep.h
+  frame_reader_ = bus.CreateReader<msgs::DepthFrame>(team, frames);
   encoder_reader_ = bus.CreateReader<msgs::WheelEncoders>(team, encoders);
   scan_writer_ = bus.CreateWriter<msgs::ObstacleScan>(team, writer);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <type_traits>
 #include <utility>
 
 #include "swarmcare/control/following_law.h"
@@ -15,8 +16,14 @@ namespace {
 using transport::TopicId;
 constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::max();
 // A sample stamped further ahead of the node's clock than this is from a broken clock or a
-// forger; accepting it would make every later genuine sample "out of order".
-constexpr double kMaxFutureS = 0.5;
+// forger; accepting it would make every later genuine sample "out of order" until the node's
+// clock caught up with it. 20 ms covers clock jitter between processes of one host.
+constexpr double kMaxFutureS = 0.02;
+// Per encoder sample the wheels may turn at most this much more than kMaxWheelRateRadps allows
+// over the elapsed time (a jump in the cumulative angle would teleport the pose estimate).
+constexpr double kWheelAngleSlackRad = 0.1;
+// Approach rates beyond this are not physical (NaN stays allowed: "not yet estimated").
+constexpr double kMaxApproachRateMps = 20.0;
 // Anything beyond this is not a position in a home or a ward.
 constexpr double kMaxCoordinateM = 1e4;
 constexpr double kMaxWheelRateRadps = 500.0;
@@ -84,10 +91,21 @@ Check CheckSample(const msgs::ObstacleScan& m) {
       return Problem{DropReason::kOutOfRange, "sector range outside [0, max range]"};
     return std::nullopt;
   };
-  for (int i = 0; i < 4; ++i)
+  auto check_rate = [](double rate) -> Check {
+    if (std::isinf(rate) || (Finite(rate) && std::abs(rate) > kMaxApproachRateMps))
+      return Problem{DropReason::kOutOfRange, "approach rate beyond 20 m/s"};
+    return std::nullopt;
+  };
+  for (std::size_t i = 0; i < 4; ++i) {
     if (auto p = check_sector(m.eq8_status[i], m.eq8_range_m[i])) return p;
-  for (std::size_t s = 0; s < n; ++s)
+    if (auto p = check_rate(m.eq8_approach_rate_raw_mps[i])) return p;
+    if (auto p = check_rate(m.eq8_approach_rate_compensated_mps[i])) return p;
+  }
+  for (std::size_t s = 0; s < n; ++s) {
     if (auto p = check_sector(m.status[s], m.range_m[s])) return p;
+    if (auto p = check_rate(m.approach_rate_raw_mps[s])) return p;
+    if (auto p = check_rate(m.approach_rate_compensated_mps[s])) return p;
+  }
   return std::nullopt;
 }
 
@@ -103,7 +121,8 @@ Check CheckSample(const msgs::RobotPose& m) {
 }
 
 bool Fresh(std::int64_t stamp_ns, std::int64_t now_ns, double max_age_s) {
-  return stamp_ns >= 0 && static_cast<double>(now_ns - stamp_ns) * 1e-9 <= max_age_s;
+  const double age_s = static_cast<double>(now_ns - stamp_ns) * 1e-9;
+  return stamp_ns >= 0 && age_s <= max_age_s && age_s >= -kMaxFutureS;
 }
 
 double Seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
@@ -197,8 +216,8 @@ void RobotNodeCore::Accept(Input<T>& input, const T& sample, std::int64_t now_ns
   }
   if (settings_.lockstep) {
     // Simulated time: the sample must belong to a tick not far ahead of ours.
-    if (sample.stamp_ns != services::TickTimeNs(sample.sim_tick) ||
-        (now_ns >= 0 && sample.stamp_ns > now_ns + 2 * services::kTickPeriodNs)) {
+    // Nothing legitimate is ahead of the tick being waited for (lockstep.h).
+    if (sample.stamp_ns != services::TickTimeNs(sample.sim_tick) || sample.stamp_ns > now_ns) {
       Drop(input.topic, DropReason::kOutOfRange, "stamp does not match its simulation tick");
       return;
     }
@@ -212,6 +231,19 @@ void RobotNodeCore::Accept(Input<T>& input, const T& sample, std::int64_t now_ns
     Drop(input.topic, DropReason::kStale,
          "older than " + std::to_string(max_age_s) + " s");
     return;
+  }
+  if constexpr (std::is_same_v<T, msgs::WheelEncoders>) {
+    // The cumulative angles may advance only as far as the wheel speed limit allows.
+    if (!input.pending.empty() || have_encoders_) {
+      const msgs::WheelEncoders& prev = input.pending.empty() ? last_encoders_ : input.pending.back();
+      const double dt_s = Seconds(sample.stamp_ns - prev.stamp_ns);
+      const double limit = kMaxWheelRateRadps * dt_s + kWheelAngleSlackRad;
+      if (std::abs(sample.left_wheel_angle_rad - prev.left_wheel_angle_rad) > limit ||
+          std::abs(sample.right_wheel_angle_rad - prev.right_wheel_angle_rad) > limit) {
+        Drop(input.topic, DropReason::kOutOfRange, "wheel angle jumped");
+        return;
+      }
+    }
   }
   input.last_stamp_ns = sample.stamp_ns;
   input.last_tick = std::max(input.last_tick, sample.sim_tick);
@@ -388,7 +420,14 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   if (target) in.target = *target;
   const control::ControlMode mode =
       reason == msgs::StopReason::kNone ? control::ControlMode::kFollow : control::ControlMode::kProtectiveStop;
-  last_control_ = controller_.Step(in, mode);
+  if (reason == msgs::StopReason::kPoseStale) {
+    // No fresh wheel feedback: the PI would push against a frozen measurement (full voltage
+    // backwards for a robot stopped at speed). Cut the motors; their damping brakes the wheels.
+    controller_.Reset();
+    last_control_ = {};
+  } else {
+    last_control_ = controller_.Step(in, mode);
+  }
 
   status_.stop_reason = reason;
   // Until every input has been there once the robot is starting up (and held still), not in a

@@ -71,7 +71,11 @@ Simulator::Simulator(const SimulationSetup& setup, transport::Bus& bus, Simulato
     writers->rfid = bus_.CreateWriter<msgs::RfidFix>(partition);
     writers->encoders = bus_.CreateWriter<msgs::WheelEncoders>(partition);
     writers->proximity = bus_.CreateWriter<msgs::ProximityRanges>(partition);
-    writers->depth = bus_.CreateWriter<msgs::DepthFrame>(partition);
+    transport::WriterOptions depth_options;
+    // Lockstep: a depth frame of tick k must arrive (the node waits for its scan); reliable and
+    // keep-last-1 cannot queue stale frames, since the next one is published only after tick k.
+    if (lockstep) depth_options.reliability = transport::Reliability::kReliable;
+    writers->depth = bus_.CreateWriter<msgs::DepthFrame>(partition, depth_options);
     writers->robot_count = static_cast<std::uint32_t>(team.robots.size());
     team_writers_.push_back(std::move(writers));
   }

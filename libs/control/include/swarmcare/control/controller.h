@@ -5,6 +5,8 @@
 //   → wheel PI (eq 11) → wheel voltages.
 // In protective stop the reference is forced to zero (v_d = φ̇_d = 0) so the PI brakes the wheels
 // as hard as the voltage limit allows; the reference model restarts from rest afterwards.
+// Non-finite inputs never reach the integrators: NaN distances count as touching, NaN approach
+// rates as none, and a non-finite pose, wheel rate or target gives zero volts and a reset.
 // Pure: the caller supplies the pose estimate, measured wheel rates and obstacle data, and owns
 // timing; nothing here reads a clock or ground truth.
 #pragma once

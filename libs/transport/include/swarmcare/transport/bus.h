@@ -83,6 +83,9 @@ struct ReaderOptions {
   std::optional<Duration> liveliness_lease;
   // Override the profile's keep-last depth (>= 1).
   std::optional<std::int32_t> history_depth;
+  // Override the profile's reliability (a reliable reader matches only reliable writers). Lockstep
+  // runs ask for reliable depth frames: a lost frame would stall the tick it belongs to.
+  std::optional<Reliability> reliability;
   std::function<void(const LivelinessChange&)> on_liveliness_changed;
   std::function<void(const DeadlineMissed&)> on_deadline_missed;
 };
@@ -94,6 +97,8 @@ struct WriterOptions {
   std::optional<Duration> liveliness_lease;
   // Ownership strength, for exclusive-ownership topics (RoleAssignment): the strongest wins.
   std::int32_t ownership_strength = 0;
+  // Override the profile's reliability (see ReaderOptions::reliability).
+  std::optional<Reliability> reliability;
 };
 
 class ReaderBase {
