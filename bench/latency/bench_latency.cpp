@@ -16,13 +16,17 @@
 // The node stamps its WheelCommand with the time its control step started (CLOCK_REALTIME, like
 // the encoder stamp), so the reply to an encoder written at t is the first command with stamp
 // >= t. Pings go back to back (one in flight), so the node never idles the 10 ms after which it
-// would run an untriggered step; the first 200 pings of each round are warm-up and not counted.
-// The column steps/ping (control_cycles of the node's RobotStatus over the round / encoder
-// samples written) checks that: 1.000 means every encoder triggered exactly one step, so every
-// matched command is the one of the step that consumed that encoder. braking counts replies in
-// protective stop (0: the node followed the person the whole round, the full control path).
-// Rounds alternate raw / node so both see the same machine load; the summary takes the median
-// over every round trip of each kind and the ratio of the medians (target: <= 1.5).
+// would run an untriggered step. Raw and node round trips alternate in blocks of 500 (so both
+// kinds see the same machine load, which on a shared 2-core machine swings the raw round trip
+// between ~17 and ~80 us within seconds); the first 20 pings of each block and 200 before the
+// first are warm-up and not counted (the first node ping after a raw block could meet a timer
+// step).
+// The column steps/ping (control_cycles of the node's RobotStatus over the node blocks / encoder
+// samples written meanwhile) checks that: 1.000 means every encoder triggered exactly one step, so
+// every matched command is the one of the step that consumed that encoder. braking counts replies
+// in protective stop (0: the node followed the person the whole round, the full control path).
+// Per round and over all rounds: median and p99 of each kind and the ratio of the medians
+// (target: <= 1.5).
 //
 // DDS domain 170 (latency benchmark; 170-179 belong to bench/latency and bench/scale: 170 here,
 // 171 the scale run), config deploy/cyclonedds/loopback.xml.
@@ -57,7 +61,9 @@ using namespace std::chrono_literals;
 
 const std::string kConfig = std::string("file://") + SWARMCARE_BENCH_LOOPBACK_CONFIG;
 constexpr std::uint32_t kNodeTeam = 1, kEchoTeam = 2, kRobotId = 1;
-constexpr int kWarmUpPings = 200;
+constexpr int kWarmUpPings = 200;   // once, before the first round
+constexpr int kBlock = 500;         // round trips per block; raw and node blocks alternate
+constexpr int kBlockWarmUp = 20;    // uncounted pings at the start of each block
 
 std::int64_t RealtimeNowNs() {
   timespec ts{};
@@ -182,14 +188,14 @@ Stats Summarize(std::vector<double> us) {
 }
 
 // Raw ping-pong: WheelEncoders to the echo, its WheelCommand back (matched by stamp).
-std::vector<double> RawRound(RawPair& ping, int round_trips) {
+std::vector<double> RawRound(RawPair& ping, int round_trips, int warm_up) {
   swarmcare_WheelEncoders encoders{};
   encoders.team_id = kEchoTeam;
   encoders.robot_id = kRobotId;
   swarmcare_WheelCommand reply{};
   std::vector<double> us;
   us.reserve(static_cast<std::size_t>(round_trips));
-  for (int i = -kWarmUpPings; i < round_trips; ++i) {
+  for (int i = -warm_up; i < round_trips; ++i) {
     encoders.stamp_ns = RealtimeNowNs();
     const auto start = Clock::now();
     ping.Write(encoders);
@@ -299,6 +305,7 @@ class SimulatorSide {
         if (c.data.robot_id != kRobotId || c.data.stamp_ns < e.stamp_ns) continue;
         const double us = MicrosSince(start);
         if (c.data.braking) ++braking_replies_;
+        LatestCycles();  // outside the timed part: the status of this step came before its command
         return us;
       }
     }
@@ -320,28 +327,25 @@ class SimulatorSide {
   std::uint64_t braking_replies_ = 0;
 };
 
-// Returns the round trips and the node's control steps per encoder sample over the round.
-std::vector<double> NodeRound(SimulatorSide& sim, int round_trips, double* steps_per_encoder) {
+// Control steps and encoder samples between the first and the last status seen in node blocks.
+struct StepCount {
+  std::uint64_t steps = 0, encoders = 0;
+};
+
+// Returns the round trips; adds the node's control steps and the encoders written between the
+// first and last status of the block (after its warm-up) to `count`.
+std::vector<double> NodeRound(SimulatorSide& sim, int round_trips, int warm_up, StepCount* count) {
   std::vector<double> us;
   us.reserve(static_cast<std::size_t>(round_trips));
   SimulatorSide::CycleMark first;
-  for (int i = -kWarmUpPings; i < round_trips; ++i) {
-    if (i == 0) {
-      sim.ResetCounters();
-      first = sim.LatestCycles();
-    }
+  for (int i = -warm_up; i < round_trips; ++i) {
+    if (i == 0) first = sim.LatestCycles();
     const double trip = sim.RoundTrip();
     if (i >= 0) us.push_back(trip);
   }
-  // A few more pings until the status of a step of this round has come in.
-  SimulatorSide::CycleMark last = sim.LatestCycles();
-  for (int i = 0; i < 100 && last.control_cycles < first.control_cycles + static_cast<std::uint64_t>(round_trips);
-       ++i) {
-    sim.RoundTrip();
-    last = sim.LatestCycles();
-  }
-  *steps_per_encoder = static_cast<double>(last.control_cycles - first.control_cycles) /
-                       static_cast<double>(std::max<std::uint64_t>(1, last.encoders_written - first.encoders_written));
+  const SimulatorSide::CycleMark last = sim.LatestCycles();
+  count->steps += last.control_cycles - first.control_cycles;
+  count->encoders += last.encoders_written - first.encoders_written;
   return us;
 }
 
@@ -384,21 +388,44 @@ int RunBenchmark(std::uint32_t domain, int round_trips, int rounds) {
   if (!raw_ping.WaitMatched(20s)) throw std::runtime_error("echo process not matched in 20 s");
   if (!sim.WaitMatched(20s))
     throw std::runtime_error("robot node not matched in 20 s (log: " + (dir / "robot-node.log").string() + ")");
-  // Let the node see every input once (start-up ends, it follows the person).
+  // Let the node see every input once (start-up ends, it follows the person); warm both paths up.
   for (auto end = Clock::now() + 500ms; Clock::now() < end;) sim.RoundTrip();
+  RawRound(raw_ping, 0, kWarmUpPings);
+  StepCount warm_up_count;
+  NodeRound(sim, 0, kWarmUpPings, &warm_up_count);
 
-  std::printf("bench_latency: %d rounds x %d round trips each (after %d warm-up), domain %u; load average %s\n",
-              rounds, round_trips, kWarmUpPings, domain, LoadAverage().c_str());
+  std::printf("bench_latency: %d rounds x %d round trips of each kind, in alternating blocks of %d (+%d warm-up "
+              "each), domain %u; load average %s\n",
+              rounds, round_trips, kBlock, kBlockWarmUp, domain, LoadAverage().c_str());
   std::printf("%-6s %14s %11s %15s %12s %12s %10s %11s\n", "round", "raw_median_us", "raw_p99_us",
               "node_median_us", "node_p99_us", "median_ratio", "braking", "steps/ping");
   std::vector<double> all_raw, all_node;
   for (int r = 1; r <= rounds; ++r) {
-    // Alternate which kind goes first, so neither always follows the other.
+    // Blocks of kBlock round trips, raw and node alternating (and which goes first alternating),
+    // so both kinds see the same machine load within a round.
     std::vector<double> raw, node;
-    double steps_per_encoder = 0.0;
-    if (r % 2 == 1) raw = RawRound(raw_ping, round_trips);
-    node = NodeRound(sim, round_trips, &steps_per_encoder);
-    if (r % 2 == 0) raw = RawRound(raw_ping, round_trips);
+    StepCount count;
+    sim.ResetCounters();
+    for (int done = 0, b = 0; done < round_trips; done += kBlock, ++b) {
+      const int n = std::min(kBlock, round_trips - done);
+      auto raw_block = [&] {
+        const auto v = RawRound(raw_ping, n, kBlockWarmUp);
+        raw.insert(raw.end(), v.begin(), v.end());
+      };
+      auto node_block = [&] {
+        const auto v = NodeRound(sim, n, kBlockWarmUp, &count);
+        node.insert(node.end(), v.begin(), v.end());
+      };
+      if (b % 2 == 0) {
+        raw_block();
+        node_block();
+      } else {
+        node_block();
+        raw_block();
+      }
+    }
+    const double steps_per_encoder =
+        static_cast<double>(count.steps) / static_cast<double>(std::max<std::uint64_t>(1, count.encoders));
     const Stats rs = Summarize(raw), ns = Summarize(node);
     std::printf("%-6d %14.1f %11.1f %15.1f %12.1f %12.2f %10llu %11.3f\n", r, rs.median_us, rs.p99_us,
                 ns.median_us, ns.p99_us, ns.median_us / rs.median_us,

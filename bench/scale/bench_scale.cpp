@@ -246,6 +246,7 @@ class Monitor {
 };
 
 struct DeadlineFigures {
+  std::vector<std::int64_t> missed_at_ns;  // stamp of the command that ended each long gap
   std::size_t commands = 0;
   std::size_t missed_deadlines = 0;  // gaps > 15 ms
   std::int64_t missed_cycles = 0;    // 100 Hz cycles without a command
@@ -266,6 +267,7 @@ DeadlineFigures Deadlines(std::vector<std::int64_t> stamps, std::int64_t from_ns
       f.max_gap_ms = std::max(f.max_gap_ms, static_cast<double>(gap) * 1e-6);
       if (gap > kMissedGapNs) {
         ++f.missed_deadlines;
+        f.missed_at_ns.push_back(t);
         f.missed_cycles += std::llround(static_cast<double>(gap) / static_cast<double>(kPeriodNs)) - 1;
       }
     }
@@ -336,8 +338,15 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
   std::int64_t total_missed_cycles = 0;
   double worst_gap_ms = 0.0, min_rate = 1e9;
   std::size_t robots = 0;
+  // Missed deadlines by 100 ms bin and robot: many robots missing in the same bin point at the
+  // machine (every process descheduled at once), a lone robot at that node.
+  std::map<std::int64_t, std::size_t> robots_missing_in_bin;
   for (const auto& [key, record] : monitor.robots()) {
     const DeadlineFigures f = Deadlines(record.command_stamps_ns, from_ns, to_ns);
+    std::vector<std::int64_t> bins;
+    for (std::int64_t t : f.missed_at_ns) bins.push_back((t - from_ns) / 100'000'000);
+    bins.erase(std::unique(bins.begin(), bins.end()), bins.end());
+    for (std::int64_t bin : bins) ++robots_missing_in_bin[bin];
     std::size_t protective = 0, statuses_in_window = 0;
     std::uint64_t cycles_first = 0, cycles_last = 0;
     msgs::RobotMode last_mode = msgs::RobotMode::kStarting;
@@ -405,6 +414,14 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
   std::printf("\n%zu robots: missed 100 Hz deadlines (command gap > 15 ms) %zu, control cycles missed %lld, "
               "worst gap %.1f ms, lowest command rate %.2f Hz\n",
               robots, total_missed, static_cast<long long>(total_missed_cycles), worst_gap_ms, min_rate);
+  std::size_t shared_bins = 0, lone_bins = 0;
+  for (const auto& [bin, count] : robots_missing_in_bin) {
+    if (count >= robots / 2) ++shared_bins;
+    if (count == 1) ++lone_bins;
+  }
+  std::printf("100 ms intervals with a missed deadline: %zu, of which %zu with half the robots or more missing at "
+              "once, %zu with a single robot\n",
+              robots_missing_in_bin.size(), shared_bins, lone_bins);
   std::printf("target (100 Hz, no missed deadline over the run): %s\n",
               robots == 2u * teams && total_missed == 0 ? "met" : "MISSED");
   std::printf("logs and node configurations: %s\n", out_dir.c_str());
