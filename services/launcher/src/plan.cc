@@ -31,6 +31,7 @@ std::vector<RobotPlan> PlanNodes(const simulator::SimulationSetup& setup) {
       p.node.set_rfid_tag_pitch_m(setup.noise.rfid.tag_pitch_m);
       p.node.set_require_kinect(setup.kinect_enabled);
       p.with_perception = setup.kinect_enabled;
+      p.node.set_followers(i + 1 < team.robots.size() ? 1 : 0);  // a column: the next robot
       p.perception.set_team_id(team.team_id);
       p.perception.set_robot_id(robot.robot_id);
       p.perception.set_robot_config(robot_config);

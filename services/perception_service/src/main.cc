@@ -61,6 +61,16 @@ int main(int argc, char** argv) {
                  settings.perception.fine_sector_count);
     services::RateLimitedLog log;
     std::uint64_t rejected_seen = 0;
+    if (lockstep) {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+      while (!core.WaitForRobotNode(std::chrono::milliseconds(100))) {
+        if (services::StopRequested()) return 0;
+        if (std::chrono::steady_clock::now() > deadline) {
+          spdlog::error("lockstep start-up: no robot node subscribed to the scans within 60 s");
+          return 4;
+        }
+      }
+    }
     while (!services::StopRequested()) {
       if (!core.frames()->WaitForData(std::chrono::milliseconds(100))) continue;
       core.Poll();

@@ -23,6 +23,15 @@ int RunLockstep(robot_node::RobotNodeCore& core, transport::Bus& bus) {
   options.history_depth = 64;
   auto ticks = bus.CreateReader<msgs::SimTick>(transport::Partition::Simulation(), options);
   std::uint64_t done = 0;
+  // Tick-1 outputs are volatile: first make sure the followers' pose readers are matched.
+  const auto peers_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!core.WaitForPeers(std::chrono::milliseconds(100))) {
+    if (services::StopRequested()) return kExitOk;
+    if (std::chrono::steady_clock::now() > peers_deadline) {
+      spdlog::error("lockstep start-up: the followers' RobotPose readers did not match within 60 s");
+      return kExitRuntime;
+    }
+  }
   while (!services::StopRequested()) {
     if (!ticks->WaitForData(std::chrono::milliseconds(100))) continue;
     std::vector<std::uint64_t> pending;

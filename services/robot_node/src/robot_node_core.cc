@@ -315,6 +315,10 @@ bool RobotNodeCore::NewOwnEncoders(std::int64_t now_ns) {
   return !encoders_.pending.empty();
 }
 
+bool RobotNodeCore::WaitForPeers(transport::Duration timeout) {
+  return settings_.followers == 0 || pose_writer_->WaitForReaders(settings_.followers, timeout);
+}
+
 bool RobotNodeCore::InputsReady(std::uint64_t tick) { return MissingInput(tick) == nullptr; }
 
 transport::ReaderBase* RobotNodeCore::MissingInput(std::uint64_t tick) {

@@ -1,5 +1,9 @@
 #include "swarmcare/robot_node/settings.h"
 
+#include <cmath>
+
+#include "swarmcare/services/lockstep.h"
+
 namespace swarmcare::robot_node {
 
 NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::RobotConfig& r,
@@ -20,6 +24,11 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
     s.leader_robot_id = n.leader_robot_id();
   }
   s.controller = config::ToControllerParams(r);
+  if (std::abs(s.controller.control_period_s - services::kTickPeriodNs * 1e-9) > 1e-9)
+    throw config::ConfigError({config::Problem(
+        "robot configuration", "pi.control_period_s",
+        "the robot node runs its control step every 10 ms (allowed: 0.01)")});
+  s.followers = n.followers();
   s.slot_offset_m = {n.has_slot_offset_x_m() ? n.slot_offset_x_m()
                                              : -s.controller.following.following_distance_m,
                      n.slot_offset_y_m()};

@@ -59,6 +59,9 @@ class PerceptionServiceCore {
   // Lockstep: frames received but still waiting for their tick's encoder sample.
   bool HasWaitingFrames() const { return !waiting_.empty(); }
   transport::ReaderBase* frames() { return frame_reader_.get(); }
+  // Lockstep start-up: scans are volatile; before the first frame is answered the robot node's
+  // scan reader must be matched. False after timeout.
+  bool WaitForRobotNode(transport::Duration timeout) { return scan_writer_->WaitForReaders(1, timeout); }
   transport::ReaderBase* encoders() { return encoder_reader_.get(); }
   const ServiceCounters& counters() const { return counters_; }
   const perception::PerceptionResult& last_result() const { return result_; }

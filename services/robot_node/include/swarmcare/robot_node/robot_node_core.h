@@ -63,6 +63,10 @@ class RobotNodeCore {
   // runs the controller and publishes.
   void Step(std::int64_t now_ns, std::uint64_t tick);
 
+  // Lockstep start-up: waits until every peer that must receive this node's tick-1 outputs is
+  // matched (settings.followers RobotPose readers). False after timeout.
+  bool WaitForPeers(transport::Duration timeout);
+
   const msgs::RobotStatus& status() const { return status_; }
   const estimation::PoseEstimate& pose_estimate() const { return pose_filter_.estimate(); }
   const control::ControlOutputs& last_control() const { return last_control_; }

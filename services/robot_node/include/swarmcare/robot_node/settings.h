@@ -41,6 +41,7 @@ struct NodeSettings {
   control::ControllerParams controller;
 
   bool lockstep = false;  // simulated time: no wall clock, no DDS deadlines
+  std::uint32_t followers = 0;  // lockstep start-up: RobotPose readers to wait for
 };
 
 // Throws config::ConfigError naming the field when the two files do not fit together (e.g. a
