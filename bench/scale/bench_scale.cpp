@@ -14,7 +14,9 @@
 // Also reported: the simulator's own late_steps / max_lag_s (summary.json), each robot's command
 // rate, control_cycles and protective-stop share from its RobotStatus, and CPU per process from
 // /proc/<pid>/stat (utime + stime, sampled every 250 ms; over the same window), plus the whole
-// machine's busy share from /proc/stat (other work on the machine shows there).
+// machine's busy share from /proc/stat (other work on the machine shows there), and the share of
+// the run each process's main thread (the control / simulation loop) spent runnable but waiting
+// for a CPU (/proc/<pid>/schedstat): the direct measure of "the machine could not run it".
 //
 // DDS domain 171 (bench/latency and bench/scale own 170-179: 170 latency, 171 scale),
 // config deploy/cyclonedds/loopback.xml. Not a ctest test: it runs 60+ s and loads both cores.
@@ -68,6 +70,15 @@ long long ProcessCpuTicks(pid_t pid) {
   return utime + stime;
 }
 
+// Time the main thread (the control / simulation loop) of a process spent waiting on a run queue,
+// ns (/proc/<pid>/schedstat, field 2): runnable but not running because the CPUs were taken.
+long long MainThreadRunQueueWaitNs(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/schedstat");
+  long long on_cpu = 0, waiting = -1;
+  in >> on_cpu >> waiting;
+  return in ? waiting : -1;
+}
+
 // Busy and total jiffies of the whole machine (first line of /proc/stat).
 std::pair<long long, long long> MachineJiffies() {
   std::ifstream in("/proc/stat");
@@ -91,6 +102,7 @@ std::string LoadAverage() {
 struct CpuSample {
   Clock::time_point at;
   long long ticks;
+  long long run_queue_wait_ns;
 };
 
 // Samples every child's CPU ticks (and this process's, and the machine's) every 250 ms.
@@ -112,10 +124,23 @@ class CpuSampler {
     wake_.notify_all();
     if (thread_.joinable()) thread_.join();
   }
+  // Run-queue wait of the main thread of `name` between the samples nearest inside [from, to], s.
+  double RunQueueWaitSeconds(const std::string& name, Clock::time_point from, Clock::time_point to) const {
+    const auto [first, last] = Bounds(name, from, to);
+    if (!first || first->run_queue_wait_ns < 0 || last->run_queue_wait_ns < 0) return 0.0;
+    return static_cast<double>(last->run_queue_wait_ns - first->run_queue_wait_ns) * 1e-9;
+  }
   // CPU seconds of `name` between the samples nearest inside [from, to].
   double CpuSeconds(const std::string& name, Clock::time_point from, Clock::time_point to) const {
+    const auto [first, last] = Bounds(name, from, to);
+    if (!first) return 0.0;
+    return static_cast<double>(last->ticks - first->ticks) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  }
+  // The first and last sample of `name` inside [from, to]; nulls when fewer than two.
+  std::pair<const CpuSample*, const CpuSample*> Bounds(const std::string& name, Clock::time_point from,
+                                                       Clock::time_point to) const {
     const auto it = samples_.find(name);
-    if (it == samples_.end()) return 0.0;
+    if (it == samples_.end()) return {nullptr, nullptr};
     const CpuSample* first = nullptr;
     const CpuSample* last = nullptr;
     for (const CpuSample& s : it->second) {
@@ -123,8 +148,8 @@ class CpuSampler {
       if (!first) first = &s;
       last = &s;
     }
-    if (!first || last == first) return 0.0;
-    return static_cast<double>(last->ticks - first->ticks) / static_cast<double>(sysconf(_SC_CLK_TCK));
+    if (!first || last == first) return {nullptr, nullptr};
+    return {first, last};
   }
   // The machine's busy share of all cores between the samples nearest inside [from, to].
   double MachineBusyShare(Clock::time_point from, Clock::time_point to) const {
@@ -152,7 +177,7 @@ class CpuSampler {
       const auto now = Clock::now();
       for (const auto& [name, pid] : pids_) {
         const long long ticks = ProcessCpuTicks(pid);
-        if (ticks >= 0) samples_[name].push_back({now, ticks});
+        if (ticks >= 0) samples_[name].push_back({now, ticks, MainThreadRunQueueWaitNs(pid)});
       }
       machine_.push_back(MachineJiffies());
       machine_at_.push_back(now);
@@ -374,24 +399,31 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
 
   const auto cpu_from = monitor.first_encoder_at(), cpu_to = monitor.last_encoder_at();
   const double cpu_window_s = std::chrono::duration<double>(cpu_to - cpu_from).count();
-  std::printf("\n%-34s %8s %10s %12s\n", "process", "pid", "cpu_s", "%_of_1_core");
+  std::printf("\n%-34s %8s %10s %12s %18s\n", "process", "pid", "cpu_s", "%_of_1_core", "main_runq_wait_%");
   double total_cpu_s = 0.0;
   std::map<std::string, std::pair<double, int>> by_kind;  // kind -> (cpu s, count)
+  std::map<std::string, double> wait_by_kind;              // kind -> main-thread run-queue wait s
   for (const std::string& name : sampler.Names()) {
     const double cpu_s = sampler.CpuSeconds(name, cpu_from, cpu_to);
-    std::printf("%-34s %8d %10.2f %12.1f\n", name.c_str(), sampler.PidOf(name), cpu_s,
-                100.0 * cpu_s / cpu_window_s);
+    const double wait_s = sampler.RunQueueWaitSeconds(name, cpu_from, cpu_to);
+    std::printf("%-34s %8d %10.2f %12.1f %18.1f\n", name.c_str(), sampler.PidOf(name), cpu_s,
+                100.0 * cpu_s / cpu_window_s, 100.0 * wait_s / cpu_window_s);
     total_cpu_s += cpu_s;
+    auto& w = wait_by_kind[name.rfind("robot-node", 0) == 0 ? "robot-node (each)"
+                           : name.rfind("perception", 0) == 0 ? "perception (each)"
+                                                                : name];
+    w += wait_s;
     auto& k = by_kind[name.rfind("robot-node", 0) == 0 ? "robot-node (each)"
                       : name.rfind("perception", 0) == 0 ? "perception (each)"
                                                            : name];
     k.first += cpu_s;
     k.second += 1;
   }
-  std::printf("\n%-34s %10s %12s\n", "by kind (mean per process)", "cpu_s", "%_of_1_core");
+  std::printf("\n%-34s %10s %12s %18s\n", "by kind (mean per process)", "cpu_s", "%_of_1_core",
+              "main_runq_wait_%");
   for (const auto& [kind, v] : by_kind)
-    std::printf("%-34s %10.2f %12.1f\n", kind.c_str(), v.first / v.second,
-                100.0 * v.first / v.second / cpu_window_s);
+    std::printf("%-34s %10.2f %12.1f %18.1f\n", kind.c_str(), v.first / v.second,
+                100.0 * v.first / v.second / cpu_window_s, 100.0 * wait_by_kind[kind] / v.second / cpu_window_s);
   const double machine = sampler.MachineBusyShare(cpu_from, cpu_to);
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
   std::printf("%-34s %10.2f %12.1f\n", "all processes of the run", total_cpu_s, 100.0 * total_cpu_s / cpu_window_s);
