@@ -3,6 +3,7 @@
 add_library(swarmcare_services_common INTERFACE)
 add_library(swarmcare::services_common ALIAS swarmcare_services_common)
 target_include_directories(swarmcare_services_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swarmcare_services_common INTERFACE swarmcare::transport)
 target_compile_features(swarmcare_services_common INTERFACE cxx_std_20)
 
 add_library(swarmcare_service_runtime src/runtime.cc)

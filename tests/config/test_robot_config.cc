@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "swarmcare/config/robot_config.h"
+#include "swarmcare/testing/broken_corpus.h"
 
 namespace swarmcare::config {
 namespace {
@@ -33,27 +34,8 @@ TEST(RobotConfig, MissingFileIsAClearError) {
 }
 
 TEST(RobotConfig, EveryBrokenFileIsRejectedWithItsMessage) {
-  int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(SWARMCARE_BROKEN_CONFIG_DIR)) {
-    if (entry.path().extension() != ".pbtxt") continue;
-    ++files;
-    std::ifstream in(entry.path());
-    std::string first;
-    std::getline(in, first);
-    const std::string prefix = "# expect: ";
-    ASSERT_EQ(first.rfind(prefix, 0), 0u) << entry.path() << " has no '# expect:' line";
-    const std::string expected = first.substr(prefix.size());
-    try {
-      LoadRobotConfig(entry.path().string());
-      ADD_FAILURE() << entry.path() << " was accepted";
-    } catch (const ConfigError& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(expected), std::string::npos)
-          << entry.path() << "\n  expected to contain: " << expected << "\n  got: " << message;
-      // Every message names the file.
-      EXPECT_NE(message.find(entry.path().string()), std::string::npos) << message;
-    }
-  }
+  const int files = testing::ExpectEveryFileRejected(
+      SWARMCARE_BROKEN_CONFIG_DIR, [](const std::string& path) { LoadRobotConfig(path); });
   EXPECT_GE(files, 15);
 }
 

@@ -11,6 +11,7 @@
 #include <numbers>
 #include <set>
 
+#include "swarmcare/testing/broken_corpus.h"
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/scenario/family.h"
 #include "swarmcare/scenario/scenario.h"
@@ -153,27 +154,8 @@ TEST(Scenario, ShippedSetupsFollowPaperSetups) {
 }
 
 TEST(Scenario, EveryBrokenFileIsRejectedWithItsMessage) {
-  int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(SWARMCARE_BROKEN_SCENARIO_DIR)) {
-    if (entry.path().extension() != ".pbtxt") continue;
-    ++files;
-    std::ifstream in(entry.path());
-    std::string first;
-    std::getline(in, first);
-    const std::string prefix = "# expect: ";
-    ASSERT_EQ(first.rfind(prefix, 0), 0u) << entry.path() << " has no '# expect:' line";
-    const std::string expected = first.substr(prefix.size());
-    try {
-      LoadScenario(entry.path().string());
-      ADD_FAILURE() << entry.path() << " was accepted";
-    } catch (const config::ConfigError& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(expected), std::string::npos)
-          << entry.path() << "\n  expected to contain: " << expected << "\n  got: " << message;
-      for (const std::string& line : e.problems())  // every problem names the file
-        EXPECT_EQ(line.rfind(entry.path().string(), 0), 0u) << line;
-    }
-  }
+  const int files = testing::ExpectEveryFileRejected(
+      SWARMCARE_BROKEN_SCENARIO_DIR, [](const std::string& path) { LoadScenario(path); });
   EXPECT_GE(files, 25);
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "swarmcare/services/endpoint_options.h"
+
 namespace swarmcare::perception_service {
 
 namespace {
@@ -72,12 +74,8 @@ msgs::ObstacleScan ToScan(const perception::PerceptionResult& r, const msgs::Dep
 PerceptionServiceCore::PerceptionServiceCore(transport::Bus& bus, const ServiceSettings& settings)
     : settings_(settings), processor_(settings.perception) {
   const transport::Partition team = transport::Partition::Team(settings.team_id);
-  transport::ReaderOptions reader;
-  transport::WriterOptions writer;
-  if (settings.lockstep) {
-    reader.deadline = reader.liveliness_lease = transport::kInfinite;
-    writer.deadline = writer.liveliness_lease = transport::kInfinite;
-  }
+  const transport::ReaderOptions reader = services::ReaderOptionsFor(settings.lockstep);
+  const transport::WriterOptions writer = services::WriterOptionsFor(settings.lockstep);
   transport::ReaderOptions encoders = reader;
   encoders.history_depth = 8;  // lockstep: the node may run a tick ahead of its frames
   transport::ReaderOptions frames = reader;

@@ -7,6 +7,7 @@
 
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/robot_node/robot_node_core.h"
+#include "swarmcare/services/endpoint_options.h"
 #include "swarmcare/services/lockstep.h"
 #include "swarmcare/services/runtime.h"
 #include "swarmcare/stability/analysis.h"
@@ -18,8 +19,7 @@ namespace {
 constexpr int kExitOk = 0, kExitBadConfig = 2, kExitUnstable = 3, kExitRuntime = 4;
 
 int RunLockstep(robot_node::RobotNodeCore& core, transport::Bus& bus) {
-  transport::ReaderOptions options;
-  options.deadline = options.liveliness_lease = transport::kInfinite;
+  transport::ReaderOptions options = services::ReaderOptionsFor(/*lockstep=*/true);
   options.history_depth = 64;
   auto ticks = bus.CreateReader<msgs::SimTick>(transport::Partition::Simulation(), options);
   std::uint64_t done = 0;

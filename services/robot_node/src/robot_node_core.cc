@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "swarmcare/control/following_law.h"
+#include "swarmcare/services/endpoint_options.h"
 #include "swarmcare/services/lockstep.h"
 
 namespace swarmcare::robot_node {
@@ -166,13 +167,8 @@ RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, 
   leader_pose_.topic = TopicId::kRobotPose;
 
   const transport::Partition team = transport::Partition::Team(settings.team_id);
-  transport::ReaderOptions reader;
-  transport::WriterOptions writer;
-  if (settings.lockstep) {
-    // Simulated time is not wall time: no wall-clock deadlines or leases (bus.h).
-    reader.deadline = reader.liveliness_lease = transport::kInfinite;
-    writer.deadline = writer.liveliness_lease = transport::kInfinite;
-  }
+  const transport::ReaderOptions reader = services::ReaderOptionsFor(settings.lockstep);
+  const transport::WriterOptions writer = services::WriterOptionsFor(settings.lockstep);
   transport::ReaderOptions deep = reader;
   deep.history_depth = 4;  // own fix and person tag share an instance per kind; a leader may be
                            // one tick ahead of its follower (lockstep.h)
