@@ -22,6 +22,7 @@
 // config deploy/cyclonedds/loopback.xml. Not a ctest test: it runs 60+ s and loads both cores.
 //
 //   bench_scale [--teams 8] [--duration 60] [--kinect 320x240] [--domain 171] [--out DIR]
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -34,6 +35,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -97,6 +99,18 @@ std::string LoadAverage() {
   std::string a, b, c;
   in >> a >> b >> c;
   return a + " " + b + " " + c;
+}
+
+// Sets the nice value of every thread of a process (Linux nice is per thread; threads created
+// later inherit it from their creator). Returns false if any could not be set.
+bool ReniceProcess(pid_t pid, int nice_value) {
+  bool ok = true;
+  std::error_code error;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", error)) {
+    const auto tid = static_cast<id_t>(std::stol(task.path().filename().string()));
+    ok = setpriority(PRIO_PROCESS, tid, nice_value) == 0 && ok;
+  }
+  return ok && !error;
 }
 
 struct CpuSample {
@@ -314,14 +328,19 @@ const char* ModeName(msgs::RobotMode mode) {
   return "?";
 }
 
+struct Priorities {
+  std::optional<int> simulator_nice, node_nice, perception_nice;  // unset: inherit (0)
+};
+
 int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::uint32_t domain,
-        std::filesystem::path out_dir) {
+        std::filesystem::path out_dir, const Priorities& priorities) {
   if (out_dir.empty())
     out_dir = std::filesystem::temp_directory_path() / ("swarmcare-bench-scale-" + std::to_string(getpid()));
   std::printf("bench_scale: %u teams x 2 robots, real time, Kinect %s, %.0f s, domain %u, out %s\n", teams,
               kinect.c_str(), duration_s, domain, out_dir.c_str());
-  std::printf("load average before: %s (2 cores: %ld online)\n", LoadAverage().c_str(),
-              sysconf(_SC_NPROCESSORS_ONLN));
+  std::printf("load average before: %s (%ld cores online); nice simulator %d, nodes %d, perception %d\n",
+              LoadAverage().c_str(), sysconf(_SC_NPROCESSORS_ONLN), priorities.simulator_nice.value_or(0),
+              priorities.node_nice.value_or(0), priorities.perception_nice.value_or(0));
   std::fflush(stdout);
 
   Monitor monitor(domain);
@@ -335,10 +354,31 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
   options.out_dir = out_dir;
   options.log_level = "warn";
   options.kinect = kinect;
+  std::thread renicer;
   options.on_started = [&](launcher::ProcessGroup&, const std::map<std::string, pid_t>& pids) {
     sampler.Start(pids);
+    // An experiment, off by default: nice values by role, set once every child has created its
+    // DDS threads (2 s; the simulator's run starts only after all nodes matched).
+    renicer = std::thread([pids, priorities] {
+      std::this_thread::sleep_for(2s);
+      for (const auto& [name, pid] : pids) {
+        const std::optional<int>& nice_value = name == "simulator"                 ? priorities.simulator_nice
+                                               : name.rfind("robot-node", 0) == 0 ? priorities.node_nice
+                                                                                   : priorities.perception_nice;
+        if (nice_value && !ReniceProcess(pid, *nice_value))
+          std::fprintf(stderr, "bench_scale: could not set nice %d for %s\n", *nice_value, name.c_str());
+      }
+    });
   };
-  const launcher::ProcessRunResult result = launcher::RunAsProcesses(options);
+  launcher::ProcessRunResult result;
+  try {
+    result = launcher::RunAsProcesses(options);
+  } catch (...) {
+    if (renicer.joinable()) renicer.join();
+    sampler.Stop();
+    throw;
+  }
+  if (renicer.joinable()) renicer.join();
   sampler.Stop();
   monitor.Stop();
   std::printf("load average after: %s\n", LoadAverage().c_str());
@@ -468,6 +508,11 @@ int main(int argc, char** argv) {
   double duration_s = 60.0;
   std::string kinect = "320x240";
   std::filesystem::path out_dir;
+  Priorities priorities;
+  app.add_option("--nice-simulator", priorities.simulator_nice,
+                 "Experiment: nice value for the simulator's threads (negative needs CAP_SYS_NICE)");
+  app.add_option("--nice-nodes", priorities.node_nice, "Experiment: nice value for the robot nodes");
+  app.add_option("--nice-perception", priorities.perception_nice, "Experiment: nice value for the perception services");
   app.add_option("--teams", teams, "Teams (2 robots each)")->check(CLI::Range(1, 16));
   app.add_option("--duration", duration_s, "Simulated seconds (real time)")->check(CLI::Range(1.0, 3600.0));
   app.add_option("--kinect", kinect, "Depth frame size WxH");
@@ -476,7 +521,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", out_dir, "Folder for logs, configurations, summary.json (default: a temp folder)");
   CLI11_PARSE(app, argc, argv);
   try {
-    return Run(teams, duration_s, kinect, domain, out_dir);
+    return Run(teams, duration_s, kinect, domain, out_dir, priorities);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_scale: %s\n", e.what());
     return 1;
