@@ -59,7 +59,7 @@ int RunLockstep(robot_node::RobotNodeCore& core, transport::Bus& bus) {
 int RunRealTime(robot_node::RobotNodeCore& core) {
   // Event-driven: a control step as soon as new encoder data of this robot arrives (100 Hz from
   // the drivers or the simulator; a teammate's encoders wake the reader too but do not step), and
-  // at the latest every 10 ms so stale inputs still lead to a stop.
+  // at the latest 15 ms after the previous step so stale inputs still lead to a stop.
   auto next = std::chrono::steady_clock::now();
   while (!services::StopRequested()) {
     const auto now = std::chrono::steady_clock::now();
@@ -68,7 +68,10 @@ int RunRealTime(robot_node::RobotNodeCore& core) {
     const bool own_encoders = data && core.NewOwnEncoders(services::RealtimeNowNs());
     if (!own_encoders && std::chrono::steady_clock::now() < next) continue;
     core.Step(services::RealtimeNowNs(), 0);
-    next = std::chrono::steady_clock::now() + services::kTickPeriod;
+    // Fallback 1.5 periods after the last step: a late encoder sample still gets its own step
+    // instead of a fallback step right before it (which ran the loop at 130 Hz, bench/scale),
+    // and stale inputs still lead to a stop well within the 150 ms target.
+    next = std::chrono::steady_clock::now() + services::kTickPeriod * 3 / 2;
   }
   return kExitOk;
 }

@@ -430,15 +430,22 @@ RunResult Simulator::RunRealTime() {
       result.outcome = RunResult::Outcome::kStopped;
       break;
     }
-    // Step n integrates ((n-1) ms, n ms] and publishes the samples of n ms: not before n ms.
-    const auto due = start + std::chrono::milliseconds(n);
-    std::this_thread::sleep_until(due);
-    const double lag_s = std::chrono::duration<double>(SteadyClock::now() - due).count();
-    if (lag_s > 1e-3) ++result.late_steps;
-    result.max_lag_s = std::max(result.max_lag_s, lag_s);
+    // Step n integrates ((n-1) ms, n ms]. The ten 1 kHz steps of a 10 ms tick run together once
+    // the tick's end has come (one wake-up per tick instead of per step: on a shared 2-core
+    // machine the 1 kHz wake-ups left the simulator queued behind the nodes for a third of the
+    // time, bench/scale). Commands are held over the tick (zero-order hold, as in lockstep); the
+    // nodes' PI runs at 100 Hz, so no command is lost.
+    const std::int64_t tick_end_ms = ((n - 1) / kPlantStepsPerTick + 1) * kPlantStepsPerTick;
+    const auto due = start + std::chrono::milliseconds(tick_end_ms);
+    if ((n - 1) % kPlantStepsPerTick == 0) {
+      std::this_thread::sleep_until(due);
+      const double lag_s = std::chrono::duration<double>(SteadyClock::now() - due).count();
+      if (lag_s > 1e-3) ++result.late_steps;
+      result.max_lag_s = std::max(result.max_lag_s, lag_s);
+      PollReplies();
+    }
 
-    realtime_now_steady_ns_ = ToNs(due - start);
-    PollReplies();
+    realtime_now_steady_ns_ = ToNs(start + std::chrono::milliseconds(n) - start);
     for (std::size_t i = 0; i < world_.robot_count(); ++i) {
       const bool stale = realtime_now_steady_ns_ - last_accept_steady_ns_[i] > command_timeout_ns;
       if (stale && !watchdog_tripped[i]) {

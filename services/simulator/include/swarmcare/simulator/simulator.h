@@ -85,7 +85,7 @@ struct RunResult {
   std::uint64_t ticks = 0;       // lockstep ticks completed (real time: 100 Hz periods)
   double simulated_s = 0.0;
   std::string message;           // what went wrong, naming the robots (kReplyTimeout)
-  // Real time only: integration steps that started more than 1 ms late, and the worst lag.
+  // Real time only: 10 ms ticks whose integration started more than 1 ms late, and the worst lag.
   std::uint64_t late_steps = 0;
   double max_lag_s = 0.0;
 };
