@@ -367,5 +367,19 @@ TEST(RobotNode, ForgedFutureSamplesImplausibleRatesAndWheelJumpsAreDropped) {
   EXPECT_NEAR(node.pose_estimate().pose.x_m, sim.plant.x_m, 0.1);
 }
 
+TEST(RobotNode, RealTimeCountsMissedControlDeadlines) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings();
+  s.lockstep = false;
+  RobotNodeCore node(bus, s);
+  std::int64_t t = 1'000'000'000'000;
+  for (int i = 0; i < 10; ++i) node.Step(t += 10'000'000, 0);  // on time
+  EXPECT_EQ(node.status().missed_control_deadlines, 0u);
+  node.Step(t += 40'000'000, 0);  // 40 ms late
+  node.Step(t += 10'000'000, 0);
+  EXPECT_EQ(node.status().missed_control_deadlines, 1u);
+  EXPECT_EQ(node.status().control_cycles, 12u);
+}
+
 }  // namespace
 }  // namespace swarmcare::robot_node

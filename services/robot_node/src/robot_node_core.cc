@@ -389,6 +389,12 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   else
     ApplyUpTo(kNoLimit, kNoLimit);
   ++steps_;
+  // Real time: a control step more than 1.5 periods after the previous one missed its 100 Hz
+  // deadline (lockstep has no wall-clock deadline).
+  if (!settings_.lockstep && last_step_ns_ >= 0 &&
+      now_ns - last_step_ns_ > services::kTickPeriodNs * 3 / 2)
+    ++status_.missed_control_deadlines;
+  last_step_ns_ = now_ns;
 
   // Decide the mode: protective stop for stale inputs, stop for a person too close, else follow.
   msgs::StopReason reason = msgs::StopReason::kNone;

@@ -131,6 +131,7 @@ class RobotNodeCore {
   msgs::RobotStatus status_;
   control::ControlOutputs last_control_;
   std::uint64_t steps_ = 0;
+  std::int64_t last_step_ns_ = -1;  // real time: for RobotStatus.missed_control_deadlines
 };
 
 }  // namespace swarmcare::robot_node
