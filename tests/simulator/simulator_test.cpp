@@ -540,26 +540,32 @@ TEST(SimulatorLockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
     nodes.Send(robot, 1, 1.0, 1.0);
   }
   ASSERT_TRUE(sim.AwaitReplies(1s).complete);
-  sim.AdvanceTick();
+  for (std::uint64_t k = 2; k <= 11; ++k) {
+    sim.AdvanceTick();
+    if (k == 11) break;
+    for (std::uint32_t robot : {1u, 2u}) nodes.Send(robot, k, 1.0, 1.0);
+    ASSERT_TRUE(sim.AwaitReplies(1s).complete);
+  }
   const auto& frames = sim.ground_truth().frames;
-  ASSERT_EQ(frames.size(), 3u);
-  // Frame 1 (tick 1) only uses statuses of earlier ticks: none yet. Frame 2 has tick 1's.
-  EXPECT_FALSE(frames[1].robots[0].status_known);
-  EXPECT_TRUE(frames[2].robots[0].status_known);
-  EXPECT_EQ(frames[2].robots[0].role, msgs::RobotRole::kLeader);
-  EXPECT_EQ(frames[2].robots[1].mode, msgs::RobotMode::kFollowing);
+  ASSERT_EQ(frames.size(), 12u);
+  // A status of tick j is used from frame j + 10 on (one status period later: certainly arrived
+  // even though DDS orders nothing across writers). Frame 10 has none yet, frame 11 has tick 1's.
+  EXPECT_FALSE(frames[10].robots[0].status_known);
+  EXPECT_TRUE(frames[11].robots[0].status_known);
+  EXPECT_EQ(frames[11].robots[0].role, msgs::RobotRole::kLeader);
+  EXPECT_EQ(frames[11].robots[1].mode, msgs::RobotMode::kFollowing);
 
   const metrics::Recording recording = sim.MetricsRecording(0);
   EXPECT_EQ(recording.info.robot_count, 2);
   EXPECT_DOUBLE_EQ(recording.info.robot_radius_m, 0.2);
-  ASSERT_EQ(recording.samples.size(), 3u);
-  EXPECT_EQ(recording.samples[2].robots[0].target, metrics::kTargetPerson);
-  EXPECT_EQ(recording.samples[2].robots[1].target, 0);  // follows the leader, robot index 0
-  EXPECT_EQ(recording.samples[2].robots[1].mode, metrics::RobotMode::kFollowing);
-  EXPECT_EQ(recording.samples[1].robots[0].target, metrics::kNoTarget);
-  EXPECT_EQ(recording.samples[2].person.x_m, frames[2].people[0].x_m);
-  EXPECT_EQ(recording.samples[2].robots[0].pose.x_m, frames[2].robots[0].x_m);
-  EXPECT_DOUBLE_EQ(recording.samples[2].time_s, 0.02);
+  ASSERT_EQ(recording.samples.size(), 12u);
+  EXPECT_EQ(recording.samples[11].robots[0].target, metrics::kTargetPerson);
+  EXPECT_EQ(recording.samples[11].robots[1].target, 0);  // follows the leader, robot index 0
+  EXPECT_EQ(recording.samples[11].robots[1].mode, metrics::RobotMode::kFollowing);
+  EXPECT_EQ(recording.samples[10].robots[0].target, metrics::kNoTarget);
+  EXPECT_EQ(recording.samples[11].person.x_m, frames[11].people[0].x_m);
+  EXPECT_EQ(recording.samples[11].robots[0].pose.x_m, frames[11].robots[0].x_m);
+  EXPECT_DOUBLE_EQ(recording.samples[11].time_s, 0.11);
 }
 
 TEST(SimulatorLockstep, WaitForNodesNamesWhatIsMissing) {

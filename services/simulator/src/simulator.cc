@@ -213,10 +213,13 @@ void Simulator::Record(std::uint64_t tick, double time_s) {
   }
   const bool lockstep = world_.setup().mode == SimulationMode::kLockstep;
   for (std::size_t i = 0; i < pending_status_.size(); ++i) {
-    // Lockstep: a status of tick k is published before the reply of tick k, but over DDS on
-    // another writer, so only statuses of earlier ticks are certain to be here at frame k.
+    // Lockstep: a status of tick j is published before the reply of tick j, but over DDS on
+    // another writer, which orders nothing across writers; it is used from frame j + 10 on (the
+    // status period: ten more round trips later it is certainly here), so the recorded modes are
+    // the same in every run, as processes or in one process.
     auto& pending = pending_status_[i];
-    auto usable = [&](const msgs::RobotStatus& st) { return !lockstep || st.sim_tick < tick; };
+    const std::uint64_t delay = TicksPerSample(LockstepInput::kRobotStatus);
+    auto usable = [&](const msgs::RobotStatus& st) { return !lockstep || st.sim_tick + delay <= tick; };
     for (const msgs::RobotStatus& st : pending) {
       if (usable(st) && (!recorded_status_[i] || st.sim_tick >= recorded_status_[i]->sim_tick)) {
         recorded_status_[i] = st;
