@@ -9,6 +9,10 @@
 
 namespace swarmcare::launcher {
 
+namespace {
+constexpr double kTickS = static_cast<double>(services::kTickPeriodNs) * 1e-9;  // lockstep.h
+}  // namespace
+
 struct InProcessRun::Impl {
   explicit Impl(const simulator::SimulationSetup& s) : setup(s) {
     if (setup.mode != simulator::SimulationMode::kLockstep)
@@ -34,7 +38,7 @@ struct InProcessRun::Impl {
   }
 
   simulator::RunResult Run() {
-    const auto total = static_cast<std::uint64_t>(std::llround(setup.duration_s / 0.01));
+    const auto total = static_cast<std::uint64_t>(std::llround(setup.duration_s / kTickS));
     simulator::RunResult result;
     while (sim->current_tick() < total) {
       const std::uint64_t k = sim->AdvanceTick();
@@ -50,7 +54,7 @@ struct InProcessRun::Impl {
         throw std::logic_error("in-process run: replies incomplete at tick " + std::to_string(k));
     }
     result.ticks = sim->current_tick();
-    result.simulated_s = static_cast<double>(result.ticks) * 0.01;
+    result.simulated_s = static_cast<double>(result.ticks) * kTickS;
     return result;
   }
 
