@@ -674,18 +674,27 @@ msgs::ObstacleScan Filled() {
 }
 template <>
 msgs::RobotStatus Filled() {
-  return {1,
-          9,
-          444,
-          50,
-          msgs::RobotMode::kProtectiveStop,
-          msgs::RobotHealth::kDegraded,
-          msgs::RobotRole::kFollower,
-          12,
-          msgs::StopReason::kObstacleDataStale,
-          {1, 2, 3, 4, 5},
-          1000,
-          3};
+  msgs::RobotStatus m{1,
+                      9,
+                      444,
+                      50,
+                      msgs::RobotMode::kProtectiveStop,
+                      msgs::RobotHealth::kDegraded,
+                      msgs::RobotRole::kFollower,
+                      12,
+                      msgs::StopReason::kObstacleDataStale,
+                      {1, 2, 3, 4, 5},
+                      1000,
+                      3};
+  m.role_supervisor_id = 7;
+  m.leader_robot_id = 2;
+  m.slot_offset_x_m = -0.9;
+  m.slot_offset_y_m = 0.45;
+  m.clearance_m = 0.62;
+  m.encoder_age_s = 0.01;
+  m.obstacle_age_s = 0.2;
+  m.target_age_s = -1.0;
+  return m;
 }
 template <>
 msgs::RoleAssignment Filled() {
@@ -701,17 +710,46 @@ msgs::RoleAssignment Filled() {
 }
 template <>
 msgs::FormationHealth Filled() {
-  return {1,
-          666,
-          52,
-          msgs::TeamStatus::kDegraded,
-          "robot 3 protective stop: obstacle data stale",
-          {{2, msgs::RobotMode::kFollowing, msgs::RobotHealth::kOk, 0.12, 600},
-           {3, msgs::RobotMode::kProtectiveStop, msgs::RobotHealth::kFault, 1.5, 500}}};
+  msgs::FormationHealth m;
+  m.team_id = 1;
+  m.stamp_ns = 666;
+  m.sim_tick = 52;
+  m.team_status = msgs::TeamStatus::kDegraded;
+  m.reason = "robot 3 protective stop: obstacle data stale";
+  m.epoch = 6;
+  m.leader_robot_id = 2;
+  m.supervisor_id = 17;
+  m.leader_to_person_m = 0.93;
+  msgs::RobotHealthEntry a;
+  a.robot_id = 2;
+  a.role = msgs::RobotRole::kLeader;
+  a.mode = msgs::RobotMode::kFollowing;
+  a.alive = true;
+  a.role_epoch = 6;
+  a.slot_error_m = 0.12;
+  a.clearance_m = 0.8;
+  a.pose_age_s = 0.01;
+  a.status_age_s = 0.05;
+  a.input_age_s = 0.02;
+  msgs::RobotHealthEntry b = a;
+  b.robot_id = 3;
+  b.role = msgs::RobotRole::kFollower;
+  b.mode = msgs::RobotMode::kProtectiveStop;
+  b.health = msgs::RobotHealth::kFault;
+  b.stop_reason = msgs::StopReason::kObstacleDataStale;
+  b.alive = false;
+  b.slot_error_m = 1.5;
+  b.dropped = {5, 4, 3, 2, 1};
+  m.robots = {a, b};
+  return m;
 }
 template <>
 msgs::SimTick Filled() {
   return {1, 10000000, 53, 10000000, 1000000};
+}
+template <>
+msgs::SupervisorHeartbeat Filled() {
+  return {1, 17, 777, 54, 100, true, 6};
 }
 
 // Writes Filled<T>() in the "in" partition/key and waits for the peer's echo.

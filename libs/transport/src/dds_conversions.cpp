@@ -317,6 +317,14 @@ void ToDds(const msgs::RobotStatus& in, swarmcare_RobotStatus& out, WriteScratch
   out.dropped.out_of_order = in.dropped.out_of_order;
   out.control_cycles = in.control_cycles;
   out.missed_control_deadlines = in.missed_control_deadlines;
+  out.role_supervisor_id = in.role_supervisor_id;
+  out.leader_robot_id = in.leader_robot_id;
+  out.slot_offset_x_m = in.slot_offset_x_m;
+  out.slot_offset_y_m = in.slot_offset_y_m;
+  out.clearance_m = in.clearance_m;
+  out.encoder_age_s = in.encoder_age_s;
+  out.obstacle_age_s = in.obstacle_age_s;
+  out.target_age_s = in.target_age_s;
 }
 
 void FromDds(const swarmcare_RobotStatus& in, msgs::RobotStatus& out) {
@@ -336,6 +344,14 @@ void FromDds(const swarmcare_RobotStatus& in, msgs::RobotStatus& out) {
   out.dropped.out_of_order = in.dropped.out_of_order;
   out.control_cycles = in.control_cycles;
   out.missed_control_deadlines = in.missed_control_deadlines;
+  out.role_supervisor_id = in.role_supervisor_id;
+  out.leader_robot_id = in.leader_robot_id;
+  out.slot_offset_x_m = in.slot_offset_x_m;
+  out.slot_offset_y_m = in.slot_offset_y_m;
+  out.clearance_m = in.clearance_m;
+  out.encoder_age_s = in.encoder_age_s;
+  out.obstacle_age_s = in.obstacle_age_s;
+  out.target_age_s = in.target_age_s;
 }
 
 // ---- RoleAssignment ----
@@ -374,6 +390,17 @@ void FromDds(const swarmcare_RoleAssignment& in, msgs::RoleAssignment& out) {
 
 // ---- FormationHealth ----
 
+namespace {
+template <class From, class To>
+void CopyDropped(const From& in, To& out) {
+  out.non_finite = in.non_finite;
+  out.out_of_range = in.out_of_range;
+  out.wrong_size = in.wrong_size;
+  out.stale = in.stale;
+  out.out_of_order = in.out_of_order;
+}
+}  // namespace
+
 void ToDds(const msgs::FormationHealth& in, swarmcare_FormationHealth& out,
            WriteScratch& scratch) {
   out.team_id = in.team_id;
@@ -381,13 +408,27 @@ void ToDds(const msgs::FormationHealth& in, swarmcare_FormationHealth& out,
   out.sim_tick = in.sim_tick;
   out.team_status = ToCEnum<swarmcare_TeamStatus>(in.team_status);
   out.reason = const_cast<char*>(in.reason.c_str());  // read-only use by the serializer
+  out.epoch = in.epoch;
+  out.leader_robot_id = in.leader_robot_id;
+  out.supervisor_id = in.supervisor_id;
+  out.leader_to_person_m = in.leader_to_person_m;
   scratch.robots.resize(in.robots.size());
   for (std::size_t i = 0; i < in.robots.size(); ++i) {
-    scratch.robots[i].robot_id = in.robots[i].robot_id;
-    scratch.robots[i].mode = ToCEnum<swarmcare_RobotMode>(in.robots[i].mode);
-    scratch.robots[i].health = ToCEnum<swarmcare_RobotHealth>(in.robots[i].health);
-    scratch.robots[i].following_error_m = in.robots[i].following_error_m;
-    scratch.robots[i].last_status_stamp_ns = in.robots[i].last_status_stamp_ns;
+    const msgs::RobotHealthEntry& r = in.robots[i];
+    swarmcare_RobotHealthEntry& c = scratch.robots[i];
+    c.robot_id = r.robot_id;
+    c.role = ToCEnum<swarmcare_RobotRole>(r.role);
+    c.mode = ToCEnum<swarmcare_RobotMode>(r.mode);
+    c.health = ToCEnum<swarmcare_RobotHealth>(r.health);
+    c.stop_reason = ToCEnum<swarmcare_StopReason>(r.stop_reason);
+    c.alive = r.alive;
+    c.role_epoch = r.role_epoch;
+    c.slot_error_m = r.slot_error_m;
+    c.clearance_m = r.clearance_m;
+    c.pose_age_s = r.pose_age_s;
+    c.status_age_s = r.status_age_s;
+    c.input_age_s = r.input_age_s;
+    CopyDropped(r.dropped, c.dropped);
   }
   Borrow(out.robots, scratch.robots.data(), scratch.robots.size());
 }
@@ -398,12 +439,27 @@ void FromDds(const swarmcare_FormationHealth& in, msgs::FormationHealth& out) {
   out.sim_tick = in.sim_tick;
   out.team_status = FromCEnum<msgs::TeamStatus>(in.team_status);
   out.reason = in.reason != nullptr ? std::string(in.reason) : std::string();
+  out.epoch = in.epoch;
+  out.leader_robot_id = in.leader_robot_id;
+  out.supervisor_id = in.supervisor_id;
+  out.leader_to_person_m = in.leader_to_person_m;
   out.robots.resize(in.robots._length);
   for (std::uint32_t i = 0; i < in.robots._length; ++i) {
-    const swarmcare_RobotHealthEntry& entry = in.robots._buffer[i];
-    out.robots[i] = {entry.robot_id, FromCEnum<msgs::RobotMode>(entry.mode),
-                     FromCEnum<msgs::RobotHealth>(entry.health), entry.following_error_m,
-                     entry.last_status_stamp_ns};
+    const swarmcare_RobotHealthEntry& c = in.robots._buffer[i];
+    msgs::RobotHealthEntry& r = out.robots[i];
+    r.robot_id = c.robot_id;
+    r.role = FromCEnum<msgs::RobotRole>(c.role);
+    r.mode = FromCEnum<msgs::RobotMode>(c.mode);
+    r.health = FromCEnum<msgs::RobotHealth>(c.health);
+    r.stop_reason = FromCEnum<msgs::StopReason>(c.stop_reason);
+    r.alive = c.alive;
+    r.role_epoch = c.role_epoch;
+    r.slot_error_m = c.slot_error_m;
+    r.clearance_m = c.clearance_m;
+    r.pose_age_s = c.pose_age_s;
+    r.status_age_s = c.status_age_s;
+    r.input_age_s = c.input_age_s;
+    CopyDropped(c.dropped, r.dropped);
   }
 }
 
@@ -423,6 +479,28 @@ void FromDds(const swarmcare_SimTick& in, msgs::SimTick& out) {
   out.sim_tick = in.sim_tick;
   out.sim_time_ns = in.sim_time_ns;
   out.tick_period_ns = in.tick_period_ns;
+}
+
+// ---- SupervisorHeartbeat ----
+
+void ToDds(const msgs::SupervisorHeartbeat& in, swarmcare_SupervisorHeartbeat& out, WriteScratch&) {
+  out.team_id = in.team_id;
+  out.supervisor_id = in.supervisor_id;
+  out.stamp_ns = in.stamp_ns;
+  out.sim_tick = in.sim_tick;
+  out.ownership_strength = in.ownership_strength;
+  out.active = in.active;
+  out.epoch = in.epoch;
+}
+
+void FromDds(const swarmcare_SupervisorHeartbeat& in, msgs::SupervisorHeartbeat& out) {
+  out.team_id = in.team_id;
+  out.supervisor_id = in.supervisor_id;
+  out.stamp_ns = in.stamp_ns;
+  out.sim_tick = in.sim_tick;
+  out.ownership_strength = in.ownership_strength;
+  out.active = in.active;
+  out.epoch = in.epoch;
 }
 
 }  // namespace swarmcare::transport::dds

@@ -50,6 +50,7 @@ SWARMCARE_DDS_TYPE(RobotStatus)
 SWARMCARE_DDS_TYPE(RoleAssignment)
 SWARMCARE_DDS_TYPE(FormationHealth)
 SWARMCARE_DDS_TYPE(SimTick)
+SWARMCARE_DDS_TYPE(SupervisorHeartbeat)
 
 #undef SWARMCARE_DDS_TYPE
 

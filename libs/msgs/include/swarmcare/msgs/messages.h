@@ -183,6 +183,8 @@ enum class StopReason : std::uint32_t {
   kPersonTooClose = 4,
   kNoRole = 5,
   kOperator = 6,
+  kAssignmentExpired = 7,
+  kRoleUnconfirmed = 8,
 };
 
 enum class RobotRole : std::uint32_t { kUnassigned = 0, kLeader = 1, kFollower = 2 };
@@ -210,6 +212,14 @@ struct RobotStatus {
   DroppedInputCounters dropped;
   std::uint64_t control_cycles = 0;
   std::uint64_t missed_control_deadlines = 0;
+  std::uint32_t role_supervisor_id = 0;  // 0: role from configuration
+  std::uint32_t leader_robot_id = 0;     // followers
+  double slot_offset_x_m = 0.0;          // followers, leader's frame
+  double slot_offset_y_m = 0.0;
+  double clearance_m = 0.0;              // min fused obstacle distance (eq 8 sectors)
+  double encoder_age_s = -1.0;           // -1: no sample yet
+  double obstacle_age_s = -1.0;
+  double target_age_s = -1.0;
   bool operator==(const RobotStatus&) const = default;
 };
 
@@ -234,14 +244,22 @@ struct RoleAssignment {
   bool operator==(const RoleAssignment&) const = default;
 };
 
-enum class TeamStatus : std::uint32_t { kOk = 0, kDegraded = 1, kLost = 2 };
+enum class TeamStatus : std::uint32_t { kOk = 0, kDegraded = 1, kLost = 2, kStopped = 3 };
 
 struct RobotHealthEntry {
   std::uint32_t robot_id = 0;
+  RobotRole role = RobotRole::kUnassigned;
   RobotMode mode = RobotMode::kStarting;
   RobotHealth health = RobotHealth::kOk;
-  double following_error_m = 0.0;
-  std::int64_t last_status_stamp_ns = 0;
+  StopReason stop_reason = StopReason::kNone;
+  bool alive = false;
+  std::uint64_t role_epoch = 0;
+  double slot_error_m = -1.0;  // -1: unknown
+  double clearance_m = 0.0;
+  double pose_age_s = -1.0;    // -1: never
+  double status_age_s = -1.0;
+  double input_age_s = -1.0;
+  DroppedInputCounters dropped;
   bool operator==(const RobotHealthEntry&) const = default;
 };
 
@@ -251,8 +269,24 @@ struct FormationHealth {
   std::uint64_t sim_tick = 0;
   TeamStatus team_status = TeamStatus::kOk;
   std::string reason;  // empty when kOk
+  std::uint64_t epoch = 0;
+  std::uint32_t leader_robot_id = 0;
+  std::uint32_t supervisor_id = 0;
+  double leader_to_person_m = -1.0;
   std::vector<RobotHealthEntry> robots;
   bool operator==(const FormationHealth&) const = default;
+};
+
+// A supervisor's announcement (10 Hz): active or standby, and the highest epoch it knows.
+struct SupervisorHeartbeat {
+  std::uint32_t team_id = 0;
+  std::uint32_t supervisor_id = 0;
+  std::int64_t stamp_ns = 0;
+  std::uint64_t sim_tick = 0;
+  std::int32_t ownership_strength = 0;
+  bool active = false;
+  std::uint64_t epoch = 0;
+  bool operator==(const SupervisorHeartbeat&) const = default;
 };
 
 // ---- simulation -----------------------------------------------------------------------------
@@ -291,5 +325,6 @@ inline InstanceKey KeyOf(const RobotStatus& m) { return {m.team_id, m.robot_id, 
 inline InstanceKey KeyOf(const RoleAssignment& m) { return {m.team_id, 0, 0}; }
 inline InstanceKey KeyOf(const FormationHealth& m) { return {m.team_id, 0, 0}; }
 inline InstanceKey KeyOf(const SimTick& m) { return {0, 0, m.simulation_id}; }
+inline InstanceKey KeyOf(const SupervisorHeartbeat& m) { return {m.team_id, m.supervisor_id, 0}; }
 
 }  // namespace swarmcare::msgs

@@ -151,6 +151,7 @@ enum class TopicId : std::uint8_t {
   kRoleAssignment,
   kFormationHealth,
   kSimTick,
+  kSupervisorHeartbeat,
 };
 
 struct TopicInfo {
@@ -198,6 +199,9 @@ inline constexpr std::array kTopics = {
               QosProfile::kTeamState, kInfinite, "10 Hz"},
     TopicInfo{TopicId::kSimTick, "swarmcare/sim_tick", "swarmcare::SimTick", "simulation_id",
               PartitionScope::kSimulation, QosProfile::kTick, kInfinite, "per lockstep tick"},
+    TopicInfo{TopicId::kSupervisorHeartbeat, "swarmcare/supervisor_heartbeat",
+              "swarmcare::SupervisorHeartbeat", "team_id, supervisor_id", PartitionScope::kTeam,
+              QosProfile::kControl, 250ms, "10 Hz"},
 };
 
 inline constexpr std::size_t kTopicCount = kTopics.size();
@@ -206,7 +210,8 @@ inline constexpr std::size_t kTopicCount = kTopics.size();
 using MessageTypes =
     std::tuple<msgs::PersonPose, msgs::RobotPose, msgs::RfidFix, msgs::WheelEncoders,
                msgs::WheelCommand, msgs::ProximityRanges, msgs::DepthFrame, msgs::ObstacleScan,
-               msgs::RobotStatus, msgs::RoleAssignment, msgs::FormationHealth, msgs::SimTick>;
+               msgs::RobotStatus, msgs::RoleAssignment, msgs::FormationHealth, msgs::SimTick,
+               msgs::SupervisorHeartbeat>;
 static_assert(std::tuple_size_v<MessageTypes> == kTopicCount);
 
 constexpr bool TableIsConsistent() {
