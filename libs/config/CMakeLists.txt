@@ -5,7 +5,8 @@ set(_proto_dir ${CMAKE_CURRENT_SOURCE_DIR}/proto)
 add_library(swarmcare_config_proto)
 swarmcare_protoc(swarmcare_config_proto ${_proto_dir}
                  swarmcare/config/field_rules.proto swarmcare/config/robot.proto
-                 swarmcare/config/robot_node.proto swarmcare/config/perception_service.proto)
+                 swarmcare/config/robot_node.proto swarmcare/config/perception_service.proto
+                 swarmcare/config/supervisor.proto)
 target_link_libraries(swarmcare_config_proto PUBLIC protobuf::libprotobuf)
 swarmcare_generated_defaults(swarmcare_config_proto)
 

@@ -1,0 +1,4 @@
+add_executable(test_formation test_formation.cc)
+target_link_libraries(test_formation PRIVATE swarmcare::formation GTest::gtest_main)
+swarmcare_target_defaults(test_formation)
+gtest_discover_tests(test_formation DISCOVERY_TIMEOUT 60)
