@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace swarmcare::config {
 
@@ -47,6 +48,22 @@ std::vector<std::string> ValidateRobotConfig(const RobotConfig& c, const std::st
     problems.push_back(Problem(origin, "proximity.range_max_m",
                                "is shorter than shape.d_max_m: the shape function would never "
                                "reach 0 from a measurement (allowed: >= d_max_m)"));
+  const auto& escape = c.local_minimum_escape();
+  if (escape.method() != LocalMinimumEscape::NONE) {
+    for (const auto& [field, value] : {std::pair{"front_clear_m", escape.front_clear_m()},
+                                       std::pair{"wall_distance_m", escape.wall_distance_m()}}) {
+      if (!(value > shape.d_bar_m() && value <= c.proximity().range_max_m()))
+        problems.push_back(Problem(origin, std::string("local_minimum_escape.") + field,
+                                   "must lie above shape.d_bar_m and within proximity.range_max_m "
+                                   "(a sensor range the proximity sensors measure; allowed: (" +
+                                       std::to_string(shape.d_bar_m()) + ", " +
+                                       std::to_string(c.proximity().range_max_m()) + "])"));
+    }
+    if (escape.detour_speed_mps() > c.limits().max_speed_mps())
+      problems.push_back(Problem(origin, "local_minimum_escape.detour_speed_mps",
+                                 "exceeds limits.max_speed_mps (allowed: (0, " +
+                                     std::to_string(c.limits().max_speed_mps()) + "])"));
+  }
   return problems;
 }
 
@@ -83,6 +100,24 @@ control::ControllerParams ToControllerParams(const RobotConfig& c) {
               c.limits().max_voltage_v()};
   p.proximity = ProximityLayoutOf(c);
   p.control_period_s = c.pi().control_period_s();
+  const auto& e = c.local_minimum_escape();
+  p.escape.method = e.method() == LocalMinimumEscape::NONE ? control::EscapeMethod::kNone
+                                                           : control::EscapeMethod::kBoundaryFollowing;
+  p.escape.blocked_speed_mps = e.blocked_speed_mps();
+  p.escape.blocked_time_s = e.blocked_time_s();
+  p.escape.min_slot_distance_m = e.min_slot_distance_m();
+  p.escape.front_clear_m = e.front_clear_m();
+  p.escape.wall_distance_m = e.wall_distance_m();
+  p.escape.wall_gain_rad_per_m = e.wall_gain_rad_per_m();
+  p.escape.max_correction_rad = e.max_correction_rad();
+  p.escape.turn_away_rad = e.turn_away_rad();
+  p.escape.detour_speed_mps = e.detour_speed_mps();
+  p.escape.leave_bearing_rad = e.leave_bearing_rad();
+  p.escape.side_bearing_deadband_rad = e.side_bearing_deadband_rad();
+  p.escape.side_memory_s = e.side_memory_s();
+  p.escape.default_side = e.default_side() == LocalMinimumEscape::LEFT ? +1 : -1;
+  p.escape.max_detour_s = e.max_detour_s();
+  p.escape.retry_slot_motion_m = e.retry_slot_motion_m();
   return p;
 }
 

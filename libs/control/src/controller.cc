@@ -7,11 +7,13 @@ namespace swarmcare::control {
 Controller::Controller(const ControllerParams& params)
     : params_(params),
       shape_(params.shape),
-      pi_(params.pi, params.body.motor_gain_nm_per_v, params.limits.max_voltage_v) {}
+      pi_(params.pi, params.body.motor_gain_nm_per_v, params.limits.max_voltage_v),
+      escape_(params) {}
 
 void Controller::Reset() {
   pi_.Reset();
   reference_ = {};
+  escape_.Reset();
 }
 
 ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
@@ -42,6 +44,10 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
     if (mode == ControlMode::kFollow) {
       out.following = ComputeFollowingInputs(in.pose, in.target, params_.following,
                                              params_.reference, params_.limits);
+      out.following = escape_.Step({in.pose, in.target, out.following, in.obstacle_distance_m,
+                                    reference_.speed_mps});
+    } else {
+      escape_.ReturnToDirect();  // hold: no slot to detour towards
     }
     const VirtualForces& vf = out.virtual_forces;
     const double torque = out.following.tau_u_nm + vf.tau1_nm + vf.tau2_nm;  // eq 7
@@ -50,6 +56,7 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
                                     params_.body.mass_kg, params_.reference, params_.limits,
                                     params_.control_period_s);
   }
+  out.escape = escape_.status();  // protective stop: kept as it was (frozen)
   out.reference = reference_;
   out.wheel_references =
       WheelReferences(reference_.speed_mps, reference_.turn_rate_radps, params_.body);

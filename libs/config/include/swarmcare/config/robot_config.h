@@ -16,7 +16,8 @@ namespace swarmcare::config {
 std::string DefaultRobotConfigPath();
 
 // Schema rules plus cross-field checks (d̄ < d_max, sensor count 0 or 4, range_min < range_max,
-// side sensors ahead of the axle). Each problem names origin and field.
+// side sensors ahead of the axle; the local-minimum escape's sensor ranges inside (d̄, range_max]
+// and its detour speed within v_max). Each problem names origin and field.
 std::vector<std::string> ValidateRobotConfig(const RobotConfig& config, const std::string& origin);
 
 // Parses and validates; throws ConfigError listing every problem.

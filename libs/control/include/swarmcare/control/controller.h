@@ -5,6 +5,9 @@
 //   → wheel PI (eq 11) → wheel voltages.
 // In protective stop the reference is forced to zero (v_d = φ̇_d = 0) so the PI brakes the wheels
 // as hard as the voltage limit allows; the reference model restarts from rest afterwards.
+// In follow mode a local-minimum escape (local_minimum_escape.h, ControllerParams::escape) may
+// replace τ_u and F_u by a boundary-following detour while the robot is blocked; with
+// EscapeMethod::kNone, and whenever it is not detouring, the step is the printed law above.
 // Non-finite inputs never reach the integrators: NaN distances count as touching, NaN approach
 // rates as none, and a non-finite pose, wheel rate or target gives zero volts and a reset.
 // Pure: the caller supplies the pose estimate, measured wheel rates and obstacle data, and owns
@@ -14,6 +17,7 @@
 #include <array>
 
 #include "swarmcare/control/following_law.h"
+#include "swarmcare/control/local_minimum_escape.h"
 #include "swarmcare/control/params.h"
 #include "swarmcare/control/reference_model.h"
 #include "swarmcare/control/shape_function.h"
@@ -41,7 +45,8 @@ struct ControlOutputs {
   ReferenceState reference;       // v_d, φ̇_d after this step
   WheelRates wheel_references;    // eq 12
   VirtualForces virtual_forces;   // eq 8
-  FollowingInputs following;      // E11
+  FollowingInputs following;      // E11, or the escape's detour law while detouring
+  EscapeStatus escape;            // the escape's phase (direct = the printed law)
   std::array<double, 4> shape_values{};
 };
 
@@ -54,12 +59,14 @@ class Controller {
 
   const ControllerParams& params() const { return params_; }
   const ReferenceState& reference() const { return reference_; }
+  const EscapeStatus& escape() const { return escape_.status(); }
 
  private:
   ControllerParams params_;
   ShapeFunction shape_;
   WheelPi pi_;
   ReferenceState reference_;
+  LocalMinimumEscape escape_;
 };
 
 }  // namespace swarmcare::control

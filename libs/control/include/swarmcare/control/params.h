@@ -2,6 +2,8 @@
 // schema and allowed ranges: libs/config/proto/swarmcare/config/robot.proto).
 #pragma once
 
+#include <cstdint>
+
 #include "swarmcare/common/types.h"
 #include "swarmcare/dynamics/pi_closed_loop.h"
 #include "swarmcare/dynamics/plant.h"
@@ -39,6 +41,35 @@ struct MotionLimits {
   double max_voltage_v = 24.0;
 };
 
+// Local-minimum escape (local_minimum_escape.h; this project's extension, not the paper's).
+enum class EscapeMethod : std::uint8_t {
+  kNone,               // the law as printed
+  kBoundaryFollowing,  // Bug-style detour along the obstacle when blocked
+};
+
+struct EscapeParams {
+  EscapeMethod method = EscapeMethod::kBoundaryFollowing;
+  // Blocked: obstacle ahead, slot farther than min_slot_distance_m, v_d·cos e_θ below
+  // blocked_speed_mps for blocked_time_s.
+  double blocked_speed_mps = 0.05;
+  double blocked_time_s = 1.0;
+  double min_slot_distance_m = 0.3;
+  // Boundary following.
+  double front_clear_m = 0.6;            // min(d1, d2) below this: turn away in place
+  double wall_distance_m = 0.4;          // side-sensor range kept along the boundary
+  double wall_gain_rad_per_m = 8.0;      // steering per metre of side-range error
+  double max_correction_rad = 0.6;       // steering limit; also the corner arc's steering
+  double turn_away_rad = 0.8;            // steering while turning away in place
+  double detour_speed_mps = 0.3;
+  // Leaving and side choice.
+  double leave_bearing_rad = 0.35;       // slot within this of the heading, front free: leave
+  double side_bearing_deadband_rad = 0.1;
+  double side_memory_s = 10.0;           // a new detour this soon after the last keeps its side
+  int default_side = +1;                 // +1: turn left (boundary on the right), −1: right
+  double max_detour_s = 30.0;
+  double retry_slot_motion_m = 1.0;      // after giving up: the slot must move this far first
+};
+
 struct ControllerParams {
   dynamics::BodyParams body;
   ShapeParams shape;
@@ -48,6 +79,7 @@ struct ControllerParams {
   MotionLimits limits;
   ProximityLayout proximity = PaperProximityLayout(0.15);
   double control_period_s = 0.01;
+  EscapeParams escape;
 };
 
 }  // namespace swarmcare::control

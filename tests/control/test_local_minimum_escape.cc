@@ -1,0 +1,346 @@
+// The local-minimum escape (local_minimum_escape.h) in closed loop: controller at 100 Hz, plant
+// (eq 1-4) RK4 at 1 kHz, the four proximity rangers ray-cast noiselessly against a world::Scene
+// (the paper's front-corner layout, 0.04-0.8 m, mounted 0.1 m high).
+#include "swarmcare/control/local_minimum_escape.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "swarmcare/control/controller.h"
+#include "swarmcare/dynamics/plant.h"
+#include "swarmcare/world/contacts.h"
+#include "swarmcare/world/scene.h"
+#include "swarmcare/world/sensors.h"
+
+namespace swarmcare::control {
+namespace {
+
+constexpr double kFar = std::numeric_limits<double>::infinity();
+constexpr double kBodyRadius = 0.2;
+
+// deploy/config/robot_default.pbtxt's values (ControllerParams' defaults are the same elsewhere).
+ControllerParams Params(EscapeMethod method) {
+  ControllerParams p;
+  p.body = {10.0, 0.2, 0.14, 0.05, 0.005, 0.05, 0.5};
+  p.proximity = PaperProximityLayout(0.14);
+  p.escape.method = method;
+  return p;
+}
+
+world::ProximityModel Rangers() {
+  world::ProximityModel m;
+  m.layout = PaperProximityLayout(0.14);
+  m.min_range_m = 0.04;
+  m.max_range_m = 0.8;
+  m.relative_sigma = 0.0;
+  return m;
+}
+
+// One robot in a static scene.
+struct Loop {
+  Loop(const ControllerParams& p, const world::Scene* s, Pose2D start)
+      : params(p), controller(p), scene(s), sensors(Rangers(), 1) {
+    plant.x_m = start.x_m;
+    plant.y_m = start.y_m;
+    plant.heading_rad = start.heading_rad;
+  }
+  Pose2D pose() const { return {plant.x_m, plant.y_m, plant.heading_rad}; }
+  std::array<double, 4> Ranges() const {
+    std::array<double, 4> d{kFar, kFar, kFar, kFar};
+    const world::ProximityReadings r = sensors.ReadNoiseless(*scene, pose(), -1);
+    for (int i = 0; i < 4; ++i)
+      if (r[static_cast<std::size_t>(i)].valid) d[static_cast<std::size_t>(i)] = r[static_cast<std::size_t>(i)].range_m;
+    return d;
+  }
+  ControlOutputs Step(const FollowTarget& target) {
+    ControlInputs in;
+    in.pose = pose();
+    in.measured_wheel_rates = {plant.wheel_rate_right_radps, plant.wheel_rate_left_radps};
+    in.obstacle_distance_m = Ranges();
+    in.target = target;
+    const ControlOutputs out = controller.Step(in, ControlMode::kFollow);
+    for (int i = 0; i < 10; ++i) plant = dynamics::StepPlant(plant, out.voltages, params.body, 0.001);
+    min_clearance_m = std::min(min_clearance_m,
+                               world::Clearance(*scene, {{plant.x_m, plant.y_m}, kBodyRadius, 0.0, 0.45}).clearance_m);
+    return out;
+  }
+  double Speed() const {
+    return dynamics::BodyVelocityFromWheels(plant.wheel_rate_right_radps, plant.wheel_rate_left_radps,
+                                            params.body).speed_mps;
+  }
+  ControllerParams params;
+  Controller controller;
+  const world::Scene* scene;
+  world::ProximitySensors sensors;
+  dynamics::PlantState plant;
+  double min_clearance_m = kFar;
+};
+
+// A wide low box (0.3 m high, the person could step over it) straight across the way:
+//
+//        y
+//        ^     +--+
+//        |     |  |  1.6 m wide, 0.6 m deep, x ∈ [1.2, 1.8]
+//   robot o--> |  |        x slot (3, 0)
+//        |     |  |
+//              +--+
+world::Scene LowBoxScene() {
+  world::Scene scene;
+  world::BoxSpec box;
+  box.centre_m = {1.5, 0.0};
+  box.length_m = 0.6;
+  box.width_m = 1.6;
+  box.z_max_m = 0.3;
+  scene.AddBox(box);
+  return scene;
+}
+
+constexpr Vec2 kSlotBehindTheBox{3.0, 0.0};
+
+double DistanceToSlot(const Loop& loop) {
+  return Norm(kSlotBehindTheBox - Vec2{loop.plant.x_m, loop.plant.y_m});
+}
+
+TEST(LocalMinimumEscape, ThePrintedLawStallsInFrontOfAWideLowBox) {
+  const world::Scene scene = LowBoxScene();
+  Loop loop(Params(EscapeMethod::kNone), &scene, {0.0, 0.0, 0.0});
+  for (int k = 0; k < 2000; ++k) loop.Step({kSlotBehindTheBox, 0.0, 0.0});  // 20 s
+  // In front of the box, at rest, facing it, 1.2 m short of the slot: a local minimum.
+  EXPECT_LT(loop.plant.x_m, 1.2 - kBodyRadius);
+  EXPECT_GT(loop.plant.x_m, 0.5);
+  EXPECT_NEAR(loop.plant.y_m, 0.0, 1e-6);
+  EXPECT_NEAR(loop.plant.heading_rad, 0.0, 1e-6);
+  EXPECT_LT(std::abs(loop.Speed()), 0.01);
+  EXPECT_GT(DistanceToSlot(loop), 1.5);
+  EXPECT_GT(loop.min_clearance_m, 0.0);
+  EXPECT_FALSE(loop.controller.escape().detouring());
+  EXPECT_EQ(loop.controller.escape().detours_started, 0);
+}
+
+TEST(LocalMinimumEscape, BoundaryFollowingGetsRoundTheBoxToTheSlot) {
+  const world::Scene scene = LowBoxScene();
+  Loop loop(Params(EscapeMethod::kBoundaryFollowing), &scene, {0.0, 0.0, 0.0});
+  double first_detour_s = -1.0, reached_s = -1.0, max_lateral_m = 0.0;
+  for (int k = 0; k < 3000 && reached_s < 0.0; ++k) {  // at most 30 s
+    const ControlOutputs out = loop.Step({kSlotBehindTheBox, 0.0, 0.0});
+    if (out.escape.detouring() && first_detour_s < 0.0) first_detour_s = k * 0.01;
+    max_lateral_m = std::max(max_lateral_m, std::abs(loop.plant.y_m));
+    if (DistanceToSlot(loop) < 0.3) reached_s = k * 0.01;
+  }
+  ASSERT_GT(reached_s, 0.0) << "stuck at (" << loop.plant.x_m << ", " << loop.plant.y_m << ")";
+  EXPECT_GT(first_detour_s, 1.0);  // blocked first: the printed law ran until the stall
+  EXPECT_LT(reached_s, 25.0);
+  EXPECT_GT(max_lateral_m, 0.8 + kBodyRadius);  // it went round the box's end, not through it
+  EXPECT_GT(loop.min_clearance_m, 0.05);        // never touched it
+  EXPECT_EQ(loop.controller.escape().detours_given_up, 0);
+  std::printf("box: detour from %.2f s, slot reached after %.2f s, min clearance %.3f m, widest %.2f m\n",
+              first_detour_s, reached_s, loop.min_clearance_m, max_lateral_m);
+}
+
+TEST(LocalMinimumEscape, TheSameRunTwiceIsBitIdentical) {
+  const world::Scene scene = LowBoxScene();
+  std::vector<double> trajectories[2];
+  for (auto& trajectory : trajectories) {
+    Loop loop(Params(EscapeMethod::kBoundaryFollowing), &scene, {0.0, 0.05, 0.02});
+    for (int k = 0; k < 1500; ++k) {
+      const ControlOutputs out = loop.Step({kSlotBehindTheBox, 0.0, 0.0});
+      trajectory.insert(trajectory.end(), {loop.plant.x_m, loop.plant.y_m, loop.plant.heading_rad,
+                                           out.voltages.right_v, static_cast<double>(out.escape.phase)});
+    }
+  }
+  ASSERT_EQ(trajectories[0].size(), trajectories[1].size());
+  for (std::size_t i = 0; i < trajectories[0].size(); ++i)
+    ASSERT_EQ(trajectories[0][i], trajectories[1][i]) << "at " << i;
+}
+
+// The escape on and off, the same inputs: every output equal to 1e-12, and it never engaged.
+void ExpectPrintedLaw(const world::Scene& scene, Pose2D start, const std::vector<FollowTarget>& targets) {
+  Loop printed(Params(EscapeMethod::kNone), &scene, start);
+  Loop escape(Params(EscapeMethod::kBoundaryFollowing), &scene, start);
+  double worst = 0.0;
+  bool saw_obstacle = false;
+  for (const FollowTarget& target : targets) {
+    const ControlOutputs a = printed.Step(target);
+    const ControlOutputs b = escape.Step(target);
+    ASSERT_FALSE(b.escape.detouring());
+    for (double s : a.shape_values) saw_obstacle = saw_obstacle || s > 0.0;
+    worst = std::max({worst, std::abs(a.voltages.right_v - b.voltages.right_v),
+                      std::abs(a.voltages.left_v - b.voltages.left_v),
+                      std::abs(a.reference.speed_mps - b.reference.speed_mps),
+                      std::abs(a.reference.turn_rate_radps - b.reference.turn_rate_radps),
+                      std::abs(printed.plant.x_m - escape.plant.x_m),
+                      std::abs(printed.plant.y_m - escape.plant.y_m),
+                      std::abs(printed.plant.heading_rad - escape.plant.heading_rad)});
+  }
+  EXPECT_LE(worst, 1e-12);
+  EXPECT_EQ(escape.controller.escape().detours_started, 0);
+  EXPECT_GT(escape.min_clearance_m, 0.0);
+  if (!scene.primitives().empty()) {
+    EXPECT_TRUE(saw_obstacle) << "the walls were never in range";
+  }
+}
+
+// A person walking at 0.5 m/s along a polyline; the slot 1 m behind along it.
+std::vector<FollowTarget> WalkAlong(const std::vector<Vec2>& waypoints, double duration_s) {
+  std::vector<FollowTarget> targets;
+  for (int k = 0; k * 0.01 < duration_s; ++k) {
+    double s = std::max(0.5 * k * 0.01 - 1.0, 0.0);  // arc length of the slot
+    std::size_t i = 0;
+    while (i + 2 < waypoints.size() && s > Norm(waypoints[i + 1] - waypoints[i])) {
+      s -= Norm(waypoints[i + 1] - waypoints[i]);
+      ++i;
+    }
+    const Vec2 a = waypoints[i], b = waypoints[i + 1];
+    const double length = Norm(b - a);
+    s = std::min(s, length);
+    const bool walking = 0.5 * k * 0.01 - 1.0 < 0.0 || i + 2 < waypoints.size() || s < length;
+    targets.push_back({a + (s / length) * (b - a), std::atan2(b.y - a.y, b.x - a.x), walking ? 0.5 : 0.0});
+  }
+  return targets;
+}
+
+TEST(LocalMinimumEscape, DoesNotEngageInOpenSpace) {
+  const world::Scene empty;
+  ExpectPrintedLaw(empty, {0.0, 0.0, 0.0},
+                   WalkAlong({{1.0, 0.0}, {4.0, 0.0}, {5.0, 2.0}, {3.0, 4.0}, {0.0, 3.0}}, 30.0));
+}
+
+// A corridor 1.0 m wide (sensors 0.36 m from either wall: inside the shape band, section 3.3's
+// W), the robot starting 10° off its axis, the person walking down it and stopping.
+TEST(LocalMinimumEscape, DoesNotEngageInAStraightCorridor) {
+  world::Scene corridor;
+  corridor.AddWall({-1.0, -0.5}, {12.0, -0.5}, 2.5);
+  corridor.AddWall({-1.0, 0.5}, {12.0, 0.5}, 2.5);
+  ExpectPrintedLaw(corridor, {0.0, 0.05, 0.17}, WalkAlong({{1.0, 0.0}, {9.0, 0.0}}, 25.0));
+}
+
+// An L-shaped corridor 1.2 m wide: the wall ahead comes into range at the bend while the robot
+// turns and keeps moving (section 3.3's wall ahead at D).
+TEST(LocalMinimumEscape, DoesNotEngageAtACorridorBend) {
+  world::Scene corridor;
+  corridor.AddWall({-1.0, -0.6}, {5.6, -0.6}, 2.5);
+  corridor.AddWall({5.6, -0.6}, {5.6, 6.0}, 2.5);
+  corridor.AddWall({-1.0, 0.6}, {4.4, 0.6}, 2.5);
+  corridor.AddWall({4.4, 0.6}, {4.4, 6.0}, 2.5);
+  ExpectPrintedLaw(corridor, {0.0, 0.0, 0.0}, WalkAlong({{1.0, 0.0}, {5.0, 0.0}, {5.0, 5.0}}, 25.0));
+}
+
+TEST(LocalMinimumEscape, SwitchedOffItIsThePrintedLaw) {
+  ControllerParams p = Params(EscapeMethod::kNone);
+  LocalMinimumEscape escape(p);
+  EscapeInputs in;
+  in.printed = {1.25, 9.0, 2.0, 0.0, 0.45};
+  in.obstacle_distance_m = {kFar, 0.3, 0.3, kFar};
+  for (int k = 0; k < 500; ++k) {  // 5 s blocked
+    const FollowingInputs out = escape.Step(in);
+    ASSERT_EQ(out.tau_u_nm, in.printed.tau_u_nm);
+    ASSERT_EQ(out.f_u_n, in.printed.f_u_n);
+  }
+  EXPECT_FALSE(escape.status().detouring());
+  EXPECT_FALSE(escape.enabled());
+}
+
+// The decision rules on hand-made inputs (no plant): blocked for blocked_time_s, side choice,
+// the turn in place, leaving when the way is open.
+TEST(LocalMinimumEscape, EntersAfterBlockedTimeTurnsAwayAndLeavesWhenTheWayIsOpen) {
+  ControllerParams p = Params(EscapeMethod::kBoundaryFollowing);
+  LocalMinimumEscape escape(p);
+  EscapeInputs blocked;
+  blocked.printed.slot_distance_m = 2.0;
+  blocked.printed.slot_bearing_rad = 0.0;
+  blocked.printed.f_u_n = 16.0;
+  blocked.obstacle_distance_m = {kFar, 0.36, 0.36, kFar};  // symmetric: τ1 = τ2 = 0
+  blocked.reference_speed_mps = 0.0;
+  for (int k = 0; k < 99; ++k) {
+    EXPECT_EQ(escape.Step(blocked).f_u_n, 16.0);
+    ASSERT_FALSE(escape.status().detouring()) << "step " << k;
+  }
+  const FollowingInputs turn = escape.Step(blocked);  // the 100th step: 1.0 s
+  ASSERT_TRUE(escape.status().detouring());
+  EXPECT_EQ(escape.status().phase, EscapePhase::kTurnAway);
+  EXPECT_EQ(escape.status().side, +1);  // symmetric, slot dead ahead: default side, left
+  EXPECT_DOUBLE_EQ(turn.tau_u_nm, 6.0 * 0.8);  // k_θ·turn_away
+  EXPECT_EQ(turn.f_u_n, 0.0);
+
+  EscapeInputs along = blocked;  // turned: front free, boundary at the right side sensor
+  along.printed.slot_bearing_rad = -1.0;
+  along.obstacle_distance_m = {0.5, kFar, kFar, kFar};
+  const FollowingInputs follow = escape.Step(along);
+  EXPECT_EQ(escape.status().phase, EscapePhase::kFollow);
+  EXPECT_NEAR(follow.tau_u_nm, -6.0 * 0.6, 1e-12);  // 8·(0.5 − 0.4) = 0.8 → clamped at 0.6, towards it
+  EXPECT_NEAR(follow.f_u_n, 20.0 * 0.3 * std::cos(0.6), 1e-12);
+
+  EscapeInputs open = along;  // the slot in view, nothing ahead
+  open.printed.slot_bearing_rad = 0.2;
+  EXPECT_EQ(escape.Step(open).tau_u_nm, open.printed.tau_u_nm);
+  EXPECT_FALSE(escape.status().detouring());
+  EXPECT_EQ(escape.status().detours_started, 1);
+
+  // Blocked again soon after: the same side (memory), even with the slot now on the right.
+  blocked.printed.slot_bearing_rad = -0.3;
+  for (int k = 0; k < 100; ++k) escape.Step(blocked);
+  EXPECT_TRUE(escape.status().detouring());
+  EXPECT_EQ(escape.status().side, +1);
+}
+
+TEST(LocalMinimumEscape, PicksTheFreeSideThenTheSlotsSide) {
+  ControllerParams p = Params(EscapeMethod::kBoundaryFollowing);
+  auto side_after_block = [&](std::array<double, 4> ranges, double bearing_rad) {
+    LocalMinimumEscape escape(p);
+    EscapeInputs in;
+    in.printed.slot_distance_m = 2.0;
+    in.printed.slot_bearing_rad = bearing_rad;
+    in.obstacle_distance_m = ranges;
+    for (int k = 0; k < 100; ++k) escape.Step(in);
+    return escape.status().side;
+  };
+  EXPECT_EQ(side_after_block({kFar, 0.36, 0.36, 0.3}, 0.5), -1);   // left side occupied: right
+  EXPECT_EQ(side_after_block({0.3, 0.36, 0.36, kFar}, -0.5), +1);  // right occupied: left
+  EXPECT_EQ(side_after_block({kFar, 0.36, 0.36, kFar}, -0.5), -1); // slot on the right
+  EXPECT_EQ(side_after_block({kFar, 0.36, 0.36, kFar}, 0.5), +1);
+  EXPECT_EQ(side_after_block({kFar, 0.30, 0.40, kFar}, 0.0), +1);  // nearer on the right: left
+  EXPECT_EQ(side_after_block({kFar, 0.40, 0.30, kFar}, 0.0), -1);
+  p.escape.default_side = -1;
+  EXPECT_EQ(side_after_block({kFar, 0.36, 0.36, kFar}, 0.0), -1);
+}
+
+TEST(LocalMinimumEscape, NotBlockedAtTheSlotOrWhileMoving) {
+  ControllerParams p = Params(EscapeMethod::kBoundaryFollowing);
+  LocalMinimumEscape at_slot(p), moving(p), open(p);
+  EscapeInputs in;
+  in.printed.slot_distance_m = 0.25;  // arrived: a wall just behind the slot is no local minimum
+  in.obstacle_distance_m = {kFar, 0.36, 0.36, kFar};
+  for (int k = 0; k < 1000; ++k) at_slot.Step(in);
+  in.printed.slot_distance_m = 2.0;
+  in.reference_speed_mps = 0.06;  // slow, but making progress
+  for (int k = 0; k < 1000; ++k) moving.Step(in);
+  in.reference_speed_mps = 0.0;
+  in.obstacle_distance_m = {kFar, 0.61, 0.61, kFar};  // stopped, nothing inside d_max ahead
+  for (int k = 0; k < 1000; ++k) open.Step(in);
+  EXPECT_EQ(at_slot.status().detours_started + moving.status().detours_started +
+                open.status().detours_started, 0);
+}
+
+TEST(LocalMinimumEscape, GivesUpAfterMaxDetourAndWaitsForTheSlotToMove) {
+  ControllerParams p = Params(EscapeMethod::kBoundaryFollowing);
+  p.escape.max_detour_s = 2.0;
+  LocalMinimumEscape escape(p);
+  EscapeInputs in;
+  in.printed.slot_distance_m = 2.0;
+  in.target.slot = {5.0, 0.0};
+  in.obstacle_distance_m = {kFar, 0.36, 0.36, kFar};
+  for (int k = 0; k < 100 + 200; ++k) escape.Step(in);  // 1 s blocked + 2 s detour
+  EXPECT_FALSE(escape.status().detouring());
+  EXPECT_EQ(escape.status().detours_given_up, 1);
+  for (int k = 0; k < 500; ++k) escape.Step(in);  // still blocked, slot still there: wait
+  EXPECT_EQ(escape.status().detours_started, 1);
+  in.target.slot = {5.0, 1.1};  // moved 1.1 m > retry_slot_motion_m
+  for (int k = 0; k < 100; ++k) escape.Step(in);
+  EXPECT_EQ(escape.status().detours_started, 2);
+}
+
+}  // namespace
+}  // namespace swarmcare::control
