@@ -28,7 +28,10 @@ int RunLockstep(robot_node::RobotNodeCore& core, transport::Bus& bus) {
   while (!core.WaitForPeers(std::chrono::milliseconds(100))) {
     if (services::StopRequested()) return kExitOk;
     if (std::chrono::steady_clock::now() > peers_deadline) {
-      spdlog::error("lockstep start-up: the followers' RobotPose readers did not match within 60 s");
+      spdlog::error("lockstep start-up: {} within 60 s",
+                    core.assignment().epoch == 0
+                        ? "no role assignment from the supervisor"
+                        : "the followers' RobotPose readers did not match");
       return kExitRuntime;
     }
   }
@@ -159,10 +162,11 @@ int main(int argc, char** argv) {
                                                 "dropped " + name + " sample (" +
                                                     robot_node::ToString(reason) + "): " + what);
                                    });
-    spdlog::info("team {} robot {} as {}{}, {} mode", settings.team_id, settings.robot_id,
-                 settings.role == robot_node::Role::kLeader ? "leader" : "follower of robot ",
-                 settings.role == robot_node::Role::kLeader ? std::string()
-                                                            : std::to_string(settings.leader_robot_id),
+    spdlog::info("team {} robot {} as {}, {} mode", settings.team_id, settings.robot_id,
+                 settings.supervised ? std::string("the supervisor assigns (waiting for a role)")
+                 : settings.role == robot_node::Role::kLeader
+                     ? std::string("leader")
+                     : "follower of robot " + std::to_string(settings.leader_robot_id),
                  lockstep ? "lockstep" : "real-time");
     const int code = lockstep ? RunLockstep(core, *bus) : RunRealTime(core);
     const auto& d = core.status().dropped;

@@ -176,7 +176,10 @@ RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, 
   rfid_reader_ = bus.CreateReader<msgs::RfidFix>(team, deep);
   proximity_reader_ = bus.CreateReader<msgs::ProximityRanges>(team, reader);
   scan_reader_ = bus.CreateReader<msgs::ObstacleScan>(team, reader);
-  if (settings.role == Role::kFollower) pose_reader_ = bus.CreateReader<msgs::RobotPose>(team, deep);
+  // A supervised node may become a follower at any time: it always reads the team's poses.
+  if (settings.role == Role::kFollower || settings.supervised)
+    pose_reader_ = bus.CreateReader<msgs::RobotPose>(team, deep);
+  if (settings.supervised) assignment_reader_ = bus.CreateReader<msgs::RoleAssignment>(team, reader);
   pose_writer_ = bus.CreateWriter<msgs::RobotPose>(team, writer);
   command_writer_ = bus.CreateWriter<msgs::WheelCommand>(team, writer);
   status_writer_ = bus.CreateWriter<msgs::RobotStatus>(team, writer);
@@ -184,7 +187,9 @@ RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, 
   if (settings.initial_pose) pose_filter_.Initialise(*settings.initial_pose, 0.05, 0.05);
   status_.team_id = settings.team_id;
   status_.robot_id = settings.robot_id;
-  status_.role = settings.role == Role::kLeader ? msgs::RobotRole::kLeader : msgs::RobotRole::kFollower;
+  role_ = settings.role;
+  leader_id_ = settings.leader_robot_id;
+  slot_offset_m_ = settings.slot_offset_m;
 }
 
 void RobotNodeCore::Drop(TopicId topic, DropReason reason, const std::string& what) {
@@ -268,9 +273,93 @@ void RobotNodeCore::Drain(std::int64_t now_ns) {
     if (s.data.robot_id == me) Accept(proximity_, s.data, now_ns, accept_age_s);
   for (auto& s : scan_reader_->Take())
     if (s.data.robot_id == me) Accept(scan_, s.data, now_ns, accept_age_s);
+  if (assignment_reader_)
+    for (auto& s : assignment_reader_->Take()) OnAssignment(s.data, now_ns);
   if (pose_reader_)
     for (auto& s : pose_reader_->Take())
-      if (s.data.robot_id == settings_.leader_robot_id) Accept(leader_pose_, s.data, now_ns, accept_age_s);
+      if (role_ == Role::kFollower && s.data.robot_id == leader_id_)
+        Accept(leader_pose_, s.data, now_ns, accept_age_s);
+}
+
+void RobotNodeCore::OnAssignment(const msgs::RoleAssignment& a, std::int64_t now_ns) {
+  const TopicId topic = TopicId::kRoleAssignment;
+  // Checked like every input: an assignment that cannot be acted on is dropped whole.
+  if (a.team_id != settings_.team_id || a.epoch == 0 || a.slots.size() > 64)
+    return Drop(topic, DropReason::kOutOfRange, "assignment for another team, epoch 0 or > 64 slots");
+  std::uint32_t leaders = 0;
+  for (std::size_t i = 0; i < a.slots.size(); ++i) {
+    const msgs::SlotAssignment& slot = a.slots[i];
+    if (!AllFinite(slot.slot_offset_x_m, slot.slot_offset_y_m))
+      return Drop(topic, DropReason::kNonFinite, "non-finite slot offset");
+    if (std::abs(slot.slot_offset_x_m) > 10.0 || std::abs(slot.slot_offset_y_m) > 10.0 ||
+        slot.robot_id == 0 ||
+        (slot.role != msgs::RobotRole::kLeader && slot.role != msgs::RobotRole::kFollower))
+      return Drop(topic, DropReason::kOutOfRange, "slot offset beyond 10 m, robot id 0 or no role");
+    for (std::size_t j = 0; j < i; ++j)
+      if (a.slots[j].robot_id == slot.robot_id)
+        return Drop(topic, DropReason::kOutOfRange, "robot listed twice");
+    if (slot.role == msgs::RobotRole::kLeader) {
+      ++leaders;
+      if (slot.robot_id != a.leader_robot_id)
+        return Drop(topic, DropReason::kOutOfRange, "leader slot does not match leader_robot_id");
+    }
+  }
+  if (leaders != 1) return Drop(topic, DropReason::kOutOfRange, "not exactly one leader");
+
+  const bool have = assignment_.epoch != 0;
+  if (have && a.epoch < assignment_.epoch)  // the fencing token: never go back
+    return Drop(topic, DropReason::kOutOfOrder,
+                "epoch " + std::to_string(a.epoch) + " older than " + std::to_string(assignment_.epoch));
+  if (have && a.epoch == assignment_.epoch) {
+    // The active supervisor's refresh: same epoch, same writer, same content.
+    if (a.supervisor_id != assignment_.supervisor_id || a.slots != assignment_.slots ||
+        a.leader_robot_id != assignment_.leader_robot_id)
+      return Drop(topic, DropReason::kOutOfOrder,
+                  "epoch " + std::to_string(a.epoch) + " reused by supervisor " +
+                      std::to_string(a.supervisor_id));
+  } else {
+    ActOn(a);
+  }
+  assignment_.stamp_ns = std::max(assignment_.stamp_ns, a.stamp_ns);
+  assignment_received_ns_ = now_ns;
+  if (unconfirmed_since_ns_ >= 0 && a.stamp_ns >= unconfirmed_since_ns_) unconfirmed_since_ns_ = -1;
+}
+
+void RobotNodeCore::ActOn(const msgs::RoleAssignment& a) {
+  const std::uint32_t old_leader = leader_id_;
+  assignment_ = a;
+  role_ = Role::kUnassigned;
+  leader_id_ = 0;
+  for (const msgs::SlotAssignment& slot : a.slots) {
+    if (slot.robot_id != settings_.robot_id) continue;
+    if (slot.role == msgs::RobotRole::kLeader) {
+      role_ = Role::kLeader;
+    } else {
+      role_ = Role::kFollower;
+      leader_id_ = a.leader_robot_id;
+      slot_offset_m_ = {slot.slot_offset_x_m, slot.slot_offset_y_m};
+    }
+  }
+  if (leader_id_ != old_leader) {  // another robot's trail and stamps: start afresh
+    leader_trail_.Clear();
+    leader_pose_.pending.clear();
+    leader_pose_.last_stamp_ns = -1;
+    leader_stamp_ns_ = -1;
+  }
+}
+
+msgs::StopReason RobotNodeCore::RoleProblem(std::int64_t now_ns) const {
+  if (!settings_.supervised) return msgs::StopReason::kNone;
+  if (assignment_.epoch == 0) return msgs::StopReason::kNoRole;
+  // Lockstep: assignment refreshes come at wall-clock pace, not simulated time; the run's roles
+  // are fixed before tick 1.
+  if (!settings_.lockstep) {
+    if (Seconds(now_ns - assignment_received_ns_) > settings_.max_assignment_age_s)
+      return msgs::StopReason::kAssignmentExpired;
+    if (unconfirmed_since_ns_ >= 0) return msgs::StopReason::kRoleUnconfirmed;
+  }
+  if (role_ == Role::kUnassigned) return msgs::StopReason::kNoRole;
+  return msgs::StopReason::kNone;
 }
 
 void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit) {
@@ -312,6 +401,11 @@ bool RobotNodeCore::NewOwnEncoders(std::int64_t now_ns) {
 }
 
 bool RobotNodeCore::WaitForPeers(transport::Duration timeout) {
+  if (assignment_reader_ && assignment_.epoch == 0) {
+    assignment_reader_->WaitForData(timeout);
+    for (auto& s : assignment_reader_->Take()) OnAssignment(s.data, 0);
+    if (assignment_.epoch == 0) return false;
+  }
   return settings_.followers == 0 || pose_writer_->WaitForReaders(settings_.followers, timeout);
 }
 
@@ -325,18 +419,19 @@ transport::ReaderBase* RobotNodeCore::MissingInput(std::uint64_t tick) {
   if (IsDue(LockstepInput::kProximity, tick) && proximity_.last_tick < tick) return proximity_reader_.get();
   if (IsDue(LockstepInput::kRfid, tick)) {
     if (rfid_self_.last_tick < tick) return rfid_reader_.get();
-    if (settings_.role == Role::kLeader && rfid_person_.last_tick < tick) return rfid_reader_.get();
+    if (role_ == Role::kLeader && rfid_person_.last_tick < tick) return rfid_reader_.get();
   }
   if (settings_.require_kinect && IsDue(LockstepInput::kDepthFrame, tick) && scan_.last_tick < tick)
     return scan_reader_.get();
-  if (pose_reader_ && tick >= 2 && leader_pose_.last_tick < tick - 1) return pose_reader_.get();
+  if (role_ == Role::kFollower && tick >= 2 && leader_pose_.last_tick < tick - 1) return pose_reader_.get();
   return nullptr;
 }
 
 std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
                                                            msgs::StopReason* stale_reason) {
   const Pose2D me = pose_filter_.estimate().pose;
-  if (settings_.role == Role::kFollower) {
+  if (role_ == Role::kUnassigned) return std::nullopt;  // RoleProblem stopped the robot already
+  if (role_ == Role::kFollower) {
     if (!Fresh(leader_stamp_ns_, now_ns, settings_.max_leader_pose_age_s)) {
       *stale_reason = msgs::StopReason::kTargetStale;
       return std::nullopt;
@@ -345,10 +440,10 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
     // A column slot (straight behind) is taken along the leader's trail, like the leader takes
     // the person's: the follower walks where the leader drove and does not swing round at
     // corners. Other slots (wedge, line abreast) are rigid offsets in the leader's frame.
-    if (settings_.slot_offset_m.y == 0.0 && settings_.slot_offset_m.x < 0.0)
-      if (const auto on_trail = leader_trail_.PointBehind(-settings_.slot_offset_m.x))
+    if (slot_offset_m_.y == 0.0 && slot_offset_m_.x < 0.0)
+      if (const auto on_trail = leader_trail_.PointBehind(-slot_offset_m_.x))
         return control::FollowTarget{on_trail->position, on_trail->heading_rad, leader_.linear_speed_mps};
-    return control::FollowTarget{control::SlotAtOffset(leader, settings_.slot_offset_m),
+    return control::FollowTarget{control::SlotAtOffset(leader, slot_offset_m_),
                                  leader_.heading_rad, leader_.linear_speed_mps};
   }
   if (!Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s)) {
@@ -369,7 +464,7 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
 }
 
 bool RobotNodeCore::PersonTooClose(std::int64_t now_ns) const {
-  if (settings_.role == Role::kLeader &&
+  if (role_ == Role::kLeader &&
       Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s)) {
     const Pose2D me = pose_filter_.estimate().pose;
     const Vec2 person = person_tracker_.PredictedAt(Seconds(now_ns)).position_m;
@@ -394,6 +489,11 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   if (!settings_.lockstep && last_step_ns_ >= 0 &&
       now_ns - last_step_ns_ > services::kTickPeriodNs * 3 / 2)
     ++status_.missed_control_deadlines;
+  // A stall long enough to have been declared dead and replaced: hold until a newer assignment
+  // says what this robot is now (assignments stamped before now cannot know).
+  if (settings_.supervised && !settings_.lockstep && last_step_ns_ >= 0 &&
+      Seconds(now_ns - last_step_ns_) > settings_.role_confirm_gap_s)
+    unconfirmed_since_ns_ = now_ns;
   last_step_ns_ = now_ns;
 
   // Decide the mode: protective stop for stale inputs, stop for a person too close, else follow.
@@ -405,6 +505,9 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   if (!pose_filter_.estimate().initialised || !have_encoders_ ||
       !Fresh(encoder_stamp_ns_, now_ns, settings_.max_encoder_age_s)) {
     reason = msgs::StopReason::kPoseStale;
+  } else if (const msgs::StopReason role_problem = RoleProblem(now_ns);
+             role_problem != msgs::StopReason::kNone) {
+    reason = role_problem;
   } else if (!obstacles.all_valid || (settings_.require_kinect && !obstacles.kinect_fresh)) {
     reason = msgs::StopReason::kObstacleDataStale;
   }
@@ -451,7 +554,28 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
                        ? msgs::RobotHealth::kOk
                        : msgs::RobotHealth::kDegraded;
   ++status_.control_cycles;
+  FillStatusDetails(now_ns, obstacles);
   Publish(now_ns, tick, last_control_, mode == control::ControlMode::kProtectiveStop);
+}
+
+void RobotNodeCore::FillStatusDetails(std::int64_t now_ns, const FusedObstacles& obstacles) {
+  auto age = [&](std::int64_t stamp_ns) { return stamp_ns < 0 ? -1.0 : Seconds(now_ns - stamp_ns); };
+  status_.role = role_ == Role::kLeader     ? msgs::RobotRole::kLeader
+                 : role_ == Role::kFollower ? msgs::RobotRole::kFollower
+                                            : msgs::RobotRole::kUnassigned;
+  status_.role_epoch = assignment_.epoch;
+  status_.role_supervisor_id = assignment_.supervisor_id;
+  status_.leader_robot_id = role_ == Role::kFollower ? leader_id_ : 0;
+  status_.slot_offset_x_m = role_ == Role::kFollower ? slot_offset_m_.x : 0.0;
+  status_.slot_offset_y_m = role_ == Role::kFollower ? slot_offset_m_.y : 0.0;
+  status_.clearance_m = *std::min_element(obstacles.distance_m.begin(), obstacles.distance_m.end());
+  status_.encoder_age_s = age(encoder_stamp_ns_);
+  const std::int64_t obstacle_stamp =
+      settings_.require_kinect ? std::min(proximity_.last_stamp_ns, scan_.last_stamp_ns) : proximity_.last_stamp_ns;
+  status_.obstacle_age_s = age(obstacle_stamp);
+  status_.target_age_s = role_ == Role::kLeader     ? age(person_fix_stamp_ns_)
+                         : role_ == Role::kFollower ? age(leader_stamp_ns_)
+                                                    : -1.0;
 }
 
 void RobotNodeCore::Publish(std::int64_t now_ns, std::uint64_t tick, const control::ControlOutputs& out,

@@ -11,8 +11,10 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
   NodeSettings s;
   s.team_id = n.team_id();
   s.robot_id = n.robot_id();
-  s.role = n.role() == config::FOLLOWER ? Role::kFollower : Role::kLeader;
-  if (n.role() == config::ROLE_UNSPECIFIED)
+  s.supervised = n.role_source() == config::RobotNodeConfig::SUPERVISOR;
+  s.role = s.supervised ? Role::kUnassigned
+                        : n.role() == config::FOLLOWER ? Role::kFollower : Role::kLeader;
+  if (!s.supervised && n.role() == config::ROLE_UNSPECIFIED)
     throw config::ConfigError({config::Problem(origin, "role", "must be LEADER or FOLLOWER")});
   if (s.role == Role::kFollower) {
     if (!n.has_leader_robot_id())
@@ -28,6 +30,8 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
     throw config::ConfigError({config::Problem(
         "robot configuration", "pi.control_period_s",
         "the robot node runs its control step every 10 ms (allowed: 0.01)")});
+  s.max_assignment_age_s = n.max_assignment_age_s();
+  s.role_confirm_gap_s = n.role_confirm_gap_s();
   s.followers = n.followers();
   s.slot_offset_m = {n.has_slot_offset_x_m() ? n.slot_offset_x_m()
                                              : -s.controller.following.following_distance_m,

@@ -16,6 +16,13 @@
 // target older than their limits put the robot in protective stop (brake to standstill) with the
 // reason in its status; a person inside the allowed distance (Figure 6) stops it until the person
 // has been clear for stop_hold_s. It never reads ground truth.
+// Roles (settings.supervised): the node reads its team's RoleAssignment and acts on the highest
+// epoch only (a fencing token: an older epoch, or an epoch reused by another supervisor, is
+// dropped and counted as out of order). It does not move before an assignment names it
+// (STARTING / NO_ROLE), stops when the assignment is older than max_assignment_age_s
+// (ASSIGNMENT_EXPIRED), and after a stall of its own loop longer than role_confirm_gap_s (it may
+// have been replaced meanwhile) holds still until an assignment stamped after it resumed arrives
+// (ROLE_UNCONFIRMED). Without supervision the role is the configured one.
 #pragma once
 
 #include <cstdint>
@@ -64,8 +71,14 @@ class RobotNodeCore {
   void Step(std::int64_t now_ns, std::uint64_t tick);
 
   // Lockstep start-up: waits until every peer that must receive this node's tick-1 outputs is
-  // matched (settings.followers RobotPose readers). False after timeout.
+  // matched (settings.followers RobotPose readers) and, when supervised, until it holds an
+  // assignment (so every run starts from the same roles). False after timeout.
   bool WaitForPeers(transport::Duration timeout);
+
+  Role role() const { return role_; }
+  std::uint32_t leader_robot_id() const { return leader_id_; }
+  // The assignment acted on (epoch 0: none yet, or not supervised).
+  const msgs::RoleAssignment& assignment() const { return assignment_; }
 
   const msgs::RobotStatus& status() const { return status_; }
   const estimation::PoseEstimate& pose_estimate() const { return pose_filter_.estimate(); }
@@ -87,6 +100,11 @@ class RobotNodeCore {
   void Accept(Input<T>& input, const T& sample, std::int64_t now_ns, double max_age_s);
   void Drop(transport::TopicId topic, DropReason reason, const std::string& what);
   void ApplyUpTo(std::uint64_t own_tick_limit, std::uint64_t other_tick_limit);
+  void OnAssignment(const msgs::RoleAssignment& assignment, std::int64_t now_ns);
+  void ActOn(const msgs::RoleAssignment& assignment);
+  // Supervised: why the node must not move for lack of a valid role (kNone: it may).
+  msgs::StopReason RoleProblem(std::int64_t now_ns) const;
+  void FillStatusDetails(std::int64_t now_ns, const FusedObstacles& obstacles);
 
   std::optional<control::FollowTarget> Target(std::int64_t now_ns, msgs::StopReason* stale_reason);
   bool PersonTooClose(std::int64_t now_ns) const;
@@ -115,6 +133,7 @@ class RobotNodeCore {
   std::unique_ptr<transport::Reader<msgs::ProximityRanges>> proximity_reader_;
   std::unique_ptr<transport::Reader<msgs::ObstacleScan>> scan_reader_;
   std::unique_ptr<transport::Reader<msgs::RobotPose>> pose_reader_;  // the leader's (followers)
+  std::unique_ptr<transport::Reader<msgs::RoleAssignment>> assignment_reader_;  // supervised
 
   std::unique_ptr<transport::Writer<msgs::RobotPose>> pose_writer_;
   std::unique_ptr<transport::Writer<msgs::WheelCommand>> command_writer_;
@@ -127,6 +146,14 @@ class RobotNodeCore {
   std::int64_t leader_stamp_ns_ = -1;
   std::int64_t person_fix_stamp_ns_ = -1;
   std::int64_t last_person_close_ns_ = std::numeric_limits<std::int64_t>::min();
+
+  // The role acted on: from the settings, or from the supervisor's assignment.
+  Role role_ = Role::kLeader;
+  std::uint32_t leader_id_ = 0;
+  Vec2 slot_offset_m_;
+  msgs::RoleAssignment assignment_;        // epoch 0: none
+  std::int64_t assignment_received_ns_ = -1;
+  std::int64_t unconfirmed_since_ns_ = -1;  // >= 0: stalled; waits for a newer assignment
 
   msgs::RobotStatus status_;
   control::ControlOutputs last_control_;

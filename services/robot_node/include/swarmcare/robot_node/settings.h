@@ -14,7 +14,7 @@
 
 namespace swarmcare::robot_node {
 
-enum class Role { kLeader, kFollower };
+enum class Role { kLeader, kFollower, kUnassigned };
 
 struct NodeSettings {
   std::uint32_t team_id = 0;
@@ -22,6 +22,10 @@ struct NodeSettings {
   Role role = Role::kLeader;
   std::uint32_t leader_robot_id = 0;  // followers
   Vec2 slot_offset_m{-1.0, 0.0};      // followers: in the leader's frame
+  // Role from the supervisor's RoleAssignment instead of the fields above (robot_node.proto).
+  bool supervised = false;
+  double max_assignment_age_s = 2.0;
+  double role_confirm_gap_s = 0.3;
 
   double max_obstacle_age_s = 0.1;
   double max_encoder_age_s = 0.05;

@@ -1,0 +1,4 @@
+add_executable(test_supervisor test_supervisor_core.cc test_health.cc)
+target_link_libraries(test_supervisor PRIVATE swarmcare_supervisor_core GTest::gtest_main)
+swarmcare_target_defaults(test_supervisor)
+gtest_discover_tests(test_supervisor DISCOVERY_TIMEOUT 60)
