@@ -41,14 +41,21 @@ NodeSettings Settings(Role role = Role::kLeader) {
 struct Simulator {
   Simulator(transport::Bus& bus, const NodeSettings& s, Pose2D start)
       : settings(s),
-        encoders(bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(s.team_id), Lockstep())),
-        rfid(bus.CreateWriter<msgs::RfidFix>(Partition::Team(s.team_id), Lockstep())),
-        proximity(bus.CreateWriter<msgs::ProximityRanges>(Partition::Team(s.team_id), Lockstep())),
-        scans(bus.CreateWriter<msgs::ObstacleScan>(Partition::Team(s.team_id), Lockstep())),
-        commands(bus.CreateReader<msgs::WheelCommand>(Partition::Team(s.team_id), LockstepReader())) {
+        encoders(bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(s.team_id), WriterQos(s))),
+        rfid(bus.CreateWriter<msgs::RfidFix>(Partition::Team(s.team_id), WriterQos(s))),
+        proximity(bus.CreateWriter<msgs::ProximityRanges>(Partition::Team(s.team_id), WriterQos(s))),
+        scans(bus.CreateWriter<msgs::ObstacleScan>(Partition::Team(s.team_id), WriterQos(s))),
+        commands(bus.CreateReader<msgs::WheelCommand>(Partition::Team(s.team_id), ReaderQos(s))) {
     plant.x_m = start.x_m;
     plant.y_m = start.y_m;
     plant.heading_rad = start.heading_rad;
+  }
+  // Lockstep endpoints ask for no wall-clock deadline or lease; real-time ones use the table's.
+  static transport::WriterOptions WriterQos(const NodeSettings& s) {
+    return s.lockstep ? Lockstep() : transport::WriterOptions{};
+  }
+  static transport::ReaderOptions ReaderQos(const NodeSettings& s) {
+    return s.lockstep ? LockstepReader() : transport::ReaderOptions{};
   }
   static transport::WriterOptions Lockstep() {
     transport::WriterOptions o;
@@ -379,6 +386,158 @@ TEST(RobotNode, RealTimeCountsMissedControlDeadlines) {
   node.Step(t += 10'000'000, 0);
   EXPECT_EQ(node.status().missed_control_deadlines, 1u);
   EXPECT_EQ(node.status().control_cycles, 12u);
+}
+
+// ---- supervised roles ----------------------------------------------------------------------
+
+msgs::RoleAssignment Assignment(std::uint64_t epoch, std::uint32_t supervisor, std::int64_t stamp_ns,
+                                std::vector<msgs::SlotAssignment> slots) {
+  msgs::RoleAssignment a;
+  a.team_id = 3;
+  a.stamp_ns = stamp_ns;
+  a.epoch = epoch;
+  a.supervisor_id = supervisor;
+  for (const auto& slot : slots)
+    if (slot.role == msgs::RobotRole::kLeader) a.leader_robot_id = slot.robot_id;
+  a.slots = std::move(slots);
+  return a;
+}
+const msgs::SlotAssignment kRobot1Leads{1, msgs::RobotRole::kLeader, 0.0, 0.0};
+const msgs::SlotAssignment kRobot2Leads{2, msgs::RobotRole::kLeader, 0.0, 0.0};
+const msgs::SlotAssignment kRobot1Follows{1, msgs::RobotRole::kFollower, -1.0, 0.0};
+const msgs::SlotAssignment kRobot2Follows{2, msgs::RobotRole::kFollower, -1.0, 0.0};
+
+TEST(SupervisedNode, WaitsForAnAssignmentAndActsOnTheHighestEpochOnly) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings();
+  s.supervised = true;
+  s.role = Role::kUnassigned;
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  auto roles = bus.CreateWriter<msgs::RoleAssignment>(Partition::Team(3), Simulator::Lockstep());
+  EXPECT_FALSE(node.WaitForPeers(std::chrono::milliseconds(0)));  // lockstep start-up: no role yet
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 200));
+  EXPECT_EQ(node.status().mode, msgs::RobotMode::kStarting);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kNoRole);
+  EXPECT_NEAR(sim.Speed(), 0.0, 1e-3) << "no movement before an assignment names the robot";
+
+  roles->Write(Assignment(5, 1, 0, {kRobot1Leads, kRobot2Follows}));
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 201, 800));
+  EXPECT_EQ(node.role(), Role::kLeader);
+  EXPECT_EQ(node.status().role, msgs::RobotRole::kLeader);
+  EXPECT_EQ(node.status().role_epoch, 5u);
+  EXPECT_EQ(node.status().role_supervisor_id, 1u);
+  EXPECT_GT(sim.Speed(), 0.2);
+
+  // A stale supervisor's older epoch, and another supervisor reusing epoch 5: both fenced off.
+  const auto dropped_before = node.status().dropped.out_of_order;
+  roles->Write(Assignment(4, 2, 0, {kRobot2Leads, kRobot1Follows}));
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 801, 810));
+  roles->Write(Assignment(5, 2, 0, {kRobot2Leads, kRobot1Follows}));
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 811, 820));
+  EXPECT_EQ(node.status().dropped.out_of_order, dropped_before + 2);
+  EXPECT_EQ(node.role(), Role::kLeader);
+  EXPECT_EQ(node.status().role_epoch, 5u);
+
+  // Garbage assignments are dropped and counted, never acted on.
+  auto bad = Assignment(9, 1, 0, {kRobot2Leads, kRobot1Follows});
+  bad.slots[1].slot_offset_x_m = NAN;
+  roles->Write(bad);
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 821, 830));
+  bad = Assignment(9, 1, 0, {kRobot1Follows, kRobot2Follows});  // no leader
+  roles->Write(bad);
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 831, 840));
+  EXPECT_EQ(node.status().dropped.non_finite, 1u);
+  EXPECT_EQ(node.status().dropped.out_of_range, 1u);
+  EXPECT_EQ(node.status().role_epoch, 5u);
+
+  // A newer epoch without this robot: it stops (no role) and says so.
+  roles->Write(Assignment(6, 1, 0, {kRobot2Leads}));
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 841, 1000));
+  EXPECT_EQ(node.role(), Role::kUnassigned);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kNoRole);
+  EXPECT_EQ(node.status().mode, msgs::RobotMode::kProtectiveStop);
+  EXPECT_TRUE(sim.braking);
+}
+
+TEST(SupervisedNode, PromotedFollowerTakesTheLeadAndADemotedLeaderFollows) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings();
+  s.supervised = true;
+  s.role = Role::kUnassigned;
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  auto roles = bus.CreateWriter<msgs::RoleAssignment>(Partition::Team(3), Simulator::Lockstep());
+  auto other = bus.CreateWriter<msgs::RobotPose>(Partition::Team(3), Simulator::Lockstep());
+  roles->Write(Assignment(1, 1, 0, {kRobot2Leads, kRobot1Follows}));
+  for (std::uint64_t k = 1; k <= 1500; ++k) {
+    if (k == 700) roles->Write(Assignment(2, 1, 0, {kRobot1Leads}));  // robot 2 died
+    // Robot 2 drives ahead at 0.5 m/s until it dies at tick 700.
+    const double t = static_cast<double>(k - 1) * 0.01;
+    if (k >= 2 && k < 700) other->Write({3, 2, TickTimeNs(k - 1), k - 1, 2.0 + 0.5 * t, 1.0, 0.0, 0.5, 0.0, {}});
+    sim.PublishTick(k);
+    if (k >= 2 && k < 700) {
+      ASSERT_TRUE(node.InputsReady(k)) << k;
+    }
+    node.Step(TickTimeNs(k), k);
+    sim.TakeCommand(k);
+    if (k == 650) {
+      EXPECT_EQ(node.role(), Role::kFollower);
+      EXPECT_EQ(node.leader_robot_id(), 2u);
+      EXPECT_EQ(node.status().leader_robot_id, 2u);
+    }
+  }
+  EXPECT_EQ(node.role(), Role::kLeader);
+  // As leader it follows the person (1 m behind, eq 7's equilibrium).
+  const Vec2 person = sim.person(TickTimeNs(1500));
+  EXPECT_NEAR(std::hypot(person.x - sim.plant.x_m, person.y - sim.plant.y_m), 1.0, 0.15);
+}
+
+TEST(SupervisedNode, RealTimeExpiredAssignmentStopsAndAStallWaitsForAFreshAssignment) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings();
+  s.lockstep = false;
+  s.supervised = true;
+  s.role = Role::kUnassigned;
+  s.max_assignment_age_s = 0.5;
+  s.role_confirm_gap_s = 0.3;
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  auto roles = bus.CreateWriter<msgs::RoleAssignment>(Partition::Team(3));
+  bool refresh = true;
+  auto step = [&](std::uint64_t k) {
+    if (refresh && k % 20 == 1) roles->Write(Assignment(3, 1, TickTimeNs(k), {kRobot1Leads}));
+    sim.PublishTick(k);
+    node.Step(TickTimeNs(k), 0);
+    sim.TakeCommand(0);
+  };
+  for (std::uint64_t k = 1; k <= 500; ++k) step(k);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kNone);
+  EXPECT_GT(sim.Speed(), 0.2);
+  // The supervisor goes silent: after max_assignment_age_s the robot stops.
+  refresh = false;
+  for (std::uint64_t k = 501; k <= 520; ++k) step(k);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kNone);  // last refresh 0.39 s ago
+  for (std::uint64_t k = 521; k <= 600; ++k) step(k);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kAssignmentExpired);
+  refresh = true;
+  for (std::uint64_t k = 601; k <= 700; ++k) step(k);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kNone);
+
+  // The node's own loop stalls for 0.5 s (SIGSTOP): it must not act on its old role until an
+  // assignment stamped after it resumed arrives.
+  // Meanwhile the supervisor keeps sending; those assignments are stamped before the node resumed.
+  for (std::uint64_t k = 701; k < 750; k += 20) roles->Write(Assignment(3, 1, TickTimeNs(k), {kRobot1Leads}));
+  refresh = false;
+  sim.PublishTick(750);
+  node.Step(TickTimeNs(750), 0);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kRoleUnconfirmed);
+  for (std::uint64_t k = 751; k <= 760; ++k) step(k);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kRoleUnconfirmed);
+  EXPECT_TRUE(sim.braking);
+  roles->Write(Assignment(3, 1, TickTimeNs(761), {kRobot1Leads}));
+  for (std::uint64_t k = 761; k <= 770; ++k) step(k);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kNone);
 }
 
 }  // namespace
