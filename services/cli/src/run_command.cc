@@ -59,6 +59,9 @@ void AddRunOptions(CLI::App* app, RunOptions* o) {
       ->check(CLI::IsMember({"640x480", "320x240"}));
   app->add_flag("--in-process", o->in_process,
                 "Run in this process (lockstep, in-process bus) instead of as separate processes");
+  app->add_flag("--no-realtime-priority", o->no_realtime_priority,
+                "Real-time mode: run every child at normal scheduling (default: SCHED_FIFO "
+                "simulator 30, robot nodes 20, perception 10 where permitted; launcher/run.h)");
 }
 
 int RunRun(const RunOptions& o, std::ostream& out, std::ostream& err) {
@@ -97,6 +100,7 @@ int RunRun(const RunOptions& o, std::ostream& out, std::ostream& err) {
     p.out_dir = out_dir;
     p.log_level = o.log_level;
     p.kinect = o.kinect;
+    if (o.no_realtime_priority) p.realtime_priorities = launcher::RealtimePriorities::Off();
     services::InstallStopSignals();
     const launcher::ProcessRunResult r = launcher::RunAsProcesses(p, services::StopRequested);
     for (const auto& e : r.exits) out << "  " << e.name << ": " << e.Describe() << "\n";

@@ -24,6 +24,7 @@ struct RunOptions {
   std::string log_level = "warn";
   std::string kinect = "640x480";
   bool in_process = false;
+  bool no_realtime_priority = false;  // real-time runs: children at normal scheduling
 };
 
 void AddRunOptions(CLI::App* app, RunOptions* options);

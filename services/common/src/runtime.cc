@@ -1,10 +1,17 @@
 #include "swarmcare/services/runtime.h"
 
+#include <dirent.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
+#include <sys/types.h>
 
+#include <cerrno>
 #include <csignal>
+#include <cstdlib>
+#include <cstring>
 #include <ctime>
 #include <stdexcept>
+#include <vector>
 
 #include "swarmcare/transport/cyclone_config.h"
 
@@ -22,6 +29,50 @@ void AddCommonOptions(CLI::App* app, CommonOptions* o) {
                   "CYCLONEDDS_URI, else deploy/cyclonedds/loopback.xml (loopback only)");
   app->add_option("--log-level", o->log_level, "trace, debug, info, warn, error, critical, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app->add_option("--realtime-priority", o->realtime_priority,
+                  "SCHED_FIFO priority 1-99 for this process (0: normal scheduling); needs root or "
+                  "CAP_SYS_NICE, else a warning and normal priority")
+      ->check(CLI::Range(0, 99));
+}
+
+RealtimePriorityResult ApplyRealtimePriority(int priority) {
+  RealtimePriorityResult result;
+  if (priority == 0) return result;
+  sched_param param{};
+  param.sched_priority = priority;
+  // Linux sets the policy per thread: every thread that exists now (usually only main), from
+  // /proc/self/task; threads created later inherit the creator's policy.
+  std::vector<pid_t> threads;
+  if (DIR* dir = opendir("/proc/self/task")) {
+    while (const dirent* entry = readdir(dir)) {
+      if (entry->d_name[0] != '.') threads.push_back(static_cast<pid_t>(std::atol(entry->d_name)));
+    }
+    closedir(dir);
+  }
+  if (threads.empty()) threads.push_back(0);  // no /proc: the calling thread
+  for (const pid_t tid : threads) {
+    if (sched_setscheduler(tid, SCHED_FIFO, &param) != 0) {
+      if (errno == ESRCH) continue;  // the thread ended meanwhile
+      result.error = errno;
+      return result;
+    }
+    ++result.threads;
+  }
+  result.applied = true;
+  return result;
+}
+
+RealtimePriorityResult ApplySchedulingOptions(const CommonOptions& o) {
+  const RealtimePriorityResult result = ApplyRealtimePriority(o.realtime_priority);
+  if (result.applied) {
+    spdlog::info("real-time scheduling: SCHED_FIFO priority {}", o.realtime_priority);
+  } else if (result.error != 0) {
+    spdlog::warn("cannot use real-time scheduling (SCHED_FIFO priority {}): {}{}; continuing at "
+                 "normal priority",
+                 o.realtime_priority, std::strerror(result.error),
+                 result.error == EPERM ? " (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO)" : "");
+  }
+  return result;
 }
 
 void SetUpLogging(const std::string& process_name, const std::string& level) {
@@ -40,6 +91,7 @@ void InstallStopSignals() {
 bool StopRequested() { return g_stop.load(); }
 
 std::unique_ptr<transport::DdsBus> CreateDdsBus(const CommonOptions& o, const std::string& name) {
+  ApplySchedulingOptions(o);
   const transport::CycloneConfigChoice choice = transport::SelectCycloneConfig(
       o.dds_config.empty() ? std::nullopt : std::optional<std::string>(o.dds_config));
   spdlog::info("DDS domain {}, configuration {}", o.domain_id, choice.Describe());

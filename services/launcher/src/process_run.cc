@@ -52,6 +52,10 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
   std::map<std::string, std::string> env;
   if (!o.dds_config.empty()) env["CYCLONEDDS_URI"] = o.dds_config;
   const std::string domain = std::to_string(o.domain_id);
+  auto with_priority = [&](std::vector<std::string> argv, int priority) {
+    if (!lockstep && priority != 0) argv.insert(argv.end(), {"--realtime-priority", std::to_string(priority)});
+    return argv;
+  };
   auto child = [&](const std::string& name, std::vector<std::string> argv) {
     return ChildSpec{name, std::move(argv), env, (o.out_dir / "logs" / (name + ".log")).string()};
   };
@@ -66,14 +70,16 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
     std::vector<std::string> argv{o.executables.robot_node, "--config", node_file.string(), "--domain",
                                   domain, "--log-level", o.log_level};
     if (lockstep) argv.push_back("--lockstep");
-    pids["robot-node-" + id] = group.Start(child("robot-node-" + id, argv));
+    pids["robot-node-" + id] =
+        group.Start(child("robot-node-" + id, with_priority(argv, o.realtime_priorities.robot_node)));
     if (plan.with_perception) {
       const auto perception_file = o.out_dir / "config" / ("perception-" + id + ".pbtxt");
       WriteText(perception_file, plan.perception, header);
       std::vector<std::string> pargv{o.executables.perception, "--config", perception_file.string(),
                                      "--domain", domain, "--log-level", o.log_level};
       if (lockstep) pargv.push_back("--lockstep");
-      pids["perception-" + id] = group.Start(child("perception-" + id, pargv));
+      pids["perception-" + id] =
+          group.Start(child("perception-" + id, with_priority(pargv, o.realtime_priorities.perception)));
     }
   }
   std::vector<std::string> sim_argv{o.executables.simulator, "--domain", domain, "--out",
@@ -86,7 +92,7 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
   }
   if (o.duration_s) sim_argv.insert(sim_argv.end(), {"--duration", std::to_string(*o.duration_s)});
   if (o.seed) sim_argv.insert(sim_argv.end(), {"--seed", std::to_string(*o.seed)});
-  const pid_t sim_pid = group.Start(child("simulator", sim_argv));
+  const pid_t sim_pid = group.Start(child("simulator", with_priority(sim_argv, o.realtime_priorities.simulator)));
   pids["simulator"] = sim_pid;
   spdlog::info("started {} processes; logs in {}", pids.size(), (o.out_dir / "logs").string());
   if (o.on_started) o.on_started(group, pids);

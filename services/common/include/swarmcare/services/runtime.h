@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -19,6 +20,9 @@ struct CommonOptions {
   std::uint32_t domain_id = 0;
   std::string dds_config;  // empty: CYCLONEDDS_URI, else deploy/cyclonedds/loopback.xml
   std::string log_level = "info";
+  // --realtime-priority: SCHED_FIFO priority (1-99) the process asks for before it creates its
+  // DDS participant (whose threads inherit it); 0: normal scheduling. See ApplySchedulingOptions.
+  int realtime_priority = 0;
 };
 
 void AddCommonOptions(CLI::App* app, CommonOptions* options);
@@ -31,7 +35,25 @@ void SetUpLogging(const std::string& process_name, const std::string& level);
 void InstallStopSignals();
 bool StopRequested();
 
-// The process's DDS participant, on the chosen configuration (logged).
+// What asking for real-time scheduling gave.
+struct RealtimePriorityResult {
+  bool applied = false;      // every thread of the process now runs SCHED_FIFO at the priority
+  int error = 0;             // errno otherwise (EPERM: neither root, CAP_SYS_NICE nor RLIMIT_RTPRIO)
+  std::size_t threads = 0;   // threads set
+};
+
+// Puts every thread of the calling process on SCHED_FIFO at `priority` (1-99; threads created
+// later inherit it). 0 does nothing and reports neither success nor error. Never throws.
+RealtimePriorityResult ApplyRealtimePriority(int priority);
+
+// Applies options.realtime_priority (if not 0) and logs the outcome: one info line, or, without
+// permission, one warning and the process continues at normal priority (never fails a service).
+// Returns the result for the caller's reports.
+RealtimePriorityResult ApplySchedulingOptions(const CommonOptions& options);
+
+// The process's DDS participant, on the chosen configuration (logged). Applies the scheduling
+// options first (ApplySchedulingOptions), so that the participant's threads (receive, timed
+// events) inherit the service's priority.
 std::unique_ptr<transport::DdsBus> CreateDdsBus(const CommonOptions& options,
                                                 const std::string& participant_name);
 

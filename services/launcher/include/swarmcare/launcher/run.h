@@ -24,6 +24,20 @@ struct Executables {
   static Executables FromBuild();
 };
 
+// Scheduling of a real-time run's children by role: the SCHED_FIFO priority each child asks for
+// at start-up (--realtime-priority, services/common runtime.h): the simulator (the plant clock
+// every deadline hangs on) above the robot nodes (100 Hz control) above the perception services
+// (30 Hz frames); all of them above ordinary processes (builds, editors), which keep what the
+// kernel's RT throttling reserves (sched_rt_runtime_us: 5 % of each core). Without permission a
+// child logs one warning and runs at normal priority. 0: normal scheduling. Lockstep runs have no
+// deadlines and never ask for real-time scheduling.
+struct RealtimePriorities {
+  int simulator = 30;
+  int robot_node = 20;
+  int perception = 10;
+  static RealtimePriorities Off() { return {0, 0, 0}; }
+};
+
 struct ProcessRunOptions {
   std::string scenario;            // scenario file or built-in:<a..h>; empty: setup a
   std::uint32_t teams = 1;         // without a scenario: copies of setup a
@@ -35,6 +49,7 @@ struct ProcessRunOptions {
   std::filesystem::path out_dir;   // per-child logs, node configurations, ground truth, summary
   std::string log_level = "info";
   std::string kinect = "640x480";
+  RealtimePriorities realtime_priorities;  // real-time mode only
   Executables executables = Executables::FromBuild();
   // Signals to send to children during the run, by child name, at wall-clock offsets from the
   // start (fault-injection tests: kill -9 a perception service, SIGSTOP a node, ...).
