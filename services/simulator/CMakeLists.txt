@@ -7,6 +7,7 @@ add_library(swarmcare_simulator_core
   src/ground_truth.cc
   src/simulator.cc
   src/from_scenario.cc
+  src/evaluation.cc
   src/app.cc)
 add_library(swarmcare::simulator_core ALIAS swarmcare_simulator_core)
 target_include_directories(swarmcare_simulator_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
