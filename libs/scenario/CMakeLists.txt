@@ -30,5 +30,5 @@ add_library(swarmcare::scenario ALIAS swarmcare_scenario)
 target_include_directories(swarmcare_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(swarmcare_scenario PUBLIC swarmcare_scenario_proto swarmcare::config
-                      swarmcare::world swarmcare::metrics)
+                      swarmcare::world swarmcare::metrics PRIVATE swarmcare::control)
 swarmcare_target_defaults(swarmcare_scenario)

@@ -348,6 +348,64 @@ TEST(Scenario, FormationSlotsFillARecording) {
   EXPECT_NEAR(slot.y, 3.0 - 0.5, 1e-12);                           // left of a −x walker is −y
 }
 
+// Trail slots at a corner (COLUMN, spacing 1). The person walks an L at 0.05 m per sample:
+// (1,1) → (4,1) heading +x, then (4,1) → (4,4) heading +y; the leader drives the same L 1 m of
+// path behind, the follower 2 m behind:
+//
+//        y ^       person (4, 1.5)
+//          |         |
+//    (1,1) +---------+ (4,1)     leader slot = (3.5, 1): 1 m back along the L (round the corner)
+//                    |           rigid offset in the person's frame would be (4, 0.5)
+//
+// Every robot sits on its slot (error 0); a leader put on the rigid offset point instead is
+// √0.5 m from its slot; before the walk the slot lies 1 m behind the start, where the leader starts.
+TEST(Scenario, FormationSlotsFollowTheTargetsTrailRoundACorner) {
+  const SimulationSetup d = ToSimulationSetup(BuiltIn("d"));
+  auto on_l = [](double arc_m) {  // a point of the L (extended backwards along −x before the start)
+    if (arc_m <= 3.0) return Pose2D{1.0 + arc_m, 1.0, 0.0};
+    return Pose2D{4.0, 1.0 + (arc_m - 3.0), std::numbers::pi / 2.0};
+  };
+  metrics::Recording rec;
+  rec.info = RecordingInfoOf(d);
+  for (int k = 0; k <= 90; ++k) {
+    const double arc = 0.05 * k;
+    metrics::Sample s;
+    s.time_s = 0.1 * k;
+    s.person = on_l(arc);
+    metrics::RobotSample leader, follower;
+    leader.role = metrics::RobotRole::kLeader;
+    leader.target = metrics::kTargetPerson;
+    leader.pose = on_l(arc - 1.0);
+    follower.role = metrics::RobotRole::kFollower;
+    follower.target = 0;
+    follower.pose = on_l(arc - 2.0);
+    s.robots = {leader, follower};
+    rec.samples.push_back(s);
+  }
+  metrics::Recording displaced = rec;
+  FillFormationSlots(d, &rec);
+  for (const metrics::Sample& s : rec.samples)
+    for (const metrics::RobotSample& r : s.robots) {
+      ASSERT_TRUE(r.has_slot) << "t = " << s.time_s;
+      EXPECT_NEAR(Norm(Vec2{r.pose.x_m, r.pose.y_m} - r.slot_m), 0.0, 1e-9) << "t = " << s.time_s;
+    }
+  EXPECT_NEAR(rec.samples[0].robots[0].slot_m.x, 0.0, 1e-12);  // 1 m behind the start (1, 1)
+  EXPECT_NEAR(rec.samples[0].robots[1].slot_m.x, -1.0, 1e-12);
+  // Person at (4, 1.5): the leader's slot is round the corner on the person's path.
+  const metrics::Sample& at = rec.samples[70];
+  EXPECT_NEAR(at.person.y_m, 1.5, 1e-9);
+  EXPECT_NEAR(at.robots[0].slot_m.x, 3.5, 1e-9);
+  EXPECT_NEAR(at.robots[0].slot_m.y, 1.0, 1e-9);
+  // Person at (4, 2.5), leader at (4, 1.5): the follower's slot is 1 m back along the leader's path.
+  EXPECT_NEAR(rec.samples[90].robots[1].slot_m.x, 3.5, 1e-9);
+  EXPECT_NEAR(rec.samples[90].robots[1].slot_m.y, 1.0, 1e-9);
+  // A leader on the rigid offset (4, 0.5) instead: √0.5 m from its trail slot.
+  displaced.samples[70].robots[0].pose = {4.0, 0.5, std::numbers::pi / 2.0};
+  FillFormationSlots(d, &displaced);
+  const metrics::RobotSample& off = displaced.samples[70].robots[0];
+  EXPECT_NEAR(Norm(Vec2{off.pose.x_m, off.pose.y_m} - off.slot_m), std::sqrt(0.5), 1e-9);
+}
+
 TEST(ScenarioFamily, SameSeedSameScenarioOtherSeedOther) {
   for (const char* id : {"f", "g", "h"}) {
     SCOPED_TRACE(id);

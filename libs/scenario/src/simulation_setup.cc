@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "internal.h"
+#include "swarmcare/control/trail.h"
 #include "swarmcare/config/robot_config.h"
 
 namespace swarmcare::scenario {
@@ -139,9 +140,32 @@ metrics::RecordingInfo RecordingInfoOf(const SimulationSetup& setup) {
 
 void FillFormationSlots(const SimulationSetup& setup, metrics::Recording* recording) {
   const int robots = recording->info.robot_count;
-  if (robots < 1) return;
+  if (robots < 1 || recording->samples.empty()) return;
   const std::vector<Vec2> offsets = FormationSlotOffsets(setup.formation, robots, setup.spacing_m);
+  // The trails reach back this far before the first sample; no slot is ever further behind.
+  constexpr double kBackExtensionM = 100.0;
+  // Trails keep their whole length (a 120 s walk is ~60 m, ~3000 points at the 2 cm spacing the
+  // robot nodes use); PointBehind walks back only as far as the slot distance.
+  constexpr double kTrailLengthM = 1e6;
+  constexpr double kTrailSpacingM = 0.02;
+  auto behind = [&](const Pose2D& first) {
+    return Vec2{first.x_m, first.y_m} -
+           kBackExtensionM * Vec2{std::cos(first.heading_rad), std::sin(first.heading_rad)};
+  };
+  const metrics::Sample& first = recording->samples.front();
+  control::Trail person_trail(kTrailLengthM, kTrailSpacingM);
+  person_trail.Add(behind(first.person));
+  std::vector<control::Trail> robot_trail(static_cast<std::size_t>(robots),
+                                          control::Trail(kTrailLengthM, kTrailSpacingM));
+  for (int r = 0; r < robots; ++r)
+    robot_trail[static_cast<std::size_t>(r)].Add(behind(first.robots[static_cast<std::size_t>(r)].pose));
+
   for (metrics::Sample& s : recording->samples) {
+    person_trail.Add({s.person.x_m, s.person.y_m});
+    for (int r = 0; r < robots; ++r) {
+      const Pose2D& pose = s.robots[static_cast<std::size_t>(r)].pose;
+      robot_trail[static_cast<std::size_t>(r)].Add({pose.x_m, pose.y_m});
+    }
     // Slot index per robot: the leader 0, followers 1, 2, … in robot order; −1 without a role.
     std::vector<int> slot(static_cast<std::size_t>(robots), -1);
     int next = 1;
@@ -155,13 +179,29 @@ void FillFormationSlots(const SimulationSetup& setup, metrics::Recording* record
       const int k = slot[static_cast<std::size_t>(r)];
       if (robot.has_slot || k < 0) continue;
       const Vec2 offset = offsets[static_cast<std::size_t>(k)];
+      const Pose2D* target_pose = nullptr;
+      const control::Trail* target_trail = nullptr;
+      Vec2 relative;
       if (robot.target == metrics::kTargetPerson) {
-        robot.slot_m = RobotToWorld(s.person, offset);
-        robot.has_slot = true;
+        target_pose = &s.person;
+        target_trail = &person_trail;
+        relative = offset;
       } else if (robot.target >= 0 && robot.target < robots && robot.target != r &&
                  slot[static_cast<std::size_t>(robot.target)] >= 0) {
-        const Vec2 target_offset = offsets[static_cast<std::size_t>(slot[static_cast<std::size_t>(robot.target)])];
-        robot.slot_m = RobotToWorld(s.robots[static_cast<std::size_t>(robot.target)].pose, offset - target_offset);
+        const std::size_t t = static_cast<std::size_t>(robot.target);
+        target_pose = &s.robots[t].pose;
+        target_trail = &robot_trail[t];
+        relative = offset - offsets[static_cast<std::size_t>(slot[t])];
+      } else {
+        continue;
+      }
+      if (relative.y == 0.0 && relative.x < 0.0) {
+        if (const auto on_trail = target_trail->PointBehind(-relative.x)) {
+          robot.slot_m = on_trail->position;
+          robot.has_slot = true;
+        }
+      } else {
+        robot.slot_m = RobotToWorld(*target_pose, relative);
         robot.has_slot = true;
       }
     }

@@ -89,11 +89,22 @@ SimulationSetup ToSimulationSetup(const LoadedScenario& loaded);
 metrics::RecordingInfo RecordingInfoOf(const SimulationSetup& setup);
 
 // Fills the slots of a recording that has none (has_slot = false) from the scenario's formation,
-// so the following error can be measured without the supervisor's slot stream: per sample the
-// leader (role kLeader) takes slot 0, the followers (kFollower) slots 1, 2, … in robot order, and
-// a robot's slot is its offset (FormationSlotOffsets) in the frame of its recorded target: the
-// person (offset as is) or the robot it follows (offset relative to that robot's slot). Robots
-// without a role or target keep has_slot = false. Samples that already have a slot are kept.
+// with the rule the robot nodes steer by (services/robot_node Target()), applied to ground truth,
+// so the following error is measured against the slot the robots actually aim for:
+// - per sample the leader (role kLeader) takes formation slot 0, the followers (kFollower) slots
+//   1, 2, … in robot order; a robot's offset relative to its recorded target is its slot's offset
+//   (FormationSlotOffsets) minus the target's (the person's is zero);
+// - an offset straight behind (y = 0, x < 0: the leader behind the person, column followers) is a
+//   trail slot: the point −x behind the target *along the path the target walked* (control::Trail
+//   over the target's recorded positions up to this sample), so at a corner the slot lies on the
+//   target's path round the corner, not on the rigid offset in the target's frame;
+// - any other offset (wedge, line abreast) is rigid in the target's frame (its recorded pose).
+// Every trail starts with a point 100 m behind the target's first position along its first
+// heading (the robots start behind their targets, on that line), so a slot exists from the first
+// sample. Robots without a role or a target keep has_slot = false; samples that already have a
+// slot are kept. The robot nodes do the same on their estimates (the person's filtered RFID
+// track, the leader's pose estimate) and, for the leader, with following_distance_m of the robot
+// configuration: the shipped scenarios' spacing_m equals it (1 m).
 void FillFormationSlots(const SimulationSetup& setup, metrics::Recording* recording);
 
 // The rehabilitee's motion: a PathWalker on the scenario's path or a seeded RandomWalker.
