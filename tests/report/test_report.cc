@@ -194,6 +194,49 @@ TEST(Report, JsonRoundTrips) {
   EXPECT_THROW(RunMetricsFromJson(broken), nlohmann::json::exception);
 }
 
+// A recording written as JSON reads back bit for bit (so `swarmcare paper` re-measures and plots
+// exactly what the simulator recorded), and the run-report folder holds every file, non-trivial.
+TEST(Report, RecordingJsonRoundTripsAndRunReportWritesEveryFile) {
+  SyntheticRun run = Synthetic("h", 8.0);
+  run.recording.samples[3].robots[1].mode = metrics::RobotMode::kStopped;
+  run.recording.samples[3].robots[1].target_lost = true;
+  run.recording.samples[4].robots[0].has_slot = false;
+  const metrics::Recording back = RecordingFromJson(nlohmann::json::parse(ToJson(run.recording).dump()));
+  EXPECT_EQ(ToJson(back), ToJson(run.recording));
+  ASSERT_EQ(back.samples.size(), run.recording.samples.size());
+  EXPECT_EQ(back.info.passer_by_count, 3);
+  EXPECT_EQ(back.samples[3].robots[1].mode, metrics::RobotMode::kStopped);
+  EXPECT_TRUE(back.samples[3].robots[1].target_lost);
+  EXPECT_FALSE(back.samples[4].robots[0].has_slot);
+  EXPECT_EQ(back.samples[7].robots[1].target, 0);
+  EXPECT_DOUBLE_EQ(back.samples.back().passers_by[2].position_m.x,
+                   run.recording.samples.back().passers_by[2].position_m.x);
+  // The same metrics from the copy.
+  const metrics::RunMetrics again =
+      metrics::ComputeMetrics(back, world::Scene(run.setup.scene), run.setup.metrics_options);
+  EXPECT_EQ(ToJson(again), ToJson(metrics::ComputeMetrics(run.recording, world::Scene(run.setup.scene),
+                                                          run.setup.metrics_options)));
+  nlohmann::json bad = ToJson(run.recording);
+  bad["samples"][0][7][0][4] = 9;  // no such mode
+  EXPECT_THROW(RecordingFromJson(bad), std::invalid_argument);
+
+  const std::filesystem::path dir = TempPath("report-dir");
+  const RunReportFiles files = WriteRunReport(dir, "team1-", run.recording, run.setup.scene, run.metrics, true);
+  EXPECT_EQ(files.metrics_json, "team1-metrics.json");
+  for (const std::string& name : {files.metrics_json, files.recording_json, files.time_series_csv})
+    EXPECT_GT(std::filesystem::file_size(dir / name), 1000u) << name;
+  EXPECT_GT(std::filesystem::file_size(dir / files.trajectory_png), 10000u);
+  EXPECT_EQ(ToJson(ReadRecordingJson((dir / files.recording_json).string())), ToJson(run.recording));
+  EXPECT_EQ(ToJson(ReadRunMetricsJson((dir / files.metrics_json).string())), ToJson(run.metrics));
+  const cv::Mat png = cv::imread((dir / files.trajectory_png).string(), cv::IMREAD_COLOR);
+  EXPECT_GT(CountColour(png, kPersonColour), 100);
+  EXPECT_GT(CountColour(png, kLeaderColour), 100);
+  EXPECT_GT(CountColour(png, kFollowerColour), 100);
+  EXPECT_TRUE(WriteRunReport(dir, "", run.recording, run.setup.scene, run.metrics, false).time_series_csv.empty());
+  std::filesystem::remove_all(dir);
+  EXPECT_THROW(ReadRecordingJson("/nonexistent/recording.json"), std::runtime_error);
+}
+
 TEST(Report, CsvHasOneRowPerSampleAndAColumnPerQuantity) {
   const SyntheticRun run = Synthetic("g", 6.0);
   std::ostringstream out;

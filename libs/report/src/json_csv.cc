@@ -223,4 +223,134 @@ void WriteTimeSeriesCsv(const std::string& path, const metrics::Recording& recor
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 
+json ToJson(const metrics::Recording& recording) {
+  const metrics::RecordingInfo& info = recording.info;
+  json samples = json::array();
+  for (const metrics::Sample& s : recording.samples) {
+    json passers = json::array();
+    for (const metrics::PasserBySample& p : s.passers_by)
+      passers.push_back({p.position_m.x, p.position_m.y, p.velocity_mps.x, p.velocity_mps.y});
+    json robots = json::array();
+    for (const metrics::RobotSample& r : s.robots)
+      robots.push_back({r.pose.x_m, r.pose.y_m, r.pose.heading_rad, r.speed_mps, static_cast<int>(r.mode),
+                        static_cast<int>(r.role), r.target, r.has_slot, r.slot_m.x, r.slot_m.y, r.target_lost});
+    samples.push_back({s.time_s, s.person.x_m, s.person.y_m, s.person.heading_rad, s.person_velocity_mps.x,
+                       s.person_velocity_mps.y, passers, robots});
+  }
+  return {{"info",
+           {{"name", info.name},
+            {"robot_radius_m", info.robot_radius_m},
+            {"robot_height_m", info.robot_height_m},
+            {"person_radius_m", info.person_radius_m},
+            {"passer_by_radius_m", info.passer_by_radius_m},
+            {"passer_by_inattentive", info.passer_by_inattentive},
+            {"robot_count", info.robot_count},
+            {"passer_by_count", info.passer_by_count}}},
+          {"samples", samples}};
+}
+
+metrics::Recording RecordingFromJson(const json& j) {
+  metrics::Recording recording;
+  metrics::RecordingInfo& info = recording.info;
+  const json& i = j.at("info");
+  info.name = i.at("name").get<std::string>();
+  info.robot_radius_m = i.at("robot_radius_m").get<double>();
+  info.robot_height_m = i.at("robot_height_m").get<double>();
+  info.person_radius_m = i.at("person_radius_m").get<double>();
+  info.passer_by_radius_m = i.at("passer_by_radius_m").get<std::vector<double>>();
+  info.passer_by_inattentive = i.at("passer_by_inattentive").get<std::vector<bool>>();
+  info.robot_count = i.at("robot_count").get<int>();
+  info.passer_by_count = i.at("passer_by_count").get<int>();
+  const json& samples = j.at("samples");
+  recording.samples.reserve(samples.size());
+  for (const json& s : samples) {
+    metrics::Sample sample;
+    sample.time_s = s.at(0).get<double>();
+    sample.person = {s.at(1).get<double>(), s.at(2).get<double>(), s.at(3).get<double>()};
+    sample.person_velocity_mps = {s.at(4).get<double>(), s.at(5).get<double>()};
+    for (const json& p : s.at(6))
+      sample.passers_by.push_back({{p.at(0).get<double>(), p.at(1).get<double>()},
+                                   {p.at(2).get<double>(), p.at(3).get<double>()}});
+    for (const json& r : s.at(7)) {
+      metrics::RobotSample robot;
+      robot.pose = {r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>()};
+      robot.speed_mps = r.at(3).get<double>();
+      const int mode = r.at(4).get<int>(), role = r.at(5).get<int>();
+      if (mode < 0 || mode >= metrics::kRobotModeCount || role < 0 || role > 2)
+        throw std::invalid_argument("report: recording sample at t = " + std::to_string(sample.time_s) +
+                                    " s has robot mode " + std::to_string(mode) + ", role " + std::to_string(role));
+      robot.mode = static_cast<metrics::RobotMode>(mode);
+      robot.role = static_cast<metrics::RobotRole>(role);
+      robot.target = r.at(6).get<int>();
+      robot.has_slot = r.at(7).get<bool>();
+      robot.slot_m = {r.at(8).get<double>(), r.at(9).get<double>()};
+      robot.target_lost = r.at(10).get<bool>();
+      sample.robots.push_back(robot);
+    }
+    recording.samples.push_back(std::move(sample));
+  }
+  return recording;
+}
+
+void WriteRecordingJson(const std::string& path, const metrics::Recording& recording) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << ToJson(recording).dump() << "\n";
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+namespace {
+json ReadJsonFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+}  // namespace
+
+metrics::Recording ReadRecordingJson(const std::string& path) {
+  try {
+    return RecordingFromJson(ReadJsonFile(path));
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+metrics::RunMetrics ReadRunMetricsJson(const std::string& path) {
+  try {
+    return RunMetricsFromJson(ReadJsonFile(path));
+  } catch (const json::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+RunReportFiles WriteRunReport(const std::filesystem::path& dir, const std::string& prefix,
+                              const metrics::Recording& recording, const world::SceneDescription& scene,
+                              const metrics::RunMetrics& run, bool time_series_csv) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw std::runtime_error("cannot create " + dir.string() + ": " + error.message());
+  RunReportFiles files;
+  files.metrics_json = prefix + "metrics.json";
+  WriteJson((dir / files.metrics_json).string(), run);
+  files.recording_json = prefix + "recording.json";
+  WriteRecordingJson((dir / files.recording_json).string(), recording);
+  files.trajectory_png = prefix + "trajectory.png";
+  PlotOptions plot;
+  plot.title = run.name + ": " + (run.passed ? "PASS" : "FAIL (" + run.FirstFailure() + ")");
+  WriteTrajectoryPng((dir / files.trajectory_png).string(), recording, scene, &run, plot);
+  if (time_series_csv) {
+    files.time_series_csv = prefix + "time_series.csv";
+    WriteTimeSeriesCsv((dir / files.time_series_csv).string(), recording, run);
+  }
+  return files;
+}
+
 }  // namespace swarmcare::report

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include <filesystem>
 #include <iosfwd>
 #include <span>
 #include <string>
@@ -66,6 +67,25 @@ void WriteTimeSeriesCsv(std::ostream& out, const metrics::Recording& recording,
 void WriteTimeSeriesCsv(const std::string& path, const metrics::Recording& recording,
                         const metrics::RunMetrics& run);
 
+// A recording as JSON, lossless (doubles are written with round-trip precision), so a process that
+// did not run the simulation (`swarmcare paper`) can plot and re-measure it. Layout:
+//   {"info": {name, robot_radius_m, robot_height_m, person_radius_m, passer_by_radius_m: [...],
+//             passer_by_inattentive: [...], robot_count, passer_by_count},
+//    "samples": [[time_s, person_x_m, person_y_m, person_heading_rad, person_vx_mps, person_vy_mps,
+//                 [[passer x_m, y_m, vx_mps, vy_mps], ...],
+//                 [[robot x_m, y_m, heading_rad, speed_mps, mode, role, target, has_slot,
+//                   slot_x_m, slot_y_m, target_lost], ...]], ...]}
+// (mode, role: the enums' numbers; target: kTargetPerson, kNoTarget or a robot index).
+nlohmann::json ToJson(const metrics::Recording& recording);
+// Inverse of ToJson. Throws nlohmann::json::exception on a missing or mistyped member,
+// std::invalid_argument on a mode or role number outside its enum.
+metrics::Recording RecordingFromJson(const nlohmann::json& json);
+// Compact (one line). Throws std::runtime_error if the file cannot be written.
+void WriteRecordingJson(const std::string& path, const metrics::Recording& recording);
+// Throw std::runtime_error naming the file if it cannot be read or parsed.
+metrics::Recording ReadRecordingJson(const std::string& path);
+metrics::RunMetrics ReadRunMetricsJson(const std::string& path);
+
 // ---- Plots --------------------------------------------------------------------------------------
 
 struct PlotOptions {
@@ -102,5 +122,23 @@ cv::Mat RenderPanel(std::span<const PanelEntry> entries, const std::string& titl
                     int columns = 2, double pixels_per_m = 45.0);
 void WritePanelPng(const std::string& path, std::span<const PanelEntry> entries,
                    const std::string& title, int columns = 2, double pixels_per_m = 45.0);
+
+// ---- One run's report files ------------------------------------------------------------------
+
+// What WriteRunReport wrote (file names relative to its folder; empty: not written).
+struct RunReportFiles {
+  std::string metrics_json;     // WriteJson
+  std::string trajectory_png;   // WriteTrajectoryPng, collisions marked
+  std::string recording_json;   // WriteRecordingJson (for plots drawn later, e.g. the panel)
+  std::string time_series_csv;  // WriteTimeSeriesCsv (only on request)
+};
+
+// Writes a run's report into `dir` (created if missing): <prefix>metrics.json,
+// <prefix>trajectory.png (titled with the run's name and verdict), <prefix>recording.json and,
+// if time_series_csv, <prefix>time_series.csv (needs run.series). Throws std::runtime_error if a
+// file cannot be written, std::invalid_argument as the writers do.
+RunReportFiles WriteRunReport(const std::filesystem::path& dir, const std::string& prefix,
+                              const metrics::Recording& recording, const world::SceneDescription& scene,
+                              const metrics::RunMetrics& run, bool time_series_csv);
 
 }  // namespace swarmcare::report
