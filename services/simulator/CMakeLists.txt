@@ -14,7 +14,8 @@ target_include_directories(swarmcare_simulator_core PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(swarmcare_simulator_core
   PUBLIC swarmcare::world swarmcare::dynamics swarmcare::config swarmcare::transport
          swarmcare::scenario swarmcare::metrics swarmcare::services_common
-  PRIVATE swarmcare::service_runtime spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PRIVATE swarmcare::service_runtime swarmcare::report spdlog::spdlog CLI11::CLI11
+          nlohmann_json::nlohmann_json)
 swarmcare_target_defaults(swarmcare_simulator_core)
 
 add_executable(swarmcare-simulator src/main.cc)
