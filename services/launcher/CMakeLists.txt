@@ -6,10 +6,13 @@ swarmcare_target_defaults(swarmcare_launcher)
 
 add_library(swarmcare_run src/plan.cc src/process_run.cc src/in_process_run.cc)
 target_link_libraries(swarmcare_run PUBLIC swarmcare_launcher swarmcare_simulator_core
-                      swarmcare_robot_node_core swarmcare_perception_service_core PRIVATE spdlog::spdlog)
+                      swarmcare_robot_node_core swarmcare_perception_service_core
+                      swarmcare_supervisor_core swarmcare::formation PRIVATE spdlog::spdlog)
 target_compile_definitions(swarmcare_run PRIVATE
   SWARMCARE_SIMULATOR_EXE="$<TARGET_FILE:swarmcare-simulator>"
   SWARMCARE_ROBOT_NODE_EXE="$<TARGET_FILE:swarmcare-robot-node>"
-  SWARMCARE_PERCEPTION_EXE="$<TARGET_FILE:swarmcare-perception>")
-add_dependencies(swarmcare_run swarmcare-simulator swarmcare-robot-node swarmcare-perception)
+  SWARMCARE_PERCEPTION_EXE="$<TARGET_FILE:swarmcare-perception>"
+  SWARMCARE_SUPERVISOR_EXE="$<TARGET_FILE:swarmcare-supervisor>")
+add_dependencies(swarmcare_run swarmcare-simulator swarmcare-robot-node swarmcare-perception
+                 swarmcare-supervisor)
 swarmcare_target_defaults(swarmcare_run)

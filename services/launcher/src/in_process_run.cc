@@ -5,6 +5,7 @@
 #include "swarmcare/perception_service/settings.h"
 #include "swarmcare/robot_node/robot_node_core.h"
 #include "swarmcare/services/lockstep.h"
+#include "swarmcare/supervisor/supervisor_core.h"
 #include "swarmcare/transport/in_process_bus.h"
 
 namespace swarmcare::launcher {
@@ -23,6 +24,12 @@ struct InProcessRun::Impl {
     bus = std::make_unique<transport::InProcessBus>(bus_options);
     simulator::SimulatorOptions sim_options;
     sim = std::make_unique<simulator::Simulator>(setup, *bus, sim_options);
+    // The same supervisors as a multi-process run: they assign the roles before tick 1.
+    for (const SupervisorPlan& plan : PlanSupervisors(setup)) {
+      supervisor::SupervisorSettings settings = supervisor::MakeSupervisorSettings(plan.config, "plan");
+      settings.lockstep = true;
+      supervisors.push_back(std::make_unique<supervisor::SupervisorCore>(*bus, settings));
+    }
     for (const RobotPlan& plan : PlanNodes(setup)) {
       const config::RobotConfig robot = config::LoadRobotConfig(plan.node.robot_config());
       robot_node::NodeSettings node = robot_node::MakeNodeSettings(plan.node, robot, "plan");
@@ -40,6 +47,7 @@ struct InProcessRun::Impl {
   simulator::RunResult Run() {
     const auto total = static_cast<std::uint64_t>(std::llround(setup.duration_s / kTickS));
     simulator::RunResult result;
+    for (auto& s : supervisors) s->Step(0);  // the assignments, before tick 1
     while (sim->current_tick() < total) {
       const std::uint64_t k = sim->AdvanceTick();
       for (auto& p : perceptions) p->Poll();
@@ -52,6 +60,7 @@ struct InProcessRun::Impl {
       }
       if (!sim->PollReplies())
         throw std::logic_error("in-process run: replies incomplete at tick " + std::to_string(k));
+      for (auto& s : supervisors) s->Step(services::TickTimeNs(k));  // formation health
     }
     result.ticks = sim->current_tick();
     result.simulated_s = static_cast<double>(result.ticks) * kTickS;
@@ -63,6 +72,7 @@ struct InProcessRun::Impl {
   std::unique_ptr<simulator::Simulator> sim;
   std::vector<std::unique_ptr<robot_node::RobotNodeCore>> nodes;
   std::vector<std::unique_ptr<perception_service::PerceptionServiceCore>> perceptions;
+  std::vector<std::unique_ptr<supervisor::SupervisorCore>> supervisors;
 };
 
 InProcessRun::InProcessRun(const simulator::SimulationSetup& setup)
@@ -72,6 +82,7 @@ InProcessRun::~InProcessRun() {
   if (impl_) {
     impl_->nodes.clear();
     impl_->perceptions.clear();
+    impl_->supervisors.clear();
     impl_->sim.reset();
   }
 }

@@ -39,7 +39,8 @@ pid_t ProcessGroup::Start(const ChildSpec& spec) {
   argv.push_back(nullptr);
   int log_fd = -1;
   if (!spec.log_path.empty()) {
-    log_fd = open(spec.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    log_fd = open(spec.log_path.c_str(),
+                  O_WRONLY | O_CREAT | (spec.append_log ? O_APPEND : O_TRUNC) | O_CLOEXEC, 0644);
     if (log_fd < 0)
       throw std::runtime_error("cannot open " + spec.log_path + ": " + std::strerror(errno));
   }

@@ -32,8 +32,10 @@ std::string Env(const char* name) {
 Executables Executables::FromBuild() {
   const std::string dir = Env("SWARMCARE_BIN_DIR");
   if (!dir.empty())
-    return {dir + "/swarmcare-simulator", dir + "/swarmcare-robot-node", dir + "/swarmcare-perception"};
-  return {SWARMCARE_SIMULATOR_EXE, SWARMCARE_ROBOT_NODE_EXE, SWARMCARE_PERCEPTION_EXE};
+    return {dir + "/swarmcare-simulator", dir + "/swarmcare-robot-node", dir + "/swarmcare-perception",
+            dir + "/swarmcare-supervisor"};
+  return {SWARMCARE_SIMULATOR_EXE, SWARMCARE_ROBOT_NODE_EXE, SWARMCARE_PERCEPTION_EXE,
+          SWARMCARE_SUPERVISOR_EXE};
 }
 
 simulator::SimulationSetup LoadSetup(const std::string& scenario, std::uint32_t teams) {
@@ -62,8 +64,25 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
 
   ProcessGroup group;
   std::map<std::string, pid_t> pids;
+  std::map<std::string, ChildSpec> specs;  // every child's command line, for scheduled (re)starts
+  auto start = [&](const ChildSpec& spec) {
+    specs[spec.name] = spec;
+    if (std::find(o.deferred.begin(), o.deferred.end(), spec.name) != o.deferred.end()) return;
+    pids[spec.name] = group.Start(spec);
+  };
   const std::string header = "# written by swarmcare run for this run; see robot_node.proto\n";
-  for (const RobotPlan& plan : PlanNodes(setup)) {
+  // Supervisors first: lockstep nodes wait for their assignment before tick 1.
+  if (o.supervisor) {
+    for (const SupervisorPlan& plan : PlanSupervisors(setup, o.standby_supervisor)) {
+      const auto file = o.out_dir / "config" / (plan.name + ".pbtxt");
+      WriteText(file, plan.config, "# written by swarmcare run for this run; see supervisor.proto\n");
+      std::vector<std::string> argv{o.executables.supervisor, "--config", file.string(), "--domain",
+                                    domain, "--log-level", o.log_level};
+      if (lockstep) argv.push_back("--lockstep");
+      start(child(plan.name, argv));
+    }
+  }
+  for (const RobotPlan& plan : PlanNodes(setup, o.supervisor)) {
     const std::string id = std::to_string(plan.team_id) + "-" + std::to_string(plan.robot_id);
     const auto node_file = o.out_dir / "config" / ("robot-node-" + id + ".pbtxt");
     WriteText(node_file, plan.node, header);
@@ -98,6 +117,7 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
   if (o.on_started) o.on_started(group, pids);
   const auto started = std::chrono::steady_clock::now();
   std::vector<bool> sent(o.signals.size(), false);
+  std::vector<bool> started_again(o.starts.size(), false);
 
   while (true) {
     for (std::size_t i = 0; i < o.signals.size(); ++i) {
@@ -107,6 +127,18 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
       spdlog::info("sending signal {} to {}", o.signals[i].signal, o.signals[i].child);
       group.Signal(it->second, o.signals[i].signal);
       sent[i] = true;
+    }
+    for (std::size_t i = 0; i < o.starts.size(); ++i) {
+      if (started_again[i] || std::chrono::steady_clock::now() - started < o.starts[i].after) continue;
+      const auto it = specs.find(o.starts[i].child);
+      if (it == specs.end()) throw std::invalid_argument("no child named " + o.starts[i].child);
+      if (const auto running = pids.find(it->first); running != pids.end() && group.Running(running->second))
+        throw std::logic_error(it->first + " is still running; kill it before restarting it");
+      const bool restart = pids.count(it->first) != 0;
+      spdlog::info("{} {}", restart ? "restarting" : "starting", it->first);
+      it->second.append_log = restart;
+      pids[it->first] = group.Start(it->second);
+      started_again[i] = true;
     }
     if (stop_requested && stop_requested()) {
       result.exit_code = 130;

@@ -43,6 +43,8 @@ SimulationSetup FromScenario(const scenario::LoadedScenario& loaded, std::uint32
   team.team_id = team_id;
   team.person_radius_m = in.person.radius_m;
   team.person_height_m = in.person.height_m;
+  team.formation = in.formation;
+  team.spacing_m = in.spacing_m;
   if (in.person.random_walk) {
     team.person = RandomWalkMotion{in.person.start_m, in.person.walk, in.person.plan,
                                    in.person.walk_seed};

@@ -19,6 +19,7 @@ struct ChildSpec {
   std::vector<std::string> argv;   // argv[0]: the executable path
   std::map<std::string, std::string> environment;  // added to the parent's environment
   std::string log_path;            // stdout+stderr; empty: inherit the parent's
+  bool append_log = false;         // a restarted child keeps its first life's log
 };
 
 struct ExitInfo {

@@ -20,7 +20,7 @@ namespace swarmcare::launcher {
 
 // Where the service executables are: $SWARMCARE_BIN_DIR/<name> if set, else the build tree's.
 struct Executables {
-  std::string simulator, robot_node, perception;
+  std::string simulator, robot_node, perception, supervisor;
   static Executables FromBuild();
 };
 
@@ -61,6 +61,18 @@ struct ProcessRunOptions {
   std::vector<ScheduledSignal> signals;
   // Children that may end before the simulator without failing the run (e.g. the one killed).
   std::vector<std::string> may_exit;
+  // The team supervisors (plan.h PlanSupervisors): off runs every node on its configured role.
+  bool supervisor = true;
+  bool standby_supervisor = false;  // a hot standby per team ("supervisor-<team>-standby")
+  // Children not started with the others (e.g. a supervisor started late) ...
+  std::vector<std::string> deferred;
+  // ... and (re)starts by child name at wall-clock offsets: a deferred child's first start, or a
+  // restart of one that was killed (add it to may_exit), with the same command line.
+  struct ScheduledStart {
+    std::string child;
+    std::chrono::milliseconds after{0};
+  };
+  std::vector<ScheduledStart> starts;
   // Called once every child is running.
   std::function<void(ProcessGroup&, const std::map<std::string, pid_t>&)> on_started;
 };

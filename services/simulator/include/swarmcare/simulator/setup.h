@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "swarmcare/common/types.h"
+#include "swarmcare/scenario/scenario.pb.h"
 #include "swarmcare/world/depth_renderer.h"
 #include "swarmcare/world/pedestrians.h"
 #include "swarmcare/world/scene.h"
@@ -64,6 +65,9 @@ struct TeamSetup {
   double person_radius_m = 0.25;
   double person_height_m = 1.7;
   std::vector<RobotSetup> robots;
+  // The formation the followers drive (scenario Team.formation/spacing_m; launcher plan.h).
+  scenario::Team::Formation formation = scenario::Team::COLUMN;
+  double spacing_m = 1.0;
 };
 
 // Noise models of the simulated sensors (world/sensors.h has each model's rationale). The
