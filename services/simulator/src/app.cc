@@ -3,9 +3,11 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +15,9 @@
 
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/config/text_config.h"
+#include "swarmcare/report/report.h"
+#include "swarmcare/scenario/scenario.h"
+#include "swarmcare/simulator/evaluation.h"
 #include "swarmcare/simulator/from_scenario.h"
 #include "swarmcare/simulator/simulator.h"
 #include "swarmcare/services/runtime.h"
@@ -37,9 +42,61 @@ struct Options {
   double settle_s = 1.0;
   bool no_perception = false;
   std::string scenario;
+  bool time_series = false;
 };
 
 }  // namespace
+
+scenario::SimulationSetup EvaluationScenario(const std::string& path_or_built_in) {
+  const std::string prefix = "built-in:";
+  if (path_or_built_in.empty()) return scenario::ToSimulationSetup(scenario::BuiltIn("a"));
+  if (path_or_built_in.rfind(prefix, 0) == 0)
+    return scenario::ToSimulationSetup(scenario::BuiltIn(path_or_built_in.substr(prefix.size())));
+  return scenario::ToSimulationSetup(scenario::LoadScenario(path_or_built_in));
+}
+
+bool WriteEvaluation(const Simulator& simulator, bool run_completed,
+                     const scenario::SimulationSetup& scenario, const std::filesystem::path& dir,
+                     bool time_series_csv) {
+  using nlohmann::json;
+  const std::size_t team_count = simulator.setup().teams.size();
+  bool passed = run_completed;
+  json teams = json::array();
+  for (std::size_t t = 0; t < team_count; ++t) {
+    const std::uint32_t team_id = simulator.setup().teams[t].team_id;
+    const metrics::RunMetrics run = EvaluateTeam(simulator, t, scenario);
+    // The recording again, with the slots the metrics used, for the plot and the CSV.
+    metrics::Recording recording = simulator.MetricsRecording(t);
+    scenario::FillFormationSlots(scenario, &recording);
+    const std::string prefix = team_count > 1 ? "team" + std::to_string(team_id) + "-" : "";
+    const report::RunReportFiles files =
+        report::WriteRunReport(dir, prefix, recording, simulator.setup().scene, run, time_series_csv);
+    passed = passed && run.passed;
+    teams.push_back({{"team_id", team_id},
+                     {"name", run.name},
+                     {"passed", run.passed},
+                     {"first_failure", run.FirstFailure()},
+                     {"metrics_json", files.metrics_json},
+                     {"trajectory_png", files.trajectory_png},
+                     {"recording_json", files.recording_json},
+                     {"time_series_csv", files.time_series_csv}});
+  }
+  const std::filesystem::path path = dir / "summary.json";
+  json summary = json::object();
+  {
+    std::ifstream in(path);
+    if (in) summary = json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (summary.is_discarded()) summary = json::object();
+  }
+  summary["evaluated_against"] = scenario.name;
+  summary["teams"] = teams;
+  summary["passed"] = passed;
+  std::ofstream out(path);
+  out << summary.dump(2) << '\n';
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+  return passed;
+}
 
 int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{
@@ -60,7 +117,9 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
   app.add_option("--kinect", o.kinect, "Kinect resolution")
       ->check(CLI::IsMember({"640x480", "320x240"}))
       ->capture_default_str();
-  app.add_option("--out", o.out_dir, "Folder for robots.csv, people.csv, summary.json");
+  app.add_option("--out", o.out_dir,
+                 "Folder for robots.csv, people.csv, summary.json, and per team metrics.json, "
+                 "trajectory.png, recording.json");
   services::AddCommonOptions(&app, &o.common);
   app.add_option("--reply-timeout", o.reply_timeout_s,
                  "Lockstep: wall-clock seconds to wait for one tick's WheelCommands")
@@ -78,6 +137,9 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
       ->capture_default_str();
   app.add_flag("--no-perception", o.no_perception,
                "Do not wait for DepthFrame readers (runs without perception services)");
+  app.add_flag("--time-series", o.time_series,
+               "Also write each team's time series (time_series.csv: poses, modes, following "
+               "error, clearances, lateral deviation per sample) to --out");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -103,8 +165,10 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
     problems.push_back("--robot-config: the scenario names its robot configuration (team.robot_config)");
   }
   SimulationSetup setup;
+  scenario::SimulationSetup evaluation;  // what the run is measured against
   try {
     setup = from_scenario ? LoadSetupFromScenario(o.scenario) : BuildSetupA(o.teams, o.robot_config);
+    evaluation = EvaluationScenario(o.scenario);
   } catch (const std::exception& e) {
     problems.push_back(e.what());
   }
@@ -196,7 +260,10 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
                  simulator->command_counters().accepted, simulator->command_counters().dropped());
     if (!o.out_dir.empty()) {
       simulator->WriteResults(o.out_dir, result);
-      spdlog::info("ground truth and summary written to {}", o.out_dir);
+      const bool passed = WriteEvaluation(*simulator, result.outcome == RunResult::Outcome::kCompleted,
+                                          evaluation, o.out_dir, o.time_series);
+      spdlog::info("ground truth, metrics, plot and summary written to {}: {}", o.out_dir,
+                   passed ? "pass criteria hold" : "pass criteria FAILED");
     }
     if (result.outcome == RunResult::Outcome::kReplyTimeout) {
       err << "swarmcare-simulator: " << result.message << '\n';
