@@ -82,9 +82,10 @@ std::string FormatSummaryTable(std::span<const metrics::RunMetrics> runs) {
     rows.push_back({run.name, std::to_string(run.RobotCausedCollisions()), std::to_string(run.PasserByContacts()),
                     Fixed(run.MinClearanceToPeople()), Fixed(run.MinClearanceToPerson()),
                     Fixed(run.WorstMeanFollowingError()), Fixed(run.MaxFollowingError()), Fixed(run.WorstRipple()),
+                    run.protective_stops.empty() ? "-" : Fixed(run.WorstProtectiveStopReaction(), 2),
                     Verdict(run)});
   return Table({"setup", "collisions", "pb_contacts", "min_clr_people_m", "min_clr_person_m", "mean_err_m",
-                "max_err_m", "ripple_m", "pass"},
+                "max_err_m", "ripple_m", "stop_react_s", "pass"},
                rows);
 }
 

@@ -44,7 +44,8 @@ inline const cv::Scalar kOtherContactColour{0, 140, 255};
 std::string FormatRunTable(const metrics::RunMetrics& run);
 
 // Several runs, one row each (the main job's summary): setup, robot-caused collisions, passer-by
-// contacts, min clearance to people, mean/max following error, ripple, pass.
+// contacts, min clearance to people (and to the rehabilitee), worst mean and max following error,
+// worst ripple, worst protective-stop reaction ("-" without a passer-by event), pass.
 std::string FormatSummaryTable(std::span<const metrics::RunMetrics> runs);
 
 // A batch of seeds (metrics::Summarize): rates, percentiles and the worst seeds to replay.
