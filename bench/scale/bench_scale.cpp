@@ -22,6 +22,7 @@
 // config deploy/cyclonedds/loopback.xml. Not a ctest test: it runs 60+ s and loads both cores.
 //
 //   bench_scale [--teams 8] [--duration 60] [--kinect 320x240] [--domain 171] [--out DIR]
+#include <sched.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -30,7 +31,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
+#include <cerrno>
 #include <condition_variable>
+#include <cstring>
+#include <future>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -72,6 +77,30 @@ long long ProcessCpuTicks(pid_t pid) {
   return utime + stime;
 }
 
+// Scheduling of a process's main thread: "FIFO 30", "other" (/proc/<pid>/stat fields 40, 41).
+std::string SchedulingOf(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(in, line)) return "?";
+  const auto close = line.rfind(')');
+  if (close == std::string::npos) return "?";
+  std::istringstream fields(line.substr(close + 2));
+  std::string field;
+  long rt_priority = 0, policy = -1;
+  for (int i = 3; i <= 41 && fields >> field; ++i) {
+    if (i == 40) rt_priority = std::stol(field);
+    if (i == 41) policy = std::stol(field);
+  }
+  switch (policy) {
+    case SCHED_OTHER: return "other";
+    case SCHED_FIFO: return "FIFO " + std::to_string(rt_priority);
+    case SCHED_RR: return "RR " + std::to_string(rt_priority);
+    case SCHED_BATCH: return "batch";
+    case SCHED_IDLE: return "idle";
+    default: return "?";
+  }
+}
+
 // Time the main thread (the control / simulation loop) of a process spent waiting on a run queue,
 // ns (/proc/<pid>/schedstat, field 2): runnable but not running because the CPUs were taken.
 long long MainThreadRunQueueWaitNs(pid_t pid) {
@@ -101,22 +130,11 @@ std::string LoadAverage() {
   return a + " " + b + " " + c;
 }
 
-// Sets the nice value of every thread of a process (Linux nice is per thread; threads created
-// later inherit it from their creator). Returns false if any could not be set.
-bool ReniceProcess(pid_t pid, int nice_value) {
-  bool ok = true;
-  std::error_code error;
-  for (const auto& task : std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", error)) {
-    const auto tid = static_cast<id_t>(std::stol(task.path().filename().string()));
-    ok = setpriority(PRIO_PROCESS, tid, nice_value) == 0 && ok;
-  }
-  return ok && !error;
-}
-
 struct CpuSample {
   Clock::time_point at;
   long long ticks;
   long long run_queue_wait_ns;
+  std::string scheduling;
 };
 
 // Samples every child's CPU ticks (and this process's, and the machine's) every 250 ms.
@@ -165,6 +183,11 @@ class CpuSampler {
     if (!first || last == first) return {nullptr, nullptr};
     return {first, last};
   }
+  // The scheduling of `name`'s main thread at the last sample inside [from, to].
+  std::string Scheduling(const std::string& name, Clock::time_point from, Clock::time_point to) const {
+    const auto [first, last] = Bounds(name, from, to);
+    return last ? last->scheduling : "?";
+  }
   // The machine's busy share of all cores between the samples nearest inside [from, to].
   double MachineBusyShare(Clock::time_point from, Clock::time_point to) const {
     const std::pair<long long, long long>* first = nullptr;
@@ -191,7 +214,7 @@ class CpuSampler {
       const auto now = Clock::now();
       for (const auto& [name, pid] : pids_) {
         const long long ticks = ProcessCpuTicks(pid);
-        if (ticks >= 0) samples_[name].push_back({now, ticks, MainThreadRunQueueWaitNs(pid)});
+        if (ticks >= 0) samples_[name].push_back({now, ticks, MainThreadRunQueueWaitNs(pid), SchedulingOf(pid)});
       }
       machine_.push_back(MachineJiffies());
       machine_at_.push_back(now);
@@ -210,10 +233,50 @@ class CpuSampler {
 };
 
 // The monitoring participant: every robot's WheelCommand and RobotStatus (all teams) and team 1's
-// WheelEncoders (to know when the simulator's run starts and ends).
+// WheelEncoders (to know when the simulator's run starts and ends). Its participant lives in a
+// thread of its own which can run SCHED_FIFO (above the run's children): a starved monitor loses
+// commands (socket buffers overflow) and reports gaps the nodes never had. The launcher's thread
+// stays at normal priority, so the children it forks start at normal priority.
 class Monitor {
  public:
-  explicit Monitor(std::uint32_t domain) {
+  // watch_commands: also every WheelCommand (1600 samples/s for 16 robots), to check the nodes'
+  // own deadline counts from outside; costs this process ~0.2 cores at SCHED_FIFO.
+  Monitor(std::uint32_t domain, int realtime_priority, bool watch_commands) : watch_commands_(watch_commands) {
+    std::promise<void> ready;
+    std::future<void> started = ready.get_future();
+    thread_ = std::thread([this, domain, realtime_priority, &ready] {
+      try {
+        if (realtime_priority > 0) {
+          sched_param param{};
+          param.sched_priority = realtime_priority;
+          if (sched_setscheduler(0, SCHED_FIFO, &param) != 0)
+            std::fprintf(stderr, "bench_scale: monitor at normal priority (SCHED_FIFO %d: %s)\n", realtime_priority,
+                         std::strerror(errno));
+        }
+        Open(domain);
+      } catch (...) {
+        ready.set_exception(std::current_exception());
+        return;
+      }
+      ready.set_value();
+      Loop();
+      Close();
+    });
+    try {
+      started.get();
+    } catch (...) {
+      thread_.join();
+      throw;
+    }
+  }
+  ~Monitor() { Stop(); }
+  void Stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void Open(std::uint32_t domain) {
     transport::DdsBusOptions options;
     options.domain_id = domain;
     options.cyclone_config = kConfig;
@@ -221,25 +284,23 @@ class Monitor {
     bus_ = std::make_unique<transport::DdsBus>(options);
     transport::ReaderOptions deep;
     deep.history_depth = 256;  // never lose a command while this process is descheduled
-    commands_ = bus_->CreateReader<msgs::WheelCommand>(transport::Partition::AllTeams(), deep);
+    if (watch_commands_) commands_ = bus_->CreateReader<msgs::WheelCommand>(transport::Partition::AllTeams(), deep);
     statuses_ = bus_->CreateReader<msgs::RobotStatus>(transport::Partition::AllTeams(), deep);
     encoders_ = bus_->CreateReader<msgs::WheelEncoders>(transport::Partition::Team(1), deep);
     waitset_ = bus_->CreateWaitSet();
-    waitset_->Attach(*commands_);
+    if (commands_) waitset_->Attach(*commands_);
     waitset_->Attach(*statuses_);
     waitset_->Attach(*encoders_);
-    thread_ = std::thread([this] { Loop(); });
   }
-  ~Monitor() { Stop(); }
-  void Stop() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
+  void Close() {
     waitset_.reset();
     commands_.reset();
     statuses_.reset();
     encoders_.reset();
     bus_.reset();
   }
+
+ public:
 
   using RobotKey = std::pair<std::uint32_t, std::uint32_t>;  // team, robot
   struct RobotRecord {
@@ -265,7 +326,7 @@ class Monitor {
         last_encoder_ns_ = std::max(last_encoder_ns_, s.data.stamp_ns);
         last_encoder_at_ = Clock::now();
       }
-      for (const auto& s : commands_->Take())
+      for (const auto& s : commands_ ? commands_->Take() : decltype(commands_->Take()){})
         robots_[{s.data.team_id, s.data.robot_id}].command_stamps_ns.push_back(s.data.stamp_ns);
       for (const auto& s : statuses_->Take())
         robots_[{s.data.team_id, s.data.robot_id}].statuses.emplace_back(s.data.stamp_ns, s.data);
@@ -273,6 +334,7 @@ class Monitor {
   }
 
   std::unique_ptr<transport::DdsBus> bus_;
+  bool watch_commands_ = false;
   std::unique_ptr<transport::Reader<msgs::WheelCommand>> commands_;
   std::unique_ptr<transport::Reader<msgs::RobotStatus>> statuses_;
   std::unique_ptr<transport::Reader<msgs::WheelEncoders>> encoders_;
@@ -329,7 +391,9 @@ const char* ModeName(msgs::RobotMode mode) {
 }
 
 struct Priorities {
-  std::optional<int> simulator_nice, node_nice, perception_nice;  // unset: inherit (0)
+  launcher::RealtimePriorities realtime;  // SCHED_FIFO by role, as swarmcare run sets them
+  int monitor = 40;                       // the monitor's participant thread (0: normal)
+  bool watch_commands = false;
 };
 
 int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::uint32_t domain,
@@ -338,12 +402,24 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
     out_dir = std::filesystem::temp_directory_path() / ("swarmcare-bench-scale-" + std::to_string(getpid()));
   std::printf("bench_scale: %u teams x 2 robots, real time, Kinect %s, %.0f s, domain %u, out %s\n", teams,
               kinect.c_str(), duration_s, domain, out_dir.c_str());
-  std::printf("load average before: %s (%ld cores online); nice simulator %d, nodes %d, perception %d\n",
-              LoadAverage().c_str(), sysconf(_SC_NPROCESSORS_ONLN), priorities.simulator_nice.value_or(0),
-              priorities.node_nice.value_or(0), priorities.perception_nice.value_or(0));
+  std::printf("load average before: %s (%ld cores online); children ask for SCHED_FIFO (0: none) simulator %d, "
+              "nodes %d, perception %d; nice perception %d, supervisors %d; monitor SCHED_FIFO %d\n",
+              LoadAverage().c_str(), sysconf(_SC_NPROCESSORS_ONLN), priorities.realtime.simulator,
+              priorities.realtime.robot_node, priorities.realtime.perception, priorities.realtime.perception_nice,
+              priorities.realtime.supervisor_nice, priorities.monitor);
+  {
+    std::ifstream rt("/proc/sys/kernel/sched_rt_runtime_us");
+    long rt_runtime_us = 0;
+    if (rt >> rt_runtime_us)
+      std::printf("RT throttling: sched_rt_runtime_us %ld (of 1,000,000 per period)\n", rt_runtime_us);
+  }
+  const auto started_utc = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char started_text[32];
+  std::strftime(started_text, sizeof started_text, "%Y-%m-%d %H:%M:%S", std::gmtime(&started_utc));
+  std::printf("started %s UTC\n", started_text);
   std::fflush(stdout);
 
-  Monitor monitor(domain);
+  Monitor monitor(domain, priorities.monitor, priorities.watch_commands);
   CpuSampler sampler;
   launcher::ProcessRunOptions options;
   options.teams = teams;
@@ -354,31 +430,17 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
   options.out_dir = out_dir;
   options.log_level = "warn";
   options.kinect = kinect;
-  std::thread renicer;
+  options.realtime_priorities = priorities.realtime;
   options.on_started = [&](launcher::ProcessGroup&, const std::map<std::string, pid_t>& pids) {
     sampler.Start(pids);
-    // An experiment, off by default: nice values by role, set once every child has created its
-    // DDS threads (2 s; the simulator's run starts only after all nodes matched).
-    renicer = std::thread([pids, priorities] {
-      std::this_thread::sleep_for(2s);
-      for (const auto& [name, pid] : pids) {
-        const std::optional<int>& nice_value = name == "simulator"                 ? priorities.simulator_nice
-                                               : name.rfind("robot-node", 0) == 0 ? priorities.node_nice
-                                                                                   : priorities.perception_nice;
-        if (nice_value && !ReniceProcess(pid, *nice_value))
-          std::fprintf(stderr, "bench_scale: could not set nice %d for %s\n", *nice_value, name.c_str());
-      }
-    });
   };
   launcher::ProcessRunResult result;
   try {
     result = launcher::RunAsProcesses(options);
   } catch (...) {
-    if (renicer.joinable()) renicer.join();
     sampler.Stop();
     throw;
   }
-  if (renicer.joinable()) renicer.join();
   sampler.Stop();
   monitor.Stop();
   std::printf("load average after: %s\n", LoadAverage().c_str());
@@ -395,59 +457,78 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
   const double window_s = static_cast<double>(to_ns - from_ns) * 1e-9;
   std::printf("\nrun window (first to last team-1 encoder sample): %.2f s\n\n", window_s);
 
-  std::printf("%-10s %9s %9s %8s %8s %10s %12s %15s %9s\n", "robot", "commands", "rate_Hz", "missed",
-              "missed", "max_gap", "control", "protective", "last");
-  std::printf("%-10s %9s %9s %8s %8s %10s %12s %15s %9s\n", "team-id", "", "", ">15ms", "cycles", "ms",
-              "cycles", "stop_statuses", "mode");
+  std::printf("%-10s %9s %9s %8s %8s %10s %12s %12s %15s %9s\n", "robot", "commands", "rate_Hz", "missed",
+              "missed", "max_gap", "control", "node_counted", "protective", "last");
+  std::printf("%-10s %9s %9s %8s %8s %10s %12s %12s %15s %9s\n", "team-id", "", "", ">15ms", "cycles", "ms",
+              "cycles", "missed", "stop_statuses", "mode");
   std::size_t total_missed = 0;
+  std::uint64_t total_node_missed = 0;  // RobotStatus.missed_control_deadlines over the window
   std::int64_t total_missed_cycles = 0;
   double worst_gap_ms = 0.0, min_rate = 1e9;
   std::size_t robots = 0;
-  // Missed deadlines by 100 ms bin and robot: many robots missing in the same bin point at the
-  // machine (every process descheduled at once), a lone robot at that node.
+  // Missed deadlines by 100 ms bin and robot (from the statuses whose count rose): many robots
+  // missing in the same bin point at the machine (every process descheduled at once), a lone
+  // robot at that node.
   std::map<std::int64_t, std::size_t> robots_missing_in_bin;
   for (const auto& [key, record] : monitor.robots()) {
     const DeadlineFigures f = Deadlines(record.command_stamps_ns, from_ns, to_ns);
+    auto statuses = record.statuses;
+    std::sort(statuses.begin(), statuses.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
     std::vector<std::int64_t> bins;
-    for (std::int64_t t : f.missed_at_ns) bins.push_back((t - from_ns) / 100'000'000);
-    bins.erase(std::unique(bins.begin(), bins.end()), bins.end());
-    for (std::int64_t bin : bins) ++robots_missing_in_bin[bin];
     std::size_t protective = 0, statuses_in_window = 0;
-    std::uint64_t cycles_first = 0, cycles_last = 0;
+    std::uint64_t cycles_first = 0, cycles_last = 0, node_missed_first = 0, node_missed_last = 0;
     msgs::RobotMode last_mode = msgs::RobotMode::kStarting;
-    for (const auto& [stamp, status] : record.statuses) {
+    for (const auto& [stamp, status] : statuses) {
       if (stamp < from_ns || stamp > to_ns) continue;
-      if (statuses_in_window++ == 0) cycles_first = status.control_cycles;
+      if (statuses_in_window > 0 && status.missed_control_deadlines > node_missed_last)
+        bins.push_back((stamp - from_ns) / 100'000'000);
+      if (statuses_in_window++ == 0) {
+        cycles_first = status.control_cycles;
+        node_missed_first = status.missed_control_deadlines;
+      }
       cycles_last = status.control_cycles;
+      node_missed_last = status.missed_control_deadlines;
       if (status.mode == msgs::RobotMode::kProtectiveStop) ++protective;
       last_mode = status.mode;
     }
+    bins.erase(std::unique(bins.begin(), bins.end()), bins.end());
+    for (std::int64_t bin : bins) ++robots_missing_in_bin[bin];
     char name[32];
     std::snprintf(name, sizeof name, "%u-%u", key.first, key.second);
     char protective_text[32];
     std::snprintf(protective_text, sizeof protective_text, "%zu/%zu", protective, statuses_in_window);
-    std::printf("%-10s %9zu %9.2f %8zu %8lld %10.1f %12llu %15s %9s\n", name, f.commands, f.rate_hz,
-                f.missed_deadlines, static_cast<long long>(f.missed_cycles), f.max_gap_ms,
-                static_cast<unsigned long long>(cycles_last - cycles_first), protective_text,
-                ModeName(last_mode));
+    const std::uint64_t node_missed = node_missed_last - node_missed_first;
+    char command_columns[96] = "        -         -        -        -          -";
+    if (priorities.watch_commands)
+      std::snprintf(command_columns, sizeof command_columns, "%9zu %9.2f %8zu %8lld %10.1f", f.commands, f.rate_hz,
+                    f.missed_deadlines, static_cast<long long>(f.missed_cycles), f.max_gap_ms);
+    std::printf("%-10s %s %12llu %12llu %15s %9s\n", name, command_columns,
+                static_cast<unsigned long long>(cycles_last - cycles_first),
+                static_cast<unsigned long long>(node_missed), protective_text, ModeName(last_mode));
+    total_node_missed += node_missed;
     total_missed += f.missed_deadlines;
     total_missed_cycles += f.missed_cycles;
     worst_gap_ms = std::max(worst_gap_ms, f.max_gap_ms);
-    min_rate = std::min(min_rate, f.rate_hz);
+    min_rate = std::min(min_rate, priorities.watch_commands
+                                      ? f.rate_hz
+                                      : static_cast<double>(cycles_last - cycles_first) / window_s);
     ++robots;
   }
 
   const auto cpu_from = monitor.first_encoder_at(), cpu_to = monitor.last_encoder_at();
   const double cpu_window_s = std::chrono::duration<double>(cpu_to - cpu_from).count();
-  std::printf("\n%-34s %8s %10s %12s %18s\n", "process", "pid", "cpu_s", "%_of_1_core", "main_runq_wait_%");
+  std::printf("\n%-34s %8s %10s %12s %18s %12s\n", "process", "pid", "cpu_s", "%_of_1_core", "main_runq_wait_%",
+              "scheduling");
   double total_cpu_s = 0.0;
   std::map<std::string, std::pair<double, int>> by_kind;  // kind -> (cpu s, count)
   std::map<std::string, double> wait_by_kind;              // kind -> main-thread run-queue wait s
   for (const std::string& name : sampler.Names()) {
     const double cpu_s = sampler.CpuSeconds(name, cpu_from, cpu_to);
     const double wait_s = sampler.RunQueueWaitSeconds(name, cpu_from, cpu_to);
-    std::printf("%-34s %8d %10.2f %12.1f %18.1f\n", name.c_str(), sampler.PidOf(name), cpu_s,
-                100.0 * cpu_s / cpu_window_s, 100.0 * wait_s / cpu_window_s);
+    std::printf("%-34s %8d %10.2f %12.1f %18.1f %12s\n", name.c_str(), sampler.PidOf(name), cpu_s,
+                100.0 * cpu_s / cpu_window_s, 100.0 * wait_s / cpu_window_s,
+                sampler.Scheduling(name, cpu_from, cpu_to).c_str());
     total_cpu_s += cpu_s;
     auto& w = wait_by_kind[name.rfind("robot-node", 0) == 0 ? "robot-node (each)"
                            : name.rfind("perception", 0) == 0 ? "perception (each)"
@@ -483,9 +564,13 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
                   1e3 * summary.value("max_lag_s", 0.0),
                   summary.value("wheel_commands", nlohmann::json()).dump().c_str());
   }
-  std::printf("\n%zu robots: missed 100 Hz deadlines (command gap > 15 ms) %zu, control cycles missed %lld, "
-              "worst gap %.1f ms, lowest command rate %.2f Hz\n",
-              robots, total_missed, static_cast<long long>(total_missed_cycles), worst_gap_ms, min_rate);
+  std::printf("\n%zu robots: missed 100 Hz deadlines counted by the nodes themselves "
+              "(RobotStatus.missed_control_deadlines: a step > 15 ms after the previous) %llu; lowest control rate "
+              "%.2f Hz\n",
+              robots, static_cast<unsigned long long>(total_node_missed), min_rate);
+  if (priorities.watch_commands)
+    std::printf("seen from outside (command gap > 15 ms): %zu, control cycles missed %lld, worst gap %.1f ms\n",
+                total_missed, static_cast<long long>(total_missed_cycles), worst_gap_ms);
   std::size_t shared_bins = 0, lone_bins = 0;
   for (const auto& [bin, count] : robots_missing_in_bin) {
     if (count >= robots / 2) ++shared_bins;
@@ -495,7 +580,7 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
               "once, %zu with a single robot\n",
               robots_missing_in_bin.size(), shared_bins, lone_bins);
   std::printf("target (100 Hz, no missed deadline over the run): %s\n",
-              robots == 2u * teams && total_missed == 0 ? "met" : "MISSED");
+              robots == 2u * teams && total_missed == 0 && total_node_missed == 0 ? "met" : "MISSED");
   std::printf("logs and node configurations: %s\n", out_dir.c_str());
   return 0;
 }
@@ -509,10 +594,33 @@ int main(int argc, char** argv) {
   std::string kinect = "320x240";
   std::filesystem::path out_dir;
   Priorities priorities;
-  app.add_option("--nice-simulator", priorities.simulator_nice,
-                 "Experiment: nice value for the simulator's threads (negative needs CAP_SYS_NICE)");
-  app.add_option("--nice-nodes", priorities.node_nice, "Experiment: nice value for the robot nodes");
-  app.add_option("--nice-perception", priorities.perception_nice, "Experiment: nice value for the perception services");
+  app.add_option("--nice-perception", priorities.realtime.perception_nice, "Nice value of the perception services")
+      ->check(CLI::Range(-20, 19))
+      ->capture_default_str();
+  app.add_option("--nice-supervisors", priorities.realtime.supervisor_nice, "Nice value of the supervisors")
+      ->check(CLI::Range(-20, 19))
+      ->capture_default_str();
+  bool no_realtime_priority = false;
+  app.add_flag("--no-realtime-priority", no_realtime_priority,
+               "Children at normal scheduling (swarmcare run --no-realtime-priority)");
+  app.add_option("--rt-simulator", priorities.realtime.simulator, "SCHED_FIFO priority of the simulator (0: none)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
+  app.add_option("--rt-nodes", priorities.realtime.robot_node, "SCHED_FIFO priority of the robot nodes (0: none)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
+  app.add_option("--rt-perception", priorities.realtime.perception,
+                 "SCHED_FIFO priority of the perception services (0: none)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
+  app.add_flag("--watch-commands", priorities.watch_commands,
+               "Also receive every WheelCommand and count command gaps > 15 ms from outside (a check of the "
+               "nodes' own counts; ~0.2 cores more)");
+  app.add_option("--rt-monitor", priorities.monitor,
+                 "SCHED_FIFO priority of this benchmark's monitoring participant (0: normal; a starved monitor "
+                 "loses commands and reports gaps the nodes never had)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
   app.add_option("--teams", teams, "Teams (2 robots each)")->check(CLI::Range(1, 16));
   app.add_option("--duration", duration_s, "Simulated seconds (real time)")->check(CLI::Range(1.0, 3600.0));
   app.add_option("--kinect", kinect, "Depth frame size WxH");
@@ -520,6 +628,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(170, 179));
   app.add_option("--out", out_dir, "Folder for logs, configurations, summary.json (default: a temp folder)");
   CLI11_PARSE(app, argc, argv);
+  if (no_realtime_priority) priorities.realtime = launcher::RealtimePriorities::Off();
   try {
     return Run(teams, duration_s, kinect, domain, out_dir, priorities);
   } catch (const std::exception& e) {

@@ -3,6 +3,7 @@
 #include <dirent.h>
 #include <sched.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <sys/types.h>
 
 #include <cerrno>
@@ -10,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -33,15 +35,18 @@ void AddCommonOptions(CLI::App* app, CommonOptions* o) {
                   "SCHED_FIFO priority 1-99 for this process (0: normal scheduling); needs root or "
                   "CAP_SYS_NICE, else a warning and normal priority")
       ->check(CLI::Range(0, 99));
+  app->add_option("--nice", o->nice,
+                  "Nice value -20..19 for this process (0: unchanged); negative values need root or "
+                  "CAP_SYS_NICE, else a warning and normal priority")
+      ->check(CLI::Range(-20, 19));
 }
 
-RealtimePriorityResult ApplyRealtimePriority(int priority) {
+namespace {
+
+// Linux schedules threads, not processes: `set` runs for every thread that exists now (usually
+// only main), from /proc/self/task; threads created later inherit the creator's setting.
+RealtimePriorityResult ForEveryThread(const std::function<int(pid_t)>& set) {
   RealtimePriorityResult result;
-  if (priority == 0) return result;
-  sched_param param{};
-  param.sched_priority = priority;
-  // Linux sets the policy per thread: every thread that exists now (usually only main), from
-  // /proc/self/task; threads created later inherit the creator's policy.
   std::vector<pid_t> threads;
   if (DIR* dir = opendir("/proc/self/task")) {
     while (const dirent* entry = readdir(dir)) {
@@ -51,7 +56,7 @@ RealtimePriorityResult ApplyRealtimePriority(int priority) {
   }
   if (threads.empty()) threads.push_back(0);  // no /proc: the calling thread
   for (const pid_t tid : threads) {
-    if (sched_setscheduler(tid, SCHED_FIFO, &param) != 0) {
+    if (set(tid) != 0) {
       if (errno == ESRCH) continue;  // the thread ended meanwhile
       result.error = errno;
       return result;
@@ -62,17 +67,43 @@ RealtimePriorityResult ApplyRealtimePriority(int priority) {
   return result;
 }
 
-RealtimePriorityResult ApplySchedulingOptions(const CommonOptions& o) {
-  const RealtimePriorityResult result = ApplyRealtimePriority(o.realtime_priority);
-  if (result.applied) {
+}  // namespace
+
+RealtimePriorityResult ApplyRealtimePriority(int priority) {
+  if (priority == 0) return {};
+  sched_param param{};
+  param.sched_priority = priority;
+  return ForEveryThread([&](pid_t tid) { return sched_setscheduler(tid, SCHED_FIFO, &param); });
+}
+
+RealtimePriorityResult ApplyNice(int nice) {
+  if (nice == 0) return {};
+  return ForEveryThread(
+      [&](pid_t tid) { return setpriority(PRIO_PROCESS, static_cast<id_t>(tid), nice); });
+}
+
+bool ApplySchedulingOptions(const CommonOptions& o) {
+  bool all_applied = true;
+  const RealtimePriorityResult realtime = ApplyRealtimePriority(o.realtime_priority);
+  if (realtime.applied) {
     spdlog::info("real-time scheduling: SCHED_FIFO priority {}", o.realtime_priority);
-  } else if (result.error != 0) {
+  } else if (realtime.error != 0) {
+    all_applied = false;
     spdlog::warn("cannot use real-time scheduling (SCHED_FIFO priority {}): {}{}; continuing at "
                  "normal priority",
-                 o.realtime_priority, std::strerror(result.error),
-                 result.error == EPERM ? " (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO)" : "");
+                 o.realtime_priority, std::strerror(realtime.error),
+                 realtime.error == EPERM ? " (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO)" : "");
   }
-  return result;
+  const RealtimePriorityResult nice = ApplyNice(o.nice);
+  if (nice.applied) {
+    spdlog::info("scheduling: nice {}", o.nice);
+  } else if (nice.error != 0) {
+    all_applied = false;
+    spdlog::warn("cannot set nice {}: {}{}; continuing at normal priority", o.nice,
+                 std::strerror(nice.error),
+                 nice.error == EPERM || nice.error == EACCES ? " (needs root or CAP_SYS_NICE)" : "");
+  }
+  return all_applied;
 }
 
 void SetUpLogging(const std::string& process_name, const std::string& level) {

@@ -54,8 +54,9 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
   std::map<std::string, std::string> env;
   if (!o.dds_config.empty()) env["CYCLONEDDS_URI"] = o.dds_config;
   const std::string domain = std::to_string(o.domain_id);
-  auto with_priority = [&](std::vector<std::string> argv, int priority) {
+  auto with_priority = [&](std::vector<std::string> argv, int priority, int nice = 0) {
     if (!lockstep && priority != 0) argv.insert(argv.end(), {"--realtime-priority", std::to_string(priority)});
+    if (!lockstep && nice != 0) argv.insert(argv.end(), {"--nice", std::to_string(nice)});
     return argv;
   };
   auto child = [&](const std::string& name, std::vector<std::string> argv) {
@@ -79,7 +80,7 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
       std::vector<std::string> argv{o.executables.supervisor, "--config", file.string(), "--domain",
                                     domain, "--log-level", o.log_level};
       if (lockstep) argv.push_back("--lockstep");
-      start(child(plan.name, argv));
+      start(child(plan.name, with_priority(argv, 0, o.realtime_priorities.supervisor_nice)));
     }
   }
   for (const RobotPlan& plan : PlanNodes(setup, o.supervisor)) {
@@ -98,7 +99,8 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
                                      "--domain", domain, "--log-level", o.log_level};
       if (lockstep) pargv.push_back("--lockstep");
       pids["perception-" + id] =
-          group.Start(child("perception-" + id, with_priority(pargv, o.realtime_priorities.perception)));
+          group.Start(child("perception-" + id, with_priority(pargv, o.realtime_priorities.perception,
+                                                                o.realtime_priorities.perception_nice)));
     }
   }
   std::vector<std::string> sim_argv{o.executables.simulator, "--domain", domain, "--out",

@@ -23,6 +23,9 @@ struct CommonOptions {
   // --realtime-priority: SCHED_FIFO priority (1-99) the process asks for before it creates its
   // DDS participant (whose threads inherit it); 0: normal scheduling. See ApplySchedulingOptions.
   int realtime_priority = 0;
+  // --nice: nice value (-20..19) for every thread, for time-shared services that should run ahead
+  // of ordinary work (negative values need the same permission); 0: leave as is.
+  int nice = 0;
 };
 
 void AddCommonOptions(CLI::App* app, CommonOptions* options);
@@ -46,10 +49,15 @@ struct RealtimePriorityResult {
 // later inherit it). 0 does nothing and reports neither success nor error. Never throws.
 RealtimePriorityResult ApplyRealtimePriority(int priority);
 
-// Applies options.realtime_priority (if not 0) and logs the outcome: one info line, or, without
-// permission, one warning and the process continues at normal priority (never fails a service).
-// Returns the result for the caller's reports.
-RealtimePriorityResult ApplySchedulingOptions(const CommonOptions& options);
+// Sets the nice value of every thread of the calling process (threads created later inherit it).
+// 0 does nothing. Never throws; `applied` / `error` as for ApplyRealtimePriority (EACCES or EPERM
+// without permission for a negative value).
+RealtimePriorityResult ApplyNice(int nice);
+
+// Applies options.realtime_priority and options.nice (those not 0) and logs the outcome: one info
+// line each, or, without permission, one warning each and the process continues at normal
+// priority (never fails a service). Returns whether everything asked for was applied.
+bool ApplySchedulingOptions(const CommonOptions& options);
 
 // The process's DDS participant, on the chosen configuration (logged). Applies the scheduling
 // options first (ApplySchedulingOptions), so that the participant's threads (receive, timed

@@ -24,18 +24,22 @@ struct Executables {
   static Executables FromBuild();
 };
 
-// Scheduling of a real-time run's children by role: the SCHED_FIFO priority each child asks for
-// at start-up (--realtime-priority, services/common runtime.h): the simulator (the plant clock
-// every deadline hangs on) above the robot nodes (100 Hz control) above the perception services
-// (30 Hz frames); all of them above ordinary processes (builds, editors), which keep what the
-// kernel's RT throttling reserves (sched_rt_runtime_us: 5 % of each core). Without permission a
-// child logs one warning and runs at normal priority. 0: normal scheduling. Lockstep runs have no
-// deadlines and never ask for real-time scheduling.
+// Scheduling of a real-time run's children by role, which each child applies to itself at
+// start-up (--realtime-priority, --nice: services/common runtime.h). The simulator (the plant
+// clock every deadline hangs on) runs SCHED_FIFO above the robot nodes (100 Hz control); the
+// perception services (30 Hz frames) and supervisors (10 Hz) stay time-shared but at nice -10,
+// ahead of ordinary work (builds) without taking from the real-time budget: with perception at
+// SCHED_FIFO too the run's real-time share came to ~1.8 of 2 cores, the kernel's RT throttling
+// (sched_rt_runtime_us, 95 % of each core) cut in and every robot missed deadlines (bench/scale).
+// Without permission (root or CAP_SYS_NICE) a child logs one warning and runs at normal
+// priority. 0: leave as is. Lockstep runs have no deadlines and never ask for any of it.
 struct RealtimePriorities {
-  int simulator = 30;
-  int robot_node = 20;
-  int perception = 10;
-  static RealtimePriorities Off() { return {0, 0, 0}; }
+  int simulator = 30;        // SCHED_FIFO priority
+  int robot_node = 20;       // SCHED_FIFO priority
+  int perception = 0;        // SCHED_FIFO priority
+  int perception_nice = -10;
+  int supervisor_nice = -10;
+  static RealtimePriorities Off() { return {0, 0, 0, 0, 0}; }
 };
 
 struct ProcessRunOptions {
