@@ -303,6 +303,8 @@ TEST(LocalMinimumEscape, PicksTheFreeSideThenTheSlotsSide) {
   EXPECT_EQ(side_after_block({kFar, 0.36, 0.36, kFar}, 0.5), +1);
   EXPECT_EQ(side_after_block({kFar, 0.30, 0.40, kFar}, 0.0), +1);  // nearer on the right: left
   EXPECT_EQ(side_after_block({kFar, 0.40, 0.30, kFar}, 0.0), -1);
+  EXPECT_EQ(side_after_block({kFar, 0.34, 0.38, kFar}, 0.0), +1);  // within 5 cm: default, left
+  EXPECT_EQ(side_after_block({kFar, 0.38, 0.34, kFar}, 0.0), +1);
   p.escape.default_side = -1;
   EXPECT_EQ(side_after_block({kFar, 0.36, 0.36, kFar}, 0.0), -1);
 }

@@ -114,6 +114,7 @@ control::ControllerParams ToControllerParams(const RobotConfig& c) {
   p.escape.detour_speed_mps = e.detour_speed_mps();
   p.escape.leave_bearing_rad = e.leave_bearing_rad();
   p.escape.side_bearing_deadband_rad = e.side_bearing_deadband_rad();
+  p.escape.side_range_deadband_m = e.side_range_deadband_m();
   p.escape.side_memory_s = e.side_memory_s();
   p.escape.default_side = e.default_side() == LocalMinimumEscape::LEFT ? +1 : -1;
   p.escape.max_detour_s = e.max_detour_s();

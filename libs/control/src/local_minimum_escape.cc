@@ -69,7 +69,8 @@ int LocalMinimumEscape::ChooseSide(const EscapeInputs& in) const {
   if (std::abs(bearing) > params_.side_bearing_deadband_rad) return bearing > 0.0 ? +1 : -1;
   const double right_front = Range(in.obstacle_distance_m[1]);
   const double left_front = Range(in.obstacle_distance_m[2]);
-  if (right_front != left_front) return right_front < left_front ? +1 : -1;
+  if (std::abs(right_front - left_front) > params_.side_range_deadband_m)
+    return right_front < left_front ? +1 : -1;
   return params_.default_side;
 }
 
@@ -83,7 +84,14 @@ FollowingInputs LocalMinimumEscape::BoundaryFollowing(const EscapeInputs& in) {
   const double sigma = status_.side;
   const double side_range = Range(in.obstacle_distance_m[sigma > 0 ? 0 : 3]);
   double steering_rad = 0.0, speed_mps = 0.0;
-  if (FrontRange(in.obstacle_distance_m) < params_.front_clear_m) {
+  // Hysteresis: turn away in place until the front is clear of the braking band (front_clear_m);
+  // along the boundary only an obstacle nearer than the boundary distance itself (a concave
+  // corner) starts another turn, farther ones are left to τ1 and F1 (eq 8).
+  const double front_m = FrontRange(in.obstacle_distance_m);
+  const bool turn_away = status_.phase == EscapePhase::kTurnAway
+                             ? front_m < params_.front_clear_m
+                             : front_m < params_.wall_distance_m;
+  if (turn_away) {
     status_.phase = EscapePhase::kTurnAway;
     steering_rad = sigma * params_.turn_away_rad;
   } else {

@@ -19,11 +19,14 @@
 //   detour    pick a side σ (+1: turn left and keep the obstacle on the right, sensor 0; −1: the
 //             mirror, sensor 3): the side used within side_memory_s of the last detour, else the
 //             side whose side sensor is free if only one is, else the side of the slot's bearing
-//             (|e_θ| > side_bearing_deadband_rad), else the nearer front reading's far side, else
+//             (|e_θ| > side_bearing_deadband_rad), else the nearer front reading's far side
+//             (|d1 − d2| > side_range_deadband_m: sensor noise must not decide), else
 //             default_side. Then τ_u and F_u of eq 7 come from a boundary-following law; τ1, τ2,
 //             F1, F2 (eq 8), the reference model and its saturation (eq 7) and the wheel PI are
 //             unchanged, so the virtual forces keep the body off the obstacle exactly as before:
-//               turn away   min(d1, d2) < front_clear_m: e = σ·turn_away_rad, v = 0 (turn in place)
+//               turn away   at the start, until min(d1, d2) ≥ front_clear_m, and again when
+//                           min(d1, d2) < wall_distance_m (a concave corner ahead):
+//                           e = σ·turn_away_rad, v = 0 (turn in place)
 //               follow      else e = −σ·clamp(k_wall·(d_side − wall_distance_m), ±max_correction)
 //                           with d_side = +∞ (no echo, a convex corner) giving −σ·max_correction:
 //                           the robot arcs round the corner towards the boundary;

@@ -64,6 +64,7 @@ struct EscapeParams {
   // Leaving and side choice.
   double leave_bearing_rad = 0.35;       // slot within this of the heading, front free: leave
   double side_bearing_deadband_rad = 0.1;
+  double side_range_deadband_m = 0.05;   // front readings closer than this count as symmetric
   double side_memory_s = 10.0;           // a new detour this soon after the last keeps its side
   int default_side = +1;                 // +1: turn left (boundary on the right), −1: right
   double max_detour_s = 30.0;
