@@ -464,7 +464,7 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
   std::size_t total_missed = 0;
   std::uint64_t total_node_missed = 0;  // RobotStatus.missed_control_deadlines over the window
   std::int64_t total_missed_cycles = 0;
-  double worst_gap_ms = 0.0, min_rate = 1e9;
+  double worst_gap_ms = 0.0, min_rate = 1e9, max_rate = 0.0;
   std::size_t robots = 0;
   // Missed deadlines by 100 ms bin and robot (from the statuses whose count rose): many robots
   // missing in the same bin point at the machine (every process descheduled at once), a lone
@@ -510,9 +510,9 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
     total_missed += f.missed_deadlines;
     total_missed_cycles += f.missed_cycles;
     worst_gap_ms = std::max(worst_gap_ms, f.max_gap_ms);
-    min_rate = std::min(min_rate, priorities.watch_commands
-                                      ? f.rate_hz
-                                      : static_cast<double>(cycles_last - cycles_first) / window_s);
+    const double control_rate_hz = static_cast<double>(cycles_last - cycles_first) / window_s;
+    min_rate = std::min(min_rate, control_rate_hz);
+    max_rate = std::max(max_rate, control_rate_hz);
     ++robots;
   }
 
@@ -565,9 +565,10 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
                   summary.value("wheel_commands", nlohmann::json()).dump().c_str());
   }
   std::printf("\n%zu robots: missed 100 Hz deadlines counted by the nodes themselves "
-              "(RobotStatus.missed_control_deadlines: a step > 15 ms after the previous) %llu; lowest control rate "
-              "%.2f Hz\n",
-              robots, static_cast<unsigned long long>(total_node_missed), min_rate);
+              "(RobotStatus.missed_control_deadlines: a step > 15 ms after the previous) %llu; control rate "
+              "%.2f-%.2f Hz (control_cycles over the window; above 100 Hz: late samples got a step of their own "
+              "after a fallback step)\n",
+              robots, static_cast<unsigned long long>(total_node_missed), min_rate, max_rate);
   if (priorities.watch_commands)
     std::printf("seen from outside (command gap > 15 ms): %zu, control cycles missed %lld, worst gap %.1f ms\n",
                 total_missed, static_cast<long long>(total_missed_cycles), worst_gap_ms);

@@ -62,20 +62,31 @@ int RunLockstep(robot_node::RobotNodeCore& core, transport::Bus& bus) {
 int RunRealTime(robot_node::RobotNodeCore& core) {
   // Event-driven: a control step as soon as new encoder data of this robot arrives (100 Hz from
   // the drivers or the simulator; a teammate's encoders wake the reader too but do not step), and
-  // at the latest 15 ms after the previous step so stale inputs still lead to a stop.
+  // a fallback step 12.5 ms after the previous step's start when none came. The 100 Hz deadline
+  // (no step more than 15 ms after the previous: RobotStatus.missed_control_deadlines) is thus
+  // kept by this node's own clock, with 2.5 ms for its wake-up, whatever the jitter of its inputs;
+  // a fallback step runs the controller on the newest inputs there are (stale ones still lead to
+  // a protective stop well within the 150 ms target). A late sample still gets its own step when
+  // it arrives, so the command rate exceeds 100 Hz by the late samples only (bench/scale: with
+  // the fallback at 10 ms after the step's end the loop ran at 130 Hz; at 15 ms every sample more
+  // than 5 ms late was a missed deadline).
+  constexpr auto kFallbackAfter = services::kTickPeriod * 5 / 4;
+  std::uint64_t fallback_steps = 0;
   auto next = std::chrono::steady_clock::now();
   while (!services::StopRequested()) {
     const auto now = std::chrono::steady_clock::now();
     const auto wait = next > now ? next - now : std::chrono::nanoseconds(0);
     const bool data = core.trigger()->WaitForData(std::chrono::duration_cast<std::chrono::nanoseconds>(wait));
     const bool own_encoders = data && core.NewOwnEncoders(services::RealtimeNowNs());
-    if (!own_encoders && std::chrono::steady_clock::now() < next) continue;
+    const auto step_start = std::chrono::steady_clock::now();
+    if (!own_encoders && step_start < next) continue;
+    if (!own_encoders) ++fallback_steps;
     core.Step(services::RealtimeNowNs(), 0);
-    // Fallback 1.5 periods after the last step: a late encoder sample still gets its own step
-    // instead of a fallback step right before it (which ran the loop at 130 Hz, bench/scale),
-    // and stale inputs still lead to a stop well within the 150 ms target.
-    next = std::chrono::steady_clock::now() + services::kTickPeriod * 3 / 2;
+    next = step_start + kFallbackAfter;
   }
+  spdlog::info("real time: {} of {} control steps were fallback steps (no new encoder sample within "
+               "12.5 ms), {} missed 100 Hz deadlines",
+               fallback_steps, core.status().control_cycles, core.status().missed_control_deadlines);
   return kExitOk;
 }
 
@@ -87,7 +98,7 @@ int main(int argc, char** argv) {
   std::string node_config_path;
   std::optional<std::uint32_t> team, robot_id, leader;
   std::string role;
-  bool lockstep = false, allow_unstable = false;
+  bool lockstep = false, allow_unstable = false, forget_initial_pose = false;
   services::CommonOptions common;
   app.add_option("-c,--config", node_config_path, "Node configuration (.pbtxt, robot_node.proto)")
       ->required()
@@ -97,6 +108,9 @@ int main(int argc, char** argv) {
   app.add_option("--role", role, "Override role")->check(CLI::IsMember({"leader", "follower"}));
   app.add_option("--leader", leader, "Override leader_robot_id (followers)");
   app.add_flag("--lockstep", lockstep, "Run on the simulator's ticks (services/common lockstep.h)");
+  app.add_flag("--forget-initial-pose", forget_initial_pose,
+               "Ignore initial_x_m/y_m/heading: start from the first RFID fix (a node restarted "
+               "mid-run is not where the robot was docked)");
   app.add_flag("--allow-unstable-gains", allow_unstable,
                "Start even if the stability check calls the configured gains unstable");
   services::AddCommonOptions(&app, &common);
@@ -128,6 +142,7 @@ int main(int argc, char** argv) {
     robot = config::LoadRobotConfig(robot_path.string());
     settings = robot_node::MakeNodeSettings(node, robot, node_config_path);
     settings.lockstep = lockstep;
+    if (forget_initial_pose) settings.initial_pose.reset();
   } catch (const config::ConfigError& e) {
     spdlog::error("invalid configuration:\n{}", e.what());
     return kExitBadConfig;
