@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "paper_command.h"
 #include "run_command.h"
 #include "stability_command.h"
 
@@ -21,9 +22,18 @@ int main(int argc, char** argv) {
       "run",
       "Run a scenario as separate processes on this machine (simulator, per robot a robot node "
       "and a perception service; DDS on loopback) or, with --in-process, in this process. Stops "
-      "every child at the end, on Ctrl-C, or when one dies. Exit: 0 completed, 1 a process "
-      "failed, 2 bad input, 130 interrupted.");
+      "every child at the end, on Ctrl-C, or when one dies. Prints the run's metrics against the "
+      "scenario's pass criteria. Exit: 0 completed and passed, 1 a process failed, 2 bad input, "
+      "3 completed but a pass criterion failed, 130 interrupted.");
   swarmcare::cli::AddRunOptions(run_cmd, &run);
+  swarmcare::cli::PaperOptions paper;
+  CLI::App* paper_cmd = app.add_subcommand(
+      "paper",
+      "Run the paper's eight setups a-h, each as separate processes in lockstep (or "
+      "--in-process), print one summary table, write the Figure-10-style panel and per-setup "
+      "plots to the output folder. Exit: 0 every setup passed, 1 a run failed, 2 bad input, 3 a "
+      "setup failed a criterion, 130 interrupted.");
+  swarmcare::cli::AddPaperOptions(paper_cmd, &paper);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -32,5 +42,6 @@ int main(int argc, char** argv) {
   }
   if (stability_cmd->parsed()) return swarmcare::cli::RunStability(stability, std::cout, std::cerr);
   if (run_cmd->parsed()) return swarmcare::cli::RunRun(run, std::cout, std::cerr);
+  if (paper_cmd->parsed()) return swarmcare::cli::RunPaper(paper, std::cout, std::cerr);
   return 2;
 }

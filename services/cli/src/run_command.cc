@@ -8,7 +8,9 @@
 #include <ostream>
 
 #include "swarmcare/launcher/run.h"
+#include "swarmcare/report/report.h"
 #include "swarmcare/services/runtime.h"
+#include "swarmcare/simulator/app.h"
 
 namespace swarmcare::cli {
 
@@ -26,16 +28,60 @@ void PrintSummary(const std::filesystem::path& summary_path, std::ostream& out) 
   out << "setup " << s.value("setup", "?") << ", " << s.value("mode", "?") << ", seed "
       << s.value("seed", 0) << ": " << s.value("outcome", "?") << " after "
       << s.value("simulated_s", 0.0) << " s simulated\n";
-  out << "  team robot  collisions  min clearance [m]  min clearance to people [m]\n";
-  for (const auto& r : s.value("robots", nlohmann::json::array())) {
-    out << "  " << std::setw(4) << r.value("team_id", 0) << std::setw(6) << r.value("robot_id", 0)
-        << std::setw(12) << r.value("collisions", 0) << std::setw(19) << std::fixed
-        << std::setprecision(3) << r.value("min_clearance_m", NAN) << std::setw(29)
-        << r.value("min_people_clearance_m", NAN) << std::defaultfloat << "\n";
+}
+
+// The metrics table of every team of a run folder; with time_series, each team's CSV recomputed
+// from its recording (lossless JSON, so the same numbers the simulator measured).
+bool PrintEvaluation(const std::filesystem::path& dir, const RunOptions& o, std::ostream& out) {
+  const RunFolder folder = ReadRunFolder(dir);
+  for (const TeamResult& team : folder.teams) {
+    out << report::FormatRunTable(team.metrics);
+    out << "plot: " << team.trajectory_png.string() << "\n";
+    if (o.time_series) {
+      const scenario::SimulationSetup evaluation = simulator::EvaluationScenario(o.scenario);
+      const metrics::Recording recording = report::ReadRecordingJson(team.recording_json.string());
+      metrics::MetricsOptions options = evaluation.metrics_options;
+      options.keep_time_series = true;
+      const world::Scene scene(launcher::LoadSetup(o.scenario, o.teams).scene);
+      const metrics::RunMetrics again = metrics::ComputeMetrics(recording, scene, options);
+      std::filesystem::path csv = team.recording_json;
+      csv.replace_filename(team.recording_json.filename().string().substr(
+                               0, team.recording_json.filename().string().size() - std::string("recording.json").size()) +
+                           "time_series.csv");
+      report::WriteTimeSeriesCsv(csv.string(), recording, again);
+      out << "time series: " << csv.string() << "\n";
+    }
   }
+  return folder.passed;
 }
 
 }  // namespace
+
+RunFolder ReadRunFolder(const std::filesystem::path& dir) {
+  const std::filesystem::path summary_path = dir / "summary.json";
+  std::ifstream in(summary_path);
+  if (!in) throw std::runtime_error(summary_path.string() + ": cannot open");
+  nlohmann::json s;
+  try {
+    in >> s;
+    RunFolder folder;
+    folder.setup = s.at("setup").get<std::string>();
+    folder.outcome = s.at("outcome").get<std::string>();
+    folder.passed = s.at("passed").get<bool>();
+    for (const nlohmann::json& t : s.at("teams")) {
+      TeamResult team;
+      team.team_id = t.at("team_id").get<std::uint32_t>();
+      team.metrics = report::ReadRunMetricsJson((dir / t.at("metrics_json").get<std::string>()).string());
+      team.recording_json = std::filesystem::absolute(dir / t.at("recording_json").get<std::string>());
+      team.trajectory_png = std::filesystem::absolute(dir / t.at("trajectory_png").get<std::string>());
+      folder.teams.push_back(std::move(team));
+    }
+    if (folder.teams.empty()) throw std::runtime_error("no team was evaluated");
+    return folder;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(summary_path.string() + ": " + e.what());
+  }
+}
 
 void AddRunOptions(CLI::App* app, RunOptions* o) {
   app->add_option("--scenario", o->scenario,
@@ -62,6 +108,15 @@ void AddRunOptions(CLI::App* app, RunOptions* o) {
   app->add_flag("--no-realtime-priority", o->no_realtime_priority,
                 "Real-time mode: run every child at normal scheduling (default: SCHED_FIFO "
                 "simulator 30, robot nodes 20, perception 10 where permitted; launcher/run.h)");
+  app->add_flag("--time-series", o->time_series,
+                "Also write each team's time_series.csv (per sample: poses, modes, following "
+                "error, clearances, lateral deviation)");
+  app->footer(
+      "Results in --out: robots.csv, people.csv (ground truth), summary.json (outcome, "
+      "\"passed\"), per team metrics.json, trajectory.png, recording.json, logs/ and config/.\n"
+      "Exit status: 0 the run completed and every pass criterion of the scenario holds; 1 a "
+      "process failed or the run did not complete; 2 bad input; 3 the run completed but a pass "
+      "criterion failed; 130 interrupted.");
 }
 
 int RunRun(const RunOptions& o, std::ostream& out, std::ostream& err) {
@@ -79,15 +134,22 @@ int RunRun(const RunOptions& o, std::ostream& out, std::ostream& err) {
       if (o.seed) setup.seed = *o.seed;
       if (!o.mode.empty() && o.mode != "lockstep") {
         err << "swarmcare run: --in-process runs are lockstep only\n";
-        return 2;
+        return kRunBadInput;
       }
       setup.mode = simulator::SimulationMode::kLockstep;
+      const scenario::SimulationSetup evaluation = simulator::EvaluationScenario(o.scenario);
       launcher::InProcessRun run(setup);
       const simulator::RunResult result = run.Run();
       run.simulator().WriteResults(out_dir, result);
+      const bool completed = result.outcome == simulator::RunResult::Outcome::kCompleted;
+      simulator::WriteEvaluation(run.simulator(), completed, evaluation, out_dir, o.time_series);
       PrintSummary(out_dir / "summary.json", out);
+      RunOptions printed = o;
+      printed.time_series = false;  // written above with the run
+      const bool passed = PrintEvaluation(out_dir, printed, out);
       out << "results in " << out_dir.string() << "\n";
-      return 0;
+      if (!completed) return kRunFailed;
+      return passed ? kRunPassed : kRunCriteriaFailed;
     }
     launcher::ProcessRunOptions p;
     p.scenario = o.scenario;
@@ -105,13 +167,22 @@ int RunRun(const RunOptions& o, std::ostream& out, std::ostream& err) {
     const launcher::ProcessRunResult r = launcher::RunAsProcesses(p, services::StopRequested);
     for (const auto& e : r.exits) out << "  " << e.name << ": " << e.Describe() << "\n";
     if (!r.message.empty()) err << "swarmcare run: " << r.message << "\n";
-    if (!r.summary_path.empty()) PrintSummary(r.summary_path, out);
+    bool passed = false;
+    if (!r.summary_path.empty()) {
+      PrintSummary(r.summary_path, out);
+      try {
+        passed = PrintEvaluation(r.summary_path.parent_path(), o, out);
+      } catch (const std::exception& e) {
+        err << "swarmcare run: no evaluation: " << e.what() << "\n";
+      }
+    }
     out << "results and logs in " << out_dir.string() << "\n";
-    if (r.exit_code == 130) return 130;
-    return r.exit_code == 0 ? 0 : 1;
+    if (r.exit_code == kRunInterrupted) return kRunInterrupted;
+    if (r.exit_code != 0) return kRunFailed;
+    return passed ? kRunPassed : kRunCriteriaFailed;
   } catch (const std::exception& e) {
     err << "swarmcare run: " << e.what() << "\n";
-    return 2;
+    return kRunBadInput;
   }
 }
 
