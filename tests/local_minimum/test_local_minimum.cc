@@ -142,6 +142,45 @@ TEST(LocalMinimumSetups, SetupDWithThePrintedLawStallsInFrontOfTheTable) {
   EXPECT_EQ(o.metrics.collisions.size(), 0u);
 }
 
+// robot.proto's LocalMinimumEscape: the switch and the parameters reach control::EscapeParams,
+// the cross-field rules name the field.
+TEST(LocalMinimumConfig, TheSwitchAndTheRulesOfRobotProto) {
+  const config::RobotConfig shipped = config::LoadRobotConfig(config::DefaultRobotConfigPath());
+  const control::ControllerParams on = config::ToControllerParams(shipped);
+  EXPECT_EQ(on.escape.method, control::EscapeMethod::kBoundaryFollowing);
+  EXPECT_DOUBLE_EQ(on.escape.blocked_time_s, 0.5);
+  EXPECT_DOUBLE_EQ(on.escape.detour_speed_mps, 0.5);
+  EXPECT_EQ(on.escape.default_side, +1);
+  config::RobotConfig printed = shipped;
+  printed.mutable_local_minimum_escape()->set_method(config::LocalMinimumEscape::NONE);
+  EXPECT_EQ(config::ToControllerParams(printed).escape.method, control::EscapeMethod::kNone);
+  config::RobotConfig absent = shipped;  // no block: the schema's defaults, escape on
+  absent.clear_local_minimum_escape();
+  EXPECT_TRUE(config::ValidateRobotConfig(absent, "absent").empty());
+  EXPECT_EQ(config::ToControllerParams(absent).escape.method, control::EscapeMethod::kBoundaryFollowing);
+  EXPECT_EQ(config::ToControllerParams(absent).escape.default_side, +1);
+
+  auto first_problem = [](const config::RobotConfig& c) {
+    const auto problems = config::ValidateRobotConfig(c, "robot.pbtxt");
+    return problems.empty() ? std::string() : problems.front();
+  };
+  config::RobotConfig bad = shipped;
+  bad.mutable_local_minimum_escape()->set_wall_distance_m(0.9);  // beyond range_max_m = 0.8
+  EXPECT_NE(first_problem(bad).find("local_minimum_escape.wall_distance_m"), std::string::npos)
+      << first_problem(bad);
+  bad = shipped;
+  bad.mutable_local_minimum_escape()->set_front_clear_m(0.05);  // below d̄ = 0.1
+  EXPECT_NE(first_problem(bad).find("local_minimum_escape.front_clear_m"), std::string::npos);
+  bad = shipped;
+  bad.mutable_local_minimum_escape()->set_detour_speed_mps(1.0);  // above v_max = 0.8
+  EXPECT_NE(first_problem(bad).find("local_minimum_escape.detour_speed_mps"), std::string::npos);
+  bad = shipped;
+  bad.mutable_local_minimum_escape()->set_blocked_time_s(0.0);  // field rule: [0.1, 30]
+  EXPECT_NE(first_problem(bad).find("local_minimum_escape.blocked_time_s"), std::string::npos);
+  bad.mutable_local_minimum_escape()->set_method(config::LocalMinimumEscape::NONE);
+  EXPECT_NE(first_problem(bad), "");  // field rules hold whatever the switch says
+}
+
 void Print(const std::string& id, Law law, const Outcome& o) {
   const metrics::RunMetrics& m = o.metrics;
   std::printf("setup %s, %-7s law: %s\n", id.c_str(), LawName(law),
@@ -154,6 +193,10 @@ void Print(const std::string& id, Law law, const Outcome& o) {
                 rm.max_following_error_m, o.tail_following_error_m[r], rm.min_clearance_person_m,
                 rm.min_clearance_obstacles_m, rm.robot_caused_collisions, rm.other_contacts);
   }
+  for (const metrics::CollisionEvent& c : m.collisions)
+    std::printf("  collision: robot %d at %.2f s with %s %d (%.3f m deep, %s)\n", c.robot,
+                c.start_time_s, metrics::ContactKindName(c.what), c.what_index, c.max_penetration_m,
+                metrics::CollisionCauseName(c.cause));
 }
 
 // The full-length comparison (README); SWARMCARE_LOCAL_MINIMUM_SETUPS=a,b,... picks other setups
