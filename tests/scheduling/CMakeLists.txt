@@ -1,4 +1,4 @@
-# Real-time scheduling by role (issue 4, scale): the services' --realtime-priority option
+# Real-time scheduling by role (issue 4, scale): the services' --realtime-priority, --nice, --cpus
 # (services/common runtime.h) and the priorities the launcher gives each child (launcher/run.h).
 # No timing is measured here (bench/scale does that). DDS domain 172.
 add_executable(test_scheduling test_scheduling.cc)

@@ -1,7 +1,7 @@
-// Real-time scheduling by role (issue 4, "Speed: scale"): a service's --realtime-priority option
-// puts all its threads on SCHED_FIFO (and threads created later inherit it), without permission it
-// reports EPERM, logs one warning and the process carries on at normal priority; the launcher
-// gives each child of a real-time run its role's priority and none in lockstep.
+// Real-time scheduling by role (issue 4, "Speed: scale"): a service's --realtime-priority, --nice
+// and --cpus options set all its threads (and threads created later inherit them); without
+// permission it reports EPERM, logs one warning and the process carries on at normal priority;
+// the launcher gives each child of a real-time run its role's settings and none in lockstep.
 //
 // Everything that changes scheduling runs in a forked child, so the test process itself never
 // becomes real-time. No timing is asserted (bench/scale measures deadlines).
@@ -85,7 +85,7 @@ bool MayUseRealtimeScheduling() {
          }) == "";
 }
 
-TEST(RealtimePriorityOption, IsParsedWithTheCommonOptionsAndBoundedTo0To99) {
+TEST(SchedulingOptions, AreParsedWithTheCommonOptionsAndChecked) {
   auto parse = [](std::vector<std::string> args) {
     CLI::App app;
     services::CommonOptions options;
@@ -104,6 +104,35 @@ TEST(RealtimePriorityOption, IsParsedWithTheCommonOptionsAndBoundedTo0To99) {
   EXPECT_EQ(parse({"--nice", "-10"}).nice, -10);
   EXPECT_THROW(parse({"--nice", "-21"}), CLI::ValidationError);
   EXPECT_THROW(parse({"--nice", "20"}), CLI::ValidationError);
+  EXPECT_EQ(parse({"--cpus", "0-1,3"}).cpus, "0-1,3");
+  EXPECT_THROW(parse({"--cpus", "1-"}), CLI::ValidationError);
+}
+
+TEST(ParseCpuList, ReadsSinglesAndRangesAndRejectsTheRest) {
+  EXPECT_EQ(services::ParseCpuList("1"), std::vector<int>({1}));
+  EXPECT_EQ(services::ParseCpuList("0-2,5"), std::vector<int>({0, 1, 2, 5}));
+  for (const char* bad : {"", ",", "a", "1-", "-1", "2-1", "1,,2", "1.5", "0-99999"})
+    EXPECT_FALSE(services::ParseCpuList(bad).has_value()) << bad;
+}
+
+TEST(ApplyCpuAffinity, RestrictsEveryThreadAndNewThreadsInheritIt) {
+  ExpectChildReport(InChild([] {
+    cpu_set_t allowed;
+    if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return std::string("skip: no affinity here");
+    int first = -1;
+    for (int cpu = 0; cpu < CPU_SETSIZE && first < 0; ++cpu)
+      if (CPU_ISSET(cpu, &allowed)) first = cpu;
+    const services::RealtimePriorityResult r = services::ApplyCpuAffinity({first});
+    cpu_set_t late{};
+    std::thread thread([&] { sched_getaffinity(0, sizeof late, &late); });
+    thread.join();
+    cpu_set_t main_set{};
+    sched_getaffinity(0, sizeof main_set, &main_set);
+    if (!r.applied) return "not applied: error " + std::to_string(r.error);
+    if (CPU_COUNT(&main_set) != 1 || !CPU_ISSET(first, &main_set)) return std::string("main thread not on one CPU");
+    if (CPU_COUNT(&late) != 1 || !CPU_ISSET(first, &late)) return std::string("new thread not on that CPU");
+    return std::string();
+  }));
 }
 
 TEST(ApplyRealtimePriority, ZeroChangesNothingAndReportsNoError) {
@@ -247,12 +276,16 @@ TEST(LauncherPriorities, RealTimeRunGivesEachChildItsRolesPriority) {
   const bool privileged = MayUseRealtimeScheduling();
   std::atomic<bool> checked{false};
   std::map<std::string, std::optional<int>> arguments, nice_arguments;
+  std::map<std::string, std::string> cpu_arguments;
   std::map<std::string, std::string> policies;
   std::map<std::string, int> nice_values;
   o.on_started = [&](launcher::ProcessGroup&, const std::map<std::string, pid_t>& pids) {
     for (const auto& [name, pid] : pids) {
       arguments[name] = Argument(pid, "--realtime-priority");
       nice_arguments[name] = Argument(pid, "--nice");
+      const std::vector<std::string> args = CommandLine(pid);
+      const auto at = std::find(args.begin(), args.end(), "--cpus");
+      cpu_arguments[name] = at != args.end() && at + 1 != args.end() ? *(at + 1) : "";
     }
     // With permission each child switches itself at start-up, before its DDS participant.
     const auto give_up = std::chrono::steady_clock::now() + 60s;
@@ -298,6 +331,22 @@ TEST(LauncherPriorities, RealTimeRunGivesEachChildItsRolesPriority) {
     }
   }
   EXPECT_EQ(roles_seen, 5) << "simulator, 2 robot nodes, 2 perception services";
+  // The simulator on the last usable CPU, the robot nodes on the others, the rest anywhere.
+  cpu_set_t allowed;
+  ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
+  std::vector<int> cpus;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+    if (CPU_ISSET(cpu, &allowed)) cpus.push_back(cpu);
+  std::string others;
+  for (std::size_t i = 0; i + 1 < cpus.size(); ++i) others += (others.empty() ? "" : ",") + std::to_string(cpus[i]);
+  for (const auto& [name, list] : cpu_arguments) {
+    const std::string role = RoleOf(name);
+    if (cpus.size() < 2 || (role != "simulator" && role != "robot-node")) {
+      EXPECT_EQ(list, "") << name;
+    } else {
+      EXPECT_EQ(list, role == "simulator" ? std::to_string(cpus.back()) : others) << name;
+    }
+  }
 }
 
 TEST(LauncherPriorities, LockstepRunAndPrioritiesOffAskForNone) {
@@ -318,6 +367,7 @@ TEST(LauncherPriorities, LockstepRunAndPrioritiesOffAskForNone) {
       EXPECT_GT(args.size(), 3u) << where;
       EXPECT_EQ(std::count(args.begin(), args.end(), "--realtime-priority"), 0) << where;
       EXPECT_EQ(std::count(args.begin(), args.end(), "--nice"), 0) << where;
+      EXPECT_EQ(std::count(args.begin(), args.end(), "--cpus"), 0) << where;
     }
   }
 }

@@ -13,6 +13,7 @@
 #include <ctime>
 #include <functional>
 #include <stdexcept>
+#include <algorithm>
 #include <vector>
 
 #include "swarmcare/transport/cyclone_config.h"
@@ -39,6 +40,37 @@ void AddCommonOptions(CLI::App* app, CommonOptions* o) {
                   "Nice value -20..19 for this process (0: unchanged); negative values need root or "
                   "CAP_SYS_NICE, else a warning and normal priority")
       ->check(CLI::Range(-20, 19));
+  app->add_option("--cpus", o->cpus, "CPUs this process may run on, e.g. 1 or 0-2,4 (default: any)")
+      ->check([](const std::string& list) {
+        return ParseCpuList(list) ? std::string() : "not a CPU list: " + list;
+      });
+}
+
+std::optional<std::vector<int>> ParseCpuList(const std::string& list) {
+  std::vector<int> cpus;
+  std::size_t at = 0;
+  while (at < list.size()) {
+    const std::size_t end = std::min(list.find(',', at), list.size());
+    const std::string item = list.substr(at, end - at);
+    const std::size_t dash = item.find('-');
+    try {
+      std::size_t used = 0;
+      const int first = std::stoi(item.substr(0, dash), &used);
+      if (used != (dash == std::string::npos ? item.size() : dash)) return std::nullopt;
+      int last = first;
+      if (dash != std::string::npos) {
+        last = std::stoi(item.substr(dash + 1), &used);
+        if (used != item.size() - dash - 1) return std::nullopt;
+      }
+      if (first < 0 || last < first || last >= CPU_SETSIZE) return std::nullopt;
+      for (int cpu = first; cpu <= last; ++cpu) cpus.push_back(cpu);
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+    at = end + 1;
+  }
+  if (cpus.empty()) return std::nullopt;
+  return cpus;
 }
 
 namespace {
@@ -82,8 +114,26 @@ RealtimePriorityResult ApplyNice(int nice) {
       [&](pid_t tid) { return setpriority(PRIO_PROCESS, static_cast<id_t>(tid), nice); });
 }
 
+RealtimePriorityResult ApplyCpuAffinity(const std::vector<int>& cpus) {
+  if (cpus.empty()) return {};
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (const int cpu : cpus) CPU_SET(cpu, &set);
+  return ForEveryThread([&](pid_t tid) { return sched_setaffinity(tid, sizeof set, &set); });
+}
+
 bool ApplySchedulingOptions(const CommonOptions& o) {
   bool all_applied = true;
+  if (!o.cpus.empty()) {
+    const auto cpus = ParseCpuList(o.cpus);
+    const RealtimePriorityResult affinity = cpus ? ApplyCpuAffinity(*cpus) : RealtimePriorityResult{false, EINVAL, 0};
+    if (affinity.applied) {
+      spdlog::info("scheduling: CPUs {}", o.cpus);
+    } else {
+      all_applied = false;
+      spdlog::warn("cannot restrict to CPUs {}: {}; continuing on any CPU", o.cpus, std::strerror(affinity.error));
+    }
+  }
   const RealtimePriorityResult realtime = ApplyRealtimePriority(o.realtime_priority);
   if (realtime.applied) {
     spdlog::info("real-time scheduling: SCHED_FIFO priority {}", o.realtime_priority);

@@ -1,4 +1,5 @@
 #include <google/protobuf/text_format.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -54,11 +55,24 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
   std::map<std::string, std::string> env;
   if (!o.dds_config.empty()) env["CYCLONEDDS_URI"] = o.dds_config;
   const std::string domain = std::to_string(o.domain_id);
-  auto with_priority = [&](std::vector<std::string> argv, int priority, int nice = 0) {
+  auto with_priority = [&](std::vector<std::string> argv, int priority, int nice = 0,
+                           const std::string& cpus = {}) {
     if (!lockstep && priority != 0) argv.insert(argv.end(), {"--realtime-priority", std::to_string(priority)});
     if (!lockstep && nice != 0) argv.insert(argv.end(), {"--nice", std::to_string(nice)});
+    if (!lockstep && !cpus.empty()) argv.insert(argv.end(), {"--cpus", cpus});
     return argv;
   };
+  // Real time: the simulator on the last CPU the launcher may use, the robot nodes on the others.
+  std::string simulator_cpus, node_cpus;
+  cpu_set_t allowed;
+  if (!lockstep && o.realtime_priorities.split_cpus && sched_getaffinity(0, sizeof allowed, &allowed) == 0 &&
+      CPU_COUNT(&allowed) >= 2) {
+    for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+      if (!CPU_ISSET(cpu, &allowed)) continue;
+      if (!simulator_cpus.empty()) node_cpus += (node_cpus.empty() ? "" : ",") + simulator_cpus;
+      simulator_cpus = std::to_string(cpu);
+    }
+  }
   auto child = [&](const std::string& name, std::vector<std::string> argv) {
     return ChildSpec{name, std::move(argv), env, (o.out_dir / "logs" / (name + ".log")).string()};
   };
@@ -91,7 +105,7 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
                                   domain, "--log-level", o.log_level};
     if (lockstep) argv.push_back("--lockstep");
     pids["robot-node-" + id] =
-        group.Start(child("robot-node-" + id, with_priority(argv, o.realtime_priorities.robot_node)));
+        group.Start(child("robot-node-" + id, with_priority(argv, o.realtime_priorities.robot_node, 0, node_cpus)));
     if (plan.with_perception) {
       const auto perception_file = o.out_dir / "config" / ("perception-" + id + ".pbtxt");
       WriteText(perception_file, plan.perception, header);
@@ -113,7 +127,7 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
   }
   if (o.duration_s) sim_argv.insert(sim_argv.end(), {"--duration", std::to_string(*o.duration_s)});
   if (o.seed) sim_argv.insert(sim_argv.end(), {"--seed", std::to_string(*o.seed)});
-  const pid_t sim_pid = group.Start(child("simulator", with_priority(sim_argv, o.realtime_priorities.simulator)));
+  const pid_t sim_pid = group.Start(child("simulator", with_priority(sim_argv, o.realtime_priorities.simulator, 0, simulator_cpus)));
   pids["simulator"] = sim_pid;
   spdlog::info("started {} processes; logs in {}", pids.size(), (o.out_dir / "logs").string());
   if (o.on_started) o.on_started(group, pids);

@@ -10,7 +10,9 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "swarmcare/transport/dds_bus.h"
 
@@ -26,6 +28,8 @@ struct CommonOptions {
   // --nice: nice value (-20..19) for every thread, for time-shared services that should run ahead
   // of ordinary work (negative values need the same permission); 0: leave as is.
   int nice = 0;
+  // --cpus: the CPUs (a list like "1" or "0-2,4") every thread may run on; empty: any.
+  std::string cpus;
 };
 
 void AddCommonOptions(CLI::App* app, CommonOptions* options);
@@ -54,7 +58,14 @@ RealtimePriorityResult ApplyRealtimePriority(int priority);
 // without permission for a negative value).
 RealtimePriorityResult ApplyNice(int nice);
 
-// Applies options.realtime_priority and options.nice (those not 0) and logs the outcome: one info
+// The CPU numbers of a list like "1", "0-2,4"; nothing if it is not one (or names none).
+std::optional<std::vector<int>> ParseCpuList(const std::string& list);
+
+// Restricts every thread of the calling process (and those created later) to `cpus`. Never
+// throws; `applied` / `error` as for ApplyRealtimePriority (EINVAL: none of them usable).
+RealtimePriorityResult ApplyCpuAffinity(const std::vector<int>& cpus);
+
+// Applies options.realtime_priority, options.nice and options.cpus (those set) and logs the outcome: one info
 // line each, or, without permission, one warning each and the process continues at normal
 // priority (never fails a service). Returns whether everything asked for was applied.
 bool ApplySchedulingOptions(const CommonOptions& options);

@@ -31,15 +31,21 @@ struct Executables {
 // ahead of ordinary work (builds) without taking from the real-time budget: with perception at
 // SCHED_FIFO too the run's real-time share came to ~1.8 of 2 cores, the kernel's RT throttling
 // (sched_rt_runtime_us, 95 % of each core) cut in and every robot missed deadlines (bench/scale).
-// Without permission (root or CAP_SYS_NICE) a child logs one warning and runs at normal
-// priority. 0: leave as is. Lockstep runs have no deadlines and never ask for any of it.
+// With split_cpus (and at least two CPUs the launcher may use) the simulator runs on the last of
+// them and the robot nodes on the others (--cpus; perception and supervisors anywhere): real-time
+// threads stay on the CPU they last ran on, so unpinned they piled up on one CPU now and then,
+// reached the RT throttling limit there and stalled for tens of ms (229 missed deadlines in 60 s
+// unpinned, 25 pinned, bench/scale). Without permission (root or CAP_SYS_NICE) a child logs one
+// warning and runs at normal priority. 0: leave as is. Lockstep runs have no deadlines and never
+// ask for any of it.
 struct RealtimePriorities {
   int simulator = 30;        // SCHED_FIFO priority
   int robot_node = 20;       // SCHED_FIFO priority
   int perception = 0;        // SCHED_FIFO priority
   int perception_nice = -10;
   int supervisor_nice = -10;
-  static RealtimePriorities Off() { return {0, 0, 0, 0, 0}; }
+  bool split_cpus = true;
+  static RealtimePriorities Off() { return {0, 0, 0, 0, 0, false}; }
 };
 
 struct ProcessRunOptions {
