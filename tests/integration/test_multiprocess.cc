@@ -291,5 +291,57 @@ TEST(MultiProcess, ARobotNodeWithUnstableGainsRefusesToStart) {
   group.StopAll();
 }
 
+// Setup d of the paper (a low table across the person's path) as processes in lockstep (domain
+// 158): the simulator measures the run against d.pbtxt's pass criteria and says so in
+// summary.json; the criteria that hold today are asserted from its metrics.json, and the
+// trajectory plot is written and non-trivial (its colours are checked in tests/report).
+// Not asserted yet: max_mean_following_error_m (0.3 m). With the local-minimum escape the robots
+// get round the table but take the long way and rejoin late (measured 0.56 m, README); the test
+// prints it and checks that summary.json's verdict agrees with the criteria.
+TEST(MultiProcess, PaperSetupDGetsRoundTheTableSafely) {
+  ProcessRunOptions o;
+  o.domain_id = 158;
+  o.scenario = "built-in:d";
+  o.out_dir = OutDir("paper-d");
+  const ProcessRunResult r = RunAsProcesses(o);
+  ASSERT_EQ(r.exit_code, 0) << r.message << "\n" << Logs(o.out_dir);
+  const nlohmann::json s = Summary(r);
+  EXPECT_EQ(s["outcome"], "completed");
+  ASSERT_EQ(s["teams"].size(), 1u) << s.dump(2);
+  const nlohmann::json& team = s["teams"][0];
+  std::ifstream in(o.out_dir / team["metrics_json"].get<std::string>());
+  nlohmann::json metrics;
+  in >> metrics;
+  std::map<std::string, nlohmann::json> criteria;
+  bool all_passed = true;
+  for (const auto& c : metrics["criteria"]) {
+    criteria[c["name"].get<std::string>()] = c;
+    all_passed = all_passed && c["passed"].get<bool>();
+  }
+  for (const char* name : {"max_robot_caused_collisions", "min_clearance_to_person_m",
+                           "min_clearance_to_obstacles_m", "max_protective_stop_reaction_s"}) {
+    ASSERT_TRUE(criteria.count(name)) << name << " missing from d.pbtxt's criteria";
+    EXPECT_TRUE(criteria[name]["passed"].get<bool>()) << criteria[name].dump();
+  }
+  ASSERT_TRUE(criteria.count("max_mean_following_error_m"));
+  std::printf("setup d: mean following error %.3f m (limit %.1f m)\n",
+              criteria["max_mean_following_error_m"]["measured"].get<double>(),
+              criteria["max_mean_following_error_m"]["limit"].get<double>());
+  EXPECT_EQ(metrics["passed"].get<bool>(), all_passed);
+  EXPECT_EQ(s["passed"], metrics["passed"]);
+  EXPECT_EQ(team["passed"], metrics["passed"]);
+  // The robots got past the table (x in [2.2, 2.8]; the person comes from x = 7.5): each was
+  // beyond it at some time.
+  const Csv robots = Csv::Read(o.out_dir / "robots.csv");
+  const int id = robots.Col("robot_id"), x = robots.Col("x_m");
+  std::map<double, double> min_x;
+  for (const auto& row : robots.rows)
+    min_x[row[id]] = min_x.count(row[id]) ? std::min(min_x[row[id]], row[x]) : row[x];
+  ASSERT_EQ(min_x.size(), 2u);
+  for (const auto& [robot, beyond] : min_x) EXPECT_LT(beyond, 2.2) << "robot " << robot;
+  EXPECT_GT(std::filesystem::file_size(o.out_dir / team["trajectory_png"].get<std::string>()), 10000u);
+  EXPECT_GT(std::filesystem::file_size(o.out_dir / team["recording_json"].get<std::string>()), 10000u);
+}
+
 }  // namespace
 }  // namespace swarmcare::launcher
