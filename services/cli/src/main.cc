@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "batch_command.h"
 #include "paper_command.h"
 #include "run_command.h"
 #include "stability_command.h"
@@ -34,6 +35,15 @@ int main(int argc, char** argv) {
       "plots to the output folder. Exit: 0 every setup passed, 1 a run failed, 2 bad input, 3 a "
       "setup failed a criterion, 130 interrupted.");
   swarmcare::cli::AddPaperOptions(paper_cmd, &paper);
+  swarmcare::cli::BatchOptions batch;
+  CLI::App* batch_cmd = app.add_subcommand(
+      "batch",
+      "Run N seeds of a scenario or scenario family in this process (lockstep, in-process bus, "
+      "all cores), show progress on stderr, print summary statistics and the worst seeds with "
+      "the command that replays each as a multi-process run, write <out>/batch.json. Exit: 0 "
+      "every run passed its criteria, 1 a run failed or could not run, 2 bad input, 130 "
+      "interrupted.");
+  swarmcare::cli::AddBatchOptions(batch_cmd, &batch);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -43,5 +53,6 @@ int main(int argc, char** argv) {
   if (stability_cmd->parsed()) return swarmcare::cli::RunStability(stability, std::cout, std::cerr);
   if (run_cmd->parsed()) return swarmcare::cli::RunRun(run, std::cout, std::cerr);
   if (paper_cmd->parsed()) return swarmcare::cli::RunPaper(paper, std::cout, std::cerr);
+  if (batch_cmd->parsed()) return swarmcare::cli::RunBatch(batch, std::cout, std::cerr);
   return 2;
 }
