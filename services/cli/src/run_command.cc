@@ -106,8 +106,9 @@ void AddRunOptions(CLI::App* app, RunOptions* o) {
   app->add_flag("--in-process", o->in_process,
                 "Run in this process (lockstep, in-process bus) instead of as separate processes");
   app->add_flag("--no-realtime-priority", o->no_realtime_priority,
-                "Real-time mode: run every child at normal scheduling (default: SCHED_FIFO "
-                "simulator 30, robot nodes 20, perception 10 where permitted; launcher/run.h)");
+                "Real-time mode: run every child at normal scheduling (default, where permitted: "
+                "simulator SCHED_FIFO 30 on the last CPU, robot nodes SCHED_FIFO 20 on the others, "
+                "perception and supervisors nice -10; launcher/run.h)");
   app->add_flag("--time-series", o->time_series,
                 "Also write each team's time_series.csv (per sample: poses, modes, following "
                 "error, clearances, lateral deviation)");
