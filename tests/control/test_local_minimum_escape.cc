@@ -254,11 +254,11 @@ TEST(LocalMinimumEscape, EntersAfterBlockedTimeTurnsAwayAndLeavesWhenTheWayIsOpe
   blocked.printed.f_u_n = 16.0;
   blocked.obstacle_distance_m = {kFar, 0.36, 0.36, kFar};  // symmetric: τ1 = τ2 = 0
   blocked.reference_speed_mps = 0.0;
-  for (int k = 0; k < 99; ++k) {
+  for (int k = 0; k < 49; ++k) {
     EXPECT_EQ(escape.Step(blocked).f_u_n, 16.0);
     ASSERT_FALSE(escape.status().detouring()) << "step " << k;
   }
-  const FollowingInputs turn = escape.Step(blocked);  // the 100th step: 1.0 s
+  const FollowingInputs turn = escape.Step(blocked);  // the 50th step: blocked_time_s = 0.5 s
   ASSERT_TRUE(escape.status().detouring());
   EXPECT_EQ(escape.status().phase, EscapePhase::kTurnAway);
   EXPECT_EQ(escape.status().side, +1);  // symmetric, slot dead ahead: default side, left
@@ -271,7 +271,7 @@ TEST(LocalMinimumEscape, EntersAfterBlockedTimeTurnsAwayAndLeavesWhenTheWayIsOpe
   const FollowingInputs follow = escape.Step(along);
   EXPECT_EQ(escape.status().phase, EscapePhase::kFollow);
   EXPECT_NEAR(follow.tau_u_nm, -6.0 * 0.6, 1e-12);  // 8·(0.5 − 0.4) = 0.8 → clamped at 0.6, towards it
-  EXPECT_NEAR(follow.f_u_n, 20.0 * 0.3 * std::cos(0.6), 1e-12);
+  EXPECT_NEAR(follow.f_u_n, 20.0 * 0.5 * std::cos(0.6), 1e-12);  // C_v·detour speed·cos e
 
   EscapeInputs open = along;  // the slot in view, nothing ahead
   open.printed.slot_bearing_rad = 0.2;
@@ -334,7 +334,7 @@ TEST(LocalMinimumEscape, GivesUpAfterMaxDetourAndWaitsForTheSlotToMove) {
   in.printed.slot_distance_m = 2.0;
   in.target.slot = {5.0, 0.0};
   in.obstacle_distance_m = {kFar, 0.36, 0.36, kFar};
-  for (int k = 0; k < 100 + 200; ++k) escape.Step(in);  // 1 s blocked + 2 s detour
+  for (int k = 0; k < 50 + 200; ++k) escape.Step(in);  // 0.5 s blocked + 2 s detour
   EXPECT_FALSE(escape.status().detouring());
   EXPECT_EQ(escape.status().detours_given_up, 1);
   for (int k = 0; k < 500; ++k) escape.Step(in);  // still blocked, slot still there: wait

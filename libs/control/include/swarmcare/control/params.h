@@ -52,7 +52,7 @@ struct EscapeParams {
   // Blocked: obstacle ahead, slot farther than min_slot_distance_m, v_d·cos e_θ below
   // blocked_speed_mps for blocked_time_s.
   double blocked_speed_mps = 0.05;
-  double blocked_time_s = 1.0;
+  double blocked_time_s = 0.5;
   double min_slot_distance_m = 0.3;
   // Boundary following.
   double front_clear_m = 0.6;            // min(d1, d2) below this: turn away in place
@@ -60,7 +60,7 @@ struct EscapeParams {
   double wall_gain_rad_per_m = 8.0;      // steering per metre of side-range error
   double max_correction_rad = 0.6;       // steering limit; also the corner arc's steering
   double turn_away_rad = 0.8;            // steering while turning away in place
-  double detour_speed_mps = 0.3;
+  double detour_speed_mps = 0.5;
   // Leaving and side choice.
   double leave_bearing_rad = 0.35;       // slot within this of the heading, front free: leave
   double side_bearing_deadband_rad = 0.1;
