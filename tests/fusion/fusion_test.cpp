@@ -122,6 +122,33 @@ TEST(SectorFusion, StaleOrBadSourcesAreDroppedAndNoneMeansInvalid) {
   for (const FusedRange& f : out) EXPECT_FALSE(f.valid);
 }
 
+TEST(SectorFusion, AnObstacleTooCloseForTheKinectIsCoveredByTheProximitySensor) {
+  SectorFusion fusion;  // kinect_min_range_m 0.6
+  const perception::EgoMotion ego{0.0, 0.0, true};
+  const PerceptionResult blind = KinectResult(0.99, SectorStatus::kNoData, 0.0);
+  // A wall 0.3 m ahead: no valid pixel, the proximity sensors see it.
+  FusedRanges out = fusion.Fuse(1.0, AllProximity(0.3, 0.995), &blind, ego);
+  for (int i : {1, 2}) {
+    const FusedRange& r = out[static_cast<std::size_t>(i)];
+    EXPECT_FALSE(r.kinect_fresh) << i;
+    EXPECT_TRUE(r.kinect_covered) << i;
+    EXPECT_TRUE(r.valid) << i;
+    EXPECT_EQ(r.source, RangeSource::kProximity) << i;
+    EXPECT_DOUBLE_EQ(r.range_m, 0.3) << i;
+  }
+  // Nothing near the proximity sensors: a blind Kinect is not covered (a failed camera, or a
+  // view it cannot resolve).
+  SectorFusion fresh;
+  out = fresh.Fuse(1.0, AllProximity(kInf, 0.995), &blind, ego);
+  EXPECT_FALSE(out[1].kinect_covered);
+  out = fresh.Fuse(1.0, AllProximity(0.7, 0.995), &blind, ego);
+  EXPECT_FALSE(out[1].kinect_covered);
+  // A fresh Kinect view is covered as it is.
+  const PerceptionResult seeing = KinectResult(0.99, SectorStatus::kObstacle, 1.2);
+  out = fresh.Fuse(1.0, AllProximity(kInf, 0.995), &seeing, ego);
+  EXPECT_TRUE(out[2].kinect_covered);
+}
+
 TEST(SectorFusion, NothingInRangeIsValidAndClear) {
   SectorFusion fusion;
   PerceptionResult kinect = KinectResult(0.99, SectorStatus::kClear, 0.0);

@@ -29,6 +29,7 @@ std::optional<std::string> SectorFusionSettings::Validate() const {
   if (auto e = CheckRange("proximity_max_age_s", proximity_max_age_s, 0.0, 5.0, true)) return e;
   if (auto e = CheckRange("kinect_max_age_s", kinect_max_age_s, 0.0, 5.0, true)) return e;
   if (auto e = CheckRange("max_future_s", max_future_s, 0.0, 1.0, false)) return e;
+  if (auto e = CheckRange("kinect_min_range_m", kinect_min_range_m, 0.0, 10.0, true)) return e;
   if (auto e = CheckRange("proximity_clear_range_m", proximity_clear_range_m, 0.0,
                           std::numeric_limits<double>::infinity(), true))
     return e;
@@ -62,8 +63,9 @@ FusedRanges SectorFusion::Fuse(double now_s, const ProximityRanges& proximity,
                                const perception::EgoMotion& ego) {
   FusedRanges fused;
   const bool ego_ok = ego.valid && std::isfinite(ego.forward_speed_mps) && std::isfinite(ego.yaw_rate_radps);
-  const bool kinect_frame_fresh = kinect != nullptr && kinect->ok() &&
-                                  Fresh(now_s, kinect->stamp_s, settings_.kinect_max_age_s, settings_.max_future_s);
+  const bool kinect_recent =
+      kinect != nullptr && Fresh(now_s, kinect->stamp_s, settings_.kinect_max_age_s, settings_.max_future_s);
+  const bool kinect_frame_fresh = kinect_recent && kinect->ok();
 
   for (int i = 0; i < kProximitySensorCount; ++i) {
     const std::size_t index = static_cast<std::size_t>(i);
@@ -102,6 +104,10 @@ FusedRanges SectorFusion::Fuse(double now_s, const ProximityRanges& proximity,
 
     const double infinity = std::numeric_limits<double>::infinity();
     const double proximity_range_m = out.proximity_fresh ? (reading_clear ? infinity : reading.range_m) : infinity;
+    // Blind: a recent frame without valid pixels here (or rejected whole: everything too close).
+    const bool kinect_blind =
+        kinect_recent && (!kinect->ok() || kinect->proximity_sectors[index].status == perception::SectorStatus::kNoData);
+    out.kinect_covered = out.kinect_fresh || (kinect_blind && proximity_range_m < settings_.kinect_min_range_m);
     const double kinect_range_m =
         out.kinect_fresh && sector->status == perception::SectorStatus::kObstacle ? sector->range_m : infinity;
 

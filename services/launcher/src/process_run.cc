@@ -104,17 +104,15 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
     std::vector<std::string> argv{o.executables.robot_node, "--config", node_file.string(), "--domain",
                                   domain, "--log-level", o.log_level};
     if (lockstep) argv.push_back("--lockstep");
-    pids["robot-node-" + id] =
-        group.Start(child("robot-node-" + id, with_priority(argv, o.realtime_priorities.robot_node, 0, node_cpus)));
+    start(child("robot-node-" + id, with_priority(argv, o.realtime_priorities.robot_node, 0, node_cpus)));
     if (plan.with_perception) {
       const auto perception_file = o.out_dir / "config" / ("perception-" + id + ".pbtxt");
       WriteText(perception_file, plan.perception, header);
       std::vector<std::string> pargv{o.executables.perception, "--config", perception_file.string(),
                                      "--domain", domain, "--log-level", o.log_level};
       if (lockstep) pargv.push_back("--lockstep");
-      pids["perception-" + id] =
-          group.Start(child("perception-" + id, with_priority(pargv, o.realtime_priorities.perception,
-                                                                o.realtime_priorities.perception_nice)));
+      start(child("perception-" + id, with_priority(pargv, o.realtime_priorities.perception,
+                                                    o.realtime_priorities.perception_nice)));
     }
   }
   std::vector<std::string> sim_argv{o.executables.simulator, "--domain", domain, "--out",
@@ -153,6 +151,10 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
       const bool restart = pids.count(it->first) != 0;
       spdlog::info("{} {}", restart ? "restarting" : "starting", it->first);
       it->second.append_log = restart;
+      // A restarted robot node is not where the robot was docked: it starts from its RFID fixes.
+      if (restart && it->first.rfind("robot-node-", 0) == 0 &&
+          std::find(it->second.argv.begin(), it->second.argv.end(), "--forget-initial-pose") == it->second.argv.end())
+        it->second.argv.push_back("--forget-initial-pose");
       pids[it->first] = group.Start(it->second);
       started_again[i] = true;
     }

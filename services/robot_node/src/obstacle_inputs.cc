@@ -66,7 +66,8 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
     out.distance_m[i] = fused[i].valid ? fused[i].range_m : 0.0;  // invalid: treated as touching
   }
   out.approach_rate_mps = {fused[1].approach_rate_mps, fused[2].approach_rate_mps};
-  out.kinect_fresh = fused[1].kinect_fresh && fused[2].kinect_fresh;
+  // Front sectors seen by the Kinect, or too close for it and seen by their proximity sensor.
+  out.kinect_fresh = fused[1].kinect_covered && fused[2].kinect_covered;
   return out;
 }
 
@@ -86,6 +87,21 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
                      body_radius_m))
       return true;
   return false;
+}
+
+double ObstacleInputs::LateralClearance(std::int64_t now_ns, double max_age_s, bool left,
+                                        double ahead_m) const {
+  double clearance = std::numeric_limits<double>::infinity();
+  if (scan_stamp_ns_ < 0 || static_cast<double>(now_ns - scan_stamp_ns_) * 1e-9 > max_age_s) return clearance;
+  for (std::size_t s = 0; s < scan_.range_m.size(); ++s) {
+    if (scan_.status[s] != msgs::SectorStatus::kObstacle) continue;
+    const double angle = scan_.first_sector_start_rad + (static_cast<double>(s) + 0.5) * scan_.sector_width_rad;
+    // Fine-sector ranges are from the camera's floor projection, which sits on the centre line.
+    const double ahead = scan_.range_m[s] * std::cos(angle), lateral = scan_.range_m[s] * std::sin(angle);
+    if (ahead < 0.0 || ahead > ahead_m || (lateral > 0.0) != left) continue;
+    clearance = std::min(clearance, std::abs(lateral));
+  }
+  return clearance;
 }
 
 }  // namespace swarmcare::robot_node

@@ -428,6 +428,7 @@ transport::ReaderBase* RobotNodeCore::MissingInput(std::uint64_t tick) {
 }
 
 std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
+                                                           const std::array<double, 4>& obstacle_distance_m,
                                                            msgs::StopReason* stale_reason) {
   const Pose2D me = pose_filter_.estimate().pose;
   if (role_ == Role::kUnassigned) return std::nullopt;  // RoleProblem stopped the robot already
@@ -437,14 +438,52 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
       return std::nullopt;
     }
     const Pose2D leader{leader_.x_m, leader_.y_m, leader_.heading_rad};
-    // A column slot (straight behind) is taken along the leader's trail, like the leader takes
-    // the person's: the follower walks where the leader drove and does not swing round at
-    // corners. Other slots (wedge, line abreast) are rigid offsets in the leader's frame.
-    if (slot_offset_m_.y == 0.0 && slot_offset_m_.x < 0.0)
-      if (const auto on_trail = leader_trail_.PointBehind(-slot_offset_m_.x))
-        return control::FollowTarget{on_trail->position, on_trail->heading_rad, leader_.linear_speed_mps};
-    return control::FollowTarget{control::SlotAtOffset(leader, slot_offset_m_),
-                                 leader_.heading_rad, leader_.linear_speed_mps};
+    // Slots are taken along the leader's trail: the point -x behind the leader on the path it
+    // drove, shifted sideways by y across that path. A column follower (y = 0) walks where the
+    // leader drove and does not swing round at corners; a wedge or line-abreast follower keeps
+    // its lateral place beside the leader's path. Formation squeeze: in a passage narrower than
+    // the formation (a doorway, a corridor) the sideways shift shrinks to what the robot's own
+    // sensors leave on that side — the nearest obstacle the Kinect sees within 1.2 m ahead, or
+    // its side proximity sensor (d_3 left, d_0 right; eq 8) — minus body radius and a margin, so
+    // the follower moves in towards the path the leader found free and spreads out again after.
+    const Vec2 offset = slot_offset_m_;
+    double lateral_m = offset.y;
+    auto squeezed = [&](const control::Trail::Point& at) {
+      if (offset.y == 0.0) return 0.0;
+      const bool left = offset.y > 0.0;
+      constexpr double kAheadM = 1.2, kMarginM = 0.1;
+      const ProximityMount& side_sensor = settings_.controller.proximity[left ? 3 : 0];
+      const double side_m = std::min(
+          obstacles_.LateralClearance(now_ns, settings_.max_obstacle_age_s, left, kAheadM),
+          std::abs(side_sensor.y_m) + obstacle_distance_m[left ? 3 : 0]);
+      const double room_m = side_m - settings_.body_radius_m - kMarginM;  // < 0: move in
+      // The robot's own place across the trail (positive: on the slot's side).
+      const Vec2 normal{-std::sin(at.heading_rad), std::cos(at.heading_rad)};
+      const double own_side_m = std::copysign(1.0, offset.y) * ((Vec2{me.x_m, me.y_m} - at.position).x * normal.x +
+                                                                (Vec2{me.x_m, me.y_m} - at.position).y * normal.y);
+      double allowed_m = std::clamp(own_side_m + room_m, 0.0, std::abs(offset.y));
+      // The camera loses a door frame from view just before passing it (field of view +-28.5
+      // deg): spread out again only slowly, so the squeeze holds while the frame goes by.
+      constexpr double kSpreadRateMps = 0.15;
+      if (squeeze_stamp_ns_ >= 0)
+        allowed_m = std::min(allowed_m, squeeze_allowed_m_ + kSpreadRateMps * Seconds(now_ns - squeeze_stamp_ns_));
+      squeeze_allowed_m_ = allowed_m;
+      squeeze_stamp_ns_ = now_ns;
+      return std::copysign(allowed_m, offset.y);
+    };
+    if (offset.x <= 0.0) {
+      std::optional<control::Trail::Point> on_trail;
+      if (offset.x < 0.0) on_trail = leader_trail_.PointBehind(-offset.x);
+      else if (leader_trail_.length_m() > 0.05) on_trail = leader_trail_.PointBehind(0.0);
+      if (on_trail) {
+        const double h = on_trail->heading_rad;
+        lateral_m = squeezed(*on_trail);
+        const Vec2 slot = on_trail->position + lateral_m * Vec2{-std::sin(h), std::cos(h)};
+        return control::FollowTarget{slot, h, leader_.linear_speed_mps};
+      }
+    }
+    return control::FollowTarget{control::SlotAtOffset(leader, {offset.x, lateral_m}), leader_.heading_rad,
+                                 leader_.linear_speed_mps};
   }
   if (!Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s)) {
     *stale_reason = msgs::StopReason::kTargetStale;
@@ -512,7 +551,7 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
     reason = msgs::StopReason::kObstacleDataStale;
   }
   std::optional<control::FollowTarget> target;
-  if (reason == msgs::StopReason::kNone) target = Target(now_ns, &reason);
+  if (reason == msgs::StopReason::kNone) target = Target(now_ns, obstacles.distance_m, &reason);
   bool person_close = false;
   if (reason == msgs::StopReason::kNone) {
     if (PersonTooClose(now_ns)) last_person_close_ns_ = now_ns;

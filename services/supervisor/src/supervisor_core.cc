@@ -78,6 +78,15 @@ void SupervisorCore::TakeInputs(std::int64_t now_ns) {
     if (s.data.team_id != settings_.team_id || it == robots_.end()) continue;
     it->second.status = s.data;
     it->second.status_arrival_ns = arrival(s.data.stamp_ns);
+    // Unfit to lead: faulty, or its own pose or obstacle data stale — once it has started (a
+    // robot still starting up waits for the simulation or its drivers; nothing is known against
+    // it yet).
+    const bool unfit = s.data.mode != msgs::RobotMode::kStarting &&
+                       (s.data.health == msgs::RobotHealth::kFault ||
+                        s.data.stop_reason == msgs::StopReason::kPoseStale ||
+                        s.data.stop_reason == msgs::StopReason::kObstacleDataStale);
+    if (!unfit) it->second.unhealthy_since_ns = -1;
+    else if (it->second.unhealthy_since_ns < 0) it->second.unhealthy_since_ns = arrival(s.data.stamp_ns);
     if (s.data.role_supervisor_id != 0) highest_epoch_ = std::max(highest_epoch_, s.data.role_epoch);
   }
   for (auto& s : person_reader_->Take()) {
@@ -171,11 +180,10 @@ bool SupervisorCore::Alive(std::uint32_t robot_id, std::int64_t now_ns) const {
 bool SupervisorCore::HealthyToLead(std::uint32_t robot_id, std::int64_t now_ns) const {
   if (!Alive(robot_id, now_ns)) return false;
   const RobotTrack& t = robots_.at(robot_id);
-  if (!t.status || Age(t.status_arrival_ns, now_ns) > settings_.thresholds.max_status_age_s)
-    return true;  // alive; nothing known against it
-  const msgs::RobotStatus& s = *t.status;
-  return s.health != msgs::RobotHealth::kFault && s.stop_reason != msgs::StopReason::kPoseStale &&
-         s.stop_reason != msgs::StopReason::kObstacleDataStale;
+  if (t.unhealthy_since_ns < 0) return true;
+  // The current leader keeps the lead through a short spell of stale inputs.
+  const bool leads = assignment_.leader_robot_id == robot_id;
+  return leads && Age(t.unhealthy_since_ns, now_ns) < settings_.leader_unhealthy_grace_s;
 }
 
 std::optional<double> SupervisorCore::DistanceToPerson(std::uint32_t robot_id, std::int64_t now_ns) const {
@@ -270,9 +278,11 @@ void SupervisorCore::PublishHealth(std::int64_t now_ns) {
                                               settings_.leader_following_distance_m);
       } else if (slot.role == msgs::RobotRole::kFollower && leader) {
         const Vec2 offset{slot.slot_offset_x_m, slot.slot_offset_y_m};
-        // Column slots lie on the leader's trail (as the robot node steers), others are rigid.
-        if (offset.y == 0.0 && offset.x < 0.0)
-          if (const auto p = leader->trail.PointBehind(-offset.x)) target = p->position;
+        // Slots lie on the leader's trail, shifted sideways across it (as the robot node steers,
+        // robot_node_core.cc Target(); without its squeeze in narrow passages).
+        if (offset.x <= 0.0)
+          if (const auto p = leader->trail.PointBehind(-offset.x))
+            target = p->position + offset.y * Vec2{-std::sin(p->heading_rad), std::cos(p->heading_rad)};
         if (!target)
           target = control::SlotAtOffset({leader->pose->x_m, leader->pose->y_m, leader->pose->heading_rad},
                                          offset);

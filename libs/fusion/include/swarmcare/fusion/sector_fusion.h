@@ -57,6 +57,11 @@ struct SectorFusionSettings {
   double max_future_s = 0.005;        // [0, 1]
   // Proximity readings at or beyond this are "no echo" (some drivers report their maximum).
   double proximity_clear_range_m = std::numeric_limits<double>::infinity();  // > 0
+  // The Kinect sees nothing nearer than its minimum range (0.5 m for a Kinect v1; a little more
+  // here, for the pixels that fall out first): a sector without valid pixels while its proximity
+  // sensor has an echo nearer than this is covered — too close for the camera, seen by the
+  // proximity sensor — not a failed camera (FusedRange::kinect_covered). > 0.
+  double kinect_min_range_m = 0.6;
   bool use_compensated_rate = true;
   ProximityLayout proximity_layout = PaperProximityLayout(0.15);  // for the ego term of ḋ
   // Proximity ḋ filter: PARAMETERS.md's 20 ms low-pass at the 50 Hz proximity rate.
@@ -76,6 +81,10 @@ struct FusedRange {
   double approach_rate_compensated_mps = std::numeric_limits<double>::quiet_NaN();
   bool proximity_fresh = false;
   bool kinect_fresh = false;
+  // kinect_fresh, or a recent Kinect frame has no valid pixels in this sector (or was rejected
+  // whole) while the fresh proximity reading is nearer than kinect_min_range_m (the camera's
+  // blind zone).
+  bool kinect_covered = false;
 };
 
 using FusedRanges = std::array<FusedRange, kProximitySensorCount>;

@@ -39,6 +39,12 @@ class ObstacleInputs {
   bool MovingObstacleWithin(std::int64_t now_ns, double max_age_s, double distance_m,
                             double speed_mps, double body_radius_m) const;
 
+  // Of what the Kinect's fine sectors see up to `ahead_m` ahead on one side (left: y > 0), the
+  // smallest lateral distance from the robot's centre line: the room a side slot has in a narrow
+  // passage (a door frame ahead, the wall of a corridor). +inf when nothing is seen there or the
+  // scan is older than max_age_s.
+  double LateralClearance(std::int64_t now_ns, double max_age_s, bool left, double ahead_m) const;
+
  private:
   fusion::SectorFusion fusion_;
   fusion::ProximityRanges proximity_;

@@ -106,7 +106,9 @@ class RobotNodeCore {
   msgs::StopReason RoleProblem(std::int64_t now_ns) const;
   void FillStatusDetails(std::int64_t now_ns, const FusedObstacles& obstacles);
 
-  std::optional<control::FollowTarget> Target(std::int64_t now_ns, msgs::StopReason* stale_reason);
+  // `obstacle_distance_m`: the fused d_i (eq 8), for squeezing a side slot in narrow passages.
+  std::optional<control::FollowTarget> Target(std::int64_t now_ns, const std::array<double, 4>& obstacle_distance_m,
+                                              msgs::StopReason* stale_reason);
   bool PersonTooClose(std::int64_t now_ns) const;
   void Publish(std::int64_t now_ns, std::uint64_t tick, const control::ControlOutputs& out,
                bool braking);
@@ -154,6 +156,8 @@ class RobotNodeCore {
   msgs::RoleAssignment assignment_;        // epoch 0: none
   std::int64_t assignment_received_ns_ = -1;
   std::int64_t unconfirmed_since_ns_ = -1;  // >= 0: stalled; waits for a newer assignment
+  double squeeze_allowed_m_ = 0.0;          // formation squeeze: the side shift allowed last step
+  std::int64_t squeeze_stamp_ns_ = -1;
 
   msgs::RobotStatus status_;
   control::ControlOutputs last_control_;

@@ -28,6 +28,7 @@ struct SupervisorSettings {
   double assignment_refresh_s = 0.2;
   double health_period_s = 0.1;
   formation::LeaderPolicyParams leader_policy;
+  double leader_unhealthy_grace_s = 1.0;
   HealthThresholds thresholds;
   // Lockstep simulation: the assignment is fixed before tick 1 (robot_ids order, first leads) and
   // never changes (a silent robot stalls the simulation rather than dying); ages are in simulated

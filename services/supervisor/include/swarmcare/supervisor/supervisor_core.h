@@ -68,6 +68,7 @@ class SupervisorCore {
     std::optional<msgs::RobotStatus> status;
     std::int64_t status_arrival_ns = -1;
     control::Trail trail;  // for column slots along the leader's trail
+    std::int64_t unhealthy_since_ns = -1;  // reports stale inputs since (-1: healthy)
   };
   struct PeerTrack {
     msgs::SupervisorHeartbeat heartbeat;
