@@ -70,12 +70,12 @@ TEST(BatchEvaluateTeam, StrictCriterionFailsTheRun) {
   EXPECT_EQ(m.FirstFailure(), "min_clearance_to_person_m");
 }
 
-TEST(BatchEvaluateTeam, RejectsAMissingTeamAnEmptyRecordingAndAnotherTeamSize) {
+// (An empty recording cannot be made through the public API: the simulator records the start
+// state when it is built.)
+TEST(BatchEvaluateTeam, RejectsAMissingTeamAndAnotherTeamSize) {
   const scenario::LoadedScenario loaded = scenario::BuiltIn("a");
   simulator::SimulationSetup setup = simulator::FromScenario(loaded);
   setup.duration_s = 0.5;
-  launcher::InProcessRun not_run(setup);
-  EXPECT_THROW(simulator::EvaluateTeam(not_run.simulator(), 0, loaded), std::invalid_argument);
   launcher::InProcessRun run(setup);
   run.Run();
   EXPECT_THROW(simulator::EvaluateTeam(run.simulator(), 1, loaded), std::out_of_range);
