@@ -459,8 +459,7 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
       const double room_m = side_m - settings_.body_radius_m - kMarginM;  // < 0: move in
       // The robot's own place across the trail (positive: on the slot's side).
       const Vec2 normal{-std::sin(at.heading_rad), std::cos(at.heading_rad)};
-      const double own_side_m = std::copysign(1.0, offset.y) * ((Vec2{me.x_m, me.y_m} - at.position).x * normal.x +
-                                                                (Vec2{me.x_m, me.y_m} - at.position).y * normal.y);
+      const double own_side_m = std::copysign(1.0, offset.y) * Dot(Vec2{me.x_m, me.y_m} - at.position, normal);
       double allowed_m = std::clamp(own_side_m + room_m, 0.0, std::abs(offset.y));
       // The camera loses a door frame from view just before passing it (field of view +-28.5
       // deg): spread out again only slowly, so the squeeze holds while the frame goes by.
