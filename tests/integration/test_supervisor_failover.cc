@@ -387,7 +387,8 @@ TEST(SupervisorFailover, AStoppedLeaderComesBackAsAFollowerAndNeverActsOnItsOldR
     }
   ASSERT_NE(replaced, nullptr) << Logs(h.options.out_dir);
   EXPECT_LE(Seconds(replaced->at - stopped), 1.0);
-  // After SIGCONT robot 1 rejoins as a follower under a newer epoch.
+  // After SIGCONT robot 1 rejoins as a follower under a newer epoch (and, on rejoin probation,
+  // is not handed the lead back before the run ends).
   const msgs::RoleAssignment final_roles = h.monitor.Current(1);
   EXPECT_GT(final_roles.epoch, replaced->assignment.epoch);
   EXPECT_NE(final_roles.leader_robot_id, victim);
@@ -401,7 +402,9 @@ TEST(SupervisorFailover, AStoppedLeaderComesBackAsAFollowerAndNeverActsOnItsOldR
     if (s.status.robot_id != victim || s.at < replaced->at) continue;
     ++statuses_after;
     const bool driving = s.status.mode == msgs::RobotMode::kFollowing || s.status.mode == msgs::RobotMode::kAvoiding;
-    if (s.status.role == msgs::RobotRole::kLeader && driving) ++acting_as_old_leader;
+    // Its old role: leader under an epoch older than the replacement's.
+    if (s.status.role == msgs::RobotRole::kLeader && s.status.role_epoch < replaced->assignment.epoch && driving)
+      ++acting_as_old_leader;
     reported_follower |= s.status.role == msgs::RobotRole::kFollower && s.status.role_epoch > replaced->assignment.epoch;
   }
   EXPECT_GT(statuses_after, 0);

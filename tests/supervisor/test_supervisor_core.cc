@@ -159,6 +159,43 @@ TEST(Supervisor, ADeadLeaderIsReplacedWithinTheLeaseAndRejoinsAsAFollower) {
   EXPECT_TRUE(EpochsStrictlyGrowPerSupervisorAndNeverRepeatAcrossThem(team.seen));
 }
 
+TEST(Supervisor, ARobotBackFromTheDeadMayNotLeadDuringItsProbationUnlessNobodyElseCan) {
+  transport::InProcessBus bus;
+  Team team(bus);
+  SupervisorSettings settings = Settings();
+  settings.rejoin_probation_s = 5.0;
+  SupervisorCore sup(bus, settings);
+  std::int64_t t = 0;
+  Advance(team, {&sup}, t, 2000);
+  ASSERT_EQ(team.current.leader_robot_id, 1u);
+  team.alive.erase(1);  // SIGSTOP
+  Advance(team, {&sup}, t, t + 1200);
+  ASSERT_EQ(team.current.leader_robot_id, 2u);
+  // SIGCONT: robot 1 is still 1.5 m nearer the person than the new leader (beyond the 1 m margin).
+  team.x_m[2] = 0.5;
+  team.alive.insert(1);
+  const std::int64_t back_ms = t;
+  Advance(team, {&sup}, t, back_ms + 4900);  // hysteresis alone would hand it back after 3 s
+  EXPECT_EQ(team.current.leader_robot_id, 2u);
+  bool follower = false;
+  for (const auto& slot : team.current.slots) follower |= slot.robot_id == 1u && slot.role == msgs::RobotRole::kFollower;
+  EXPECT_TRUE(follower);
+  // After the probation (plus the 3 s hold) the policy applies again.
+  Advance(team, {&sup}, t, back_ms + 5000 + 3200);
+  EXPECT_EQ(team.current.leader_robot_id, 1u);
+
+  // On probation but the only live robot: it leads rather than nobody.
+  team.alive.erase(1);
+  Advance(team, {&sup}, t, t + 1000);
+  ASSERT_NE(team.current.leader_robot_id, 1u);
+  team.alive.insert(1);
+  team.alive.erase(2);
+  team.alive.erase(3);
+  Advance(team, {&sup}, t, t + 1000);
+  EXPECT_EQ(team.current.leader_robot_id, 1u);
+  EXPECT_TRUE(EpochsStrictlyGrowPerSupervisorAndNeverRepeatAcrossThem(team.seen));
+}
+
 TEST(Supervisor, LeaderHysteresisKeepsTheRoleUntilAnotherIsClearlyCloserForTheHoldTime) {
   transport::InProcessBus bus;
   Team team(bus);

@@ -34,6 +34,7 @@ SupervisorSettings MakeSupervisorSettings(const config::SupervisorConfig& c, con
   s.leader_policy.switch_margin_m = c.leader_switch_margin_m();
   s.leader_policy.switch_hold_s = c.leader_switch_hold_s();
   s.leader_unhealthy_grace_s = c.leader_unhealthy_grace_s();
+  s.rejoin_probation_s = c.rejoin_probation_s();
   s.thresholds.max_slot_error_m = c.max_slot_error_m();
   s.thresholds.max_leader_to_person_m = c.max_leader_to_person_m();
   s.thresholds.max_input_age_s = c.max_input_age_s();

@@ -68,8 +68,11 @@ void SupervisorCore::TakeInputs(std::int64_t now_ns) {
   for (auto& s : pose_reader_->Take()) {
     auto it = robots_.find(s.data.robot_id);
     if (s.data.team_id != settings_.team_id || it == robots_.end() || !FinitePose(s.data)) continue;
+    const std::int64_t arrived_ns = arrival(s.data.stamp_ns);
+    if (it->second.pose_arrival_ns >= 0 && Age(it->second.pose_arrival_ns, arrived_ns) > settings_.robot_lease_s)
+      it->second.returned_ns = arrived_ns;
     it->second.pose = s.data;
-    it->second.pose_arrival_ns = arrival(s.data.stamp_ns);
+    it->second.pose_arrival_ns = arrived_ns;
     it->second.trail.Add({s.data.x_m, s.data.y_m});
     if (lockstep) sim_now_ns_ = std::max(sim_now_ns_, s.data.stamp_ns);
   }
@@ -186,6 +189,11 @@ bool SupervisorCore::HealthyToLead(std::uint32_t robot_id, std::int64_t now_ns) 
   return leads && Age(t.unhealthy_since_ns, now_ns) < settings_.leader_unhealthy_grace_s;
 }
 
+bool SupervisorCore::OnProbation(std::uint32_t robot_id, std::int64_t now_ns) const {
+  const RobotTrack& t = robots_.at(robot_id);
+  return t.returned_ns >= 0 && Age(t.returned_ns, now_ns) < settings_.rejoin_probation_s;
+}
+
 std::optional<double> SupervisorCore::DistanceToPerson(std::uint32_t robot_id, std::int64_t now_ns) const {
   const RobotTrack& t = robots_.at(robot_id);
   if (!t.pose || !person_ || Age(person_arrival_ns_, now_ns) > 2.0) return std::nullopt;
@@ -202,9 +210,15 @@ msgs::RoleAssignment SupervisorCore::Desired(std::int64_t now_ns) {
     a.leader_robot_id = settings_.robot_ids.front();
     followers.assign(settings_.robot_ids.begin() + 1, settings_.robot_ids.end());
   } else {
+    // Robots on rejoin probation lead only when nobody else can.
     std::vector<formation::LeaderCandidate> candidates;
-    for (std::uint32_t id : settings_.robot_ids)
+    bool anyone_off_probation = false;
+    for (std::uint32_t id : settings_.robot_ids) {
       candidates.push_back({id, HealthyToLead(id, now_ns), DistanceToPerson(id, now_ns)});
+      anyone_off_probation |= candidates.back().healthy && !OnProbation(id, now_ns);
+    }
+    if (anyone_off_probation)
+      for (formation::LeaderCandidate& c : candidates) c.healthy = c.healthy && !OnProbation(c.robot_id, now_ns);
     const bool base_has_leader =
         std::any_of(base.slots.begin(), base.slots.end(),
                     [&](const msgs::SlotAssignment& s) { return s.robot_id == base.leader_robot_id; });

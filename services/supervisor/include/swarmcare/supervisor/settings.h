@@ -29,6 +29,7 @@ struct SupervisorSettings {
   double health_period_s = 0.1;
   formation::LeaderPolicyParams leader_policy;
   double leader_unhealthy_grace_s = 1.0;
+  double rejoin_probation_s = 15.0;
   HealthThresholds thresholds;
   // Lockstep simulation: the assignment is fixed before tick 1 (robot_ids order, first leads) and
   // never changes (a silent robot stalls the simulation rather than dying); ages are in simulated

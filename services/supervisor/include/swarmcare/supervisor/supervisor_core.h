@@ -69,6 +69,7 @@ class SupervisorCore {
     std::int64_t status_arrival_ns = -1;
     control::Trail trail;  // for column slots along the leader's trail
     std::int64_t unhealthy_since_ns = -1;  // reports stale inputs since (-1: healthy)
+    std::int64_t returned_ns = -1;  // alive again after its lease expired, since (-1: never died)
   };
   struct PeerTrack {
     msgs::SupervisorHeartbeat heartbeat;
@@ -81,6 +82,7 @@ class SupervisorCore {
   void StepDown(const std::string& why);
   bool Alive(std::uint32_t robot_id, std::int64_t now_ns) const;
   bool HealthyToLead(std::uint32_t robot_id, std::int64_t now_ns) const;
+  bool OnProbation(std::uint32_t robot_id, std::int64_t now_ns) const;  // rejoin_probation_s
   std::optional<double> DistanceToPerson(std::uint32_t robot_id, std::int64_t now_ns) const;
   // The assignment the team should have now (leader 0: none possible, keep the current one).
   msgs::RoleAssignment Desired(std::int64_t now_ns);
