@@ -81,6 +81,29 @@ TEST(Trail, PointBehindFollowsThePathAroundACorner) {
   EXPECT_FALSE(trail.PointBehind(3.5));
 }
 
+TEST(Trail, NearestDistanceBehindProjectsOntoThePathWithinTheGivenPart) {
+  Trail trail;
+  for (int i = 0; i <= 100; ++i) trail.Add({0.02 * i, 0.0});  // 2 m east
+  for (int i = 1; i <= 50; ++i) trail.Add({2.0, 0.02 * i});   // then 1 m north
+  // Beside the first leg, 0.3 m off it at x = 0.7: 2.3 m behind the newest point.
+  auto d = trail.NearestDistanceBehind({0.7, -0.3}, 0.0, 10.0);
+  ASSERT_TRUE(d);
+  EXPECT_NEAR(*d, 2.3, 1e-9);
+  // Beside the second leg.
+  d = trail.NearestDistanceBehind({2.4, 0.6}, 0.0, 10.0);
+  ASSERT_TRUE(d);
+  EXPECT_NEAR(*d, 0.4, 1e-9);
+  // Limited to [1.0, 1.2] m behind: the nearest allowed point is 1.0 m behind (the corner).
+  d = trail.NearestDistanceBehind({0.7, -0.3}, 1.0, 1.2);
+  ASSERT_TRUE(d);
+  EXPECT_NEAR(*d, 1.2, 1e-9);
+  d = trail.NearestDistanceBehind({2.4, 0.6}, 1.0, 1.2);
+  ASSERT_TRUE(d);
+  EXPECT_NEAR(*d, 1.0, 1e-9);
+  EXPECT_FALSE(trail.NearestDistanceBehind({0.0, 0.0}, 5.0, 6.0));  // beyond the trail
+  EXPECT_FALSE(Trail().NearestDistanceBehind({0.0, 0.0}, 0.0, 1.0));
+}
+
 TEST(Trail, KeepsItsMaximumLength) {
   Trail trail(5.0, 0.02);
   for (int i = 0; i <= 1000; ++i) trail.Add({0.05 * i, 0.0});

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "swarmcare/formation/filing.h"
 #include "swarmcare/formation/leader_policy.h"
 #include "swarmcare/formation/slots.h"
 
@@ -85,6 +86,51 @@ TEST(LeaderPolicy, AHealthyLeaderKeepsTheRoleUntilAnotherIsClearlyCloserForTheHo
   EXPECT_EQ(policy.Choose(13.0, 1, {C(1, true, 2.5), C(2, true, 1.0)}), 1u);
   EXPECT_EQ(policy.Choose(15.9, 1, {C(1, true, 2.5), C(2, true, 1.0)}), 1u);
   EXPECT_EQ(policy.Choose(16.0, 1, {C(1, true, 2.5), C(2, true, 1.0)}), 2u);
+}
+
+// Filing: the wedge of four followers (spacing 0.6 m) becomes a column of 0.6 m steps, depth first.
+TEST(FilingPlan, AWedgeFilesIntoAColumnDepthFirstThenSideAndNoTwoFollowersEverComeClose) {
+  const auto wedge = FollowerSlotOffsets(Shape::kWedge, 4, 0.6);
+  const FilingPlan plan(wedge);
+  EXPECT_NEAR(plan.column_spacing_m(), 0.6, 1e-12);
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(plan.column_depth_m(i), 0.6 * static_cast<double>(i + 1), 1e-12);
+  // Depth phase: the last follower drops from 1.039 to 2.4 m; then the widest side offset, 0.6 m.
+  EXPECT_NEAR(plan.full_progress_m(), (2.4 - 0.6 * std::cos(M_PI / 6) * 2) + 0.6, 1e-9);
+  // 2 * 0.6 side offsets + 2 * (0.2 body + 0.1 margin).
+  EXPECT_NEAR(plan.needed_width_m(0.2, 0.1), 1.8, 1e-12);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(plan.OffsetAt(i, 0.0).x, wedge[i].x, 1e-12);
+    EXPECT_NEAR(plan.OffsetAt(i, 0.0).y, wedge[i].y, 1e-12);
+    EXPECT_NEAR(plan.OffsetAt(i, plan.full_progress_m()).x, -plan.column_depth_m(i), 1e-12);
+    EXPECT_NEAR(plan.OffsetAt(i, plan.full_progress_m()).y, 0.0, 1e-12);
+    EXPECT_NEAR(plan.OffsetAt(i, 1e9).x, -plan.column_depth_m(i), 1e-12);  // clamped
+  }
+  // Until every depth is reached nobody moves sideways.
+  EXPECT_NEAR(plan.OffsetAt(0, 1.0).y, wedge[0].y, 1e-12);
+  // Along the whole way every two followers stay at least 0.5 m apart (bodies of 0.4 m).
+  double closest_m = 1e9;
+  for (double p = 0.0; p <= plan.full_progress_m(); p += 0.01)
+    for (std::size_t i = 0; i < 4; ++i)
+      for (std::size_t j = i + 1; j < 4; ++j) {
+        const Vec2 a = plan.OffsetAt(i, p), b = plan.OffsetAt(j, p);
+        closest_m = std::min(closest_m, std::hypot(a.x - b.x, a.y - b.y));
+      }
+  EXPECT_GE(closest_m, 0.5);
+}
+
+TEST(FilingPlan, AColumnHasNothingToDoAndLineAbreastFilesBehindTheLeader) {
+  const FilingPlan column(FollowerSlotOffsets(Shape::kColumn, 3, 0.8));
+  EXPECT_NEAR(column.full_progress_m(), 0.0, 1e-12);
+  EXPECT_NEAR(column.OffsetAt(2, 0.0).x, -2.4, 1e-12);
+  const FilingPlan abreast(FollowerSlotOffsets(Shape::kLineAbreast, 2, 1.0));
+  EXPECT_NEAR(abreast.OffsetAt(0, 0.0).y, 1.0, 1e-12);
+  EXPECT_NEAR(abreast.OffsetAt(1, abreast.full_progress_m()).x, -2.0, 1e-12);
+  // Degenerate offsets (a corrupt assignment would have been dropped; still no crash).
+  const FilingPlan tight({{0.0, 0.0}});
+  EXPECT_NEAR(tight.column_spacing_m(), FilingPlan::kMinColumnSpacingM, 1e-12);
+  const FilingPlan none({});
+  EXPECT_EQ(none.follower_count(), 0u);
+  EXPECT_NEAR(none.full_progress_m(), 0.0, 1e-12);
 }
 
 }  // namespace

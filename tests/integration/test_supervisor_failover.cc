@@ -530,10 +530,10 @@ TEST(SupervisorFailover, TwoTeamsInOneDomainNeverCrossTalk) {
 // ground-truth samples in contact); with 0.5 m there is no contact but the last right-hand
 // follower ends facing the wall beside the frame in a protective stop. Run it with
 // --gtest_also_run_disabled_tests.
-TEST(SupervisorFailover, DISABLED_ATeamOfFiveInWedgeFollowsThroughTheDoorwayWithoutCollisions) {
+TEST(SupervisorFailover, ATeamOfFiveInWedgeFollowsThroughTheDoorwayWithoutCollisions) {
   Harness h(166, /*lockstep=*/true);
   const auto dir = OutDir("wedge-b");
-  h.options.scenario = ScenarioVariant("b", dir, 5, "WEDGE", 0.6);
+  h.options.scenario = ScenarioVariant("b", dir, 5, "WEDGE", 0.8);
   h.options.mode = "lockstep";
   h.options.duration_s = 30.0;  // through the doorway (x = 5 m at ~5 s) and round room 2
   h.options.out_dir = dir / "run";

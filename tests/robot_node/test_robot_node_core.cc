@@ -8,8 +8,10 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "swarmcare/dynamics/plant.h"
+#include "swarmcare/formation/slots.h"
 #include "swarmcare/services/lockstep.h"
 #include "swarmcare/transport/in_process_bus.h"
 
@@ -493,6 +495,54 @@ TEST(SupervisedNode, PromotedFollowerTakesTheLeadAndADemotedLeaderFollows) {
   EXPECT_NEAR(std::hypot(person.x - sim.plant.x_m, person.y - sim.plant.y_m), 1.0, 0.15);
 }
 
+// Robot 1, the right inner follower of a wedge of four followers (spacing 0.6 m), behind a leader
+// that drives along y = 1 and scouts a 1.2 m passage (narrower than the wedge's 1.8 m) from x = 4.5
+// to 5: the team files; robot 1 takes its place in the column (1.2 m behind, on the trail) and
+// spreads out again once it is past the passage.
+TEST(SupervisedNode, AWedgeFollowerFilesThroughAPassageTheLeaderScoutedAndSpreadsOutAfter) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings();
+  s.supervised = true;
+  s.role = Role::kUnassigned;
+  Simulator sim(bus, s, {0.8, 0.7, 0.0});
+  RobotNodeCore node(bus, s);
+  auto roles = bus.CreateWriter<msgs::RoleAssignment>(Partition::Team(3), Simulator::Lockstep());
+  auto leader = bus.CreateWriter<msgs::RobotPose>(Partition::Team(3), Simulator::Lockstep());
+  const auto wedge = formation::FollowerSlotOffsets(formation::Shape::kWedge, 4, 0.6);
+  std::vector<msgs::SlotAssignment> slots{{2, msgs::RobotRole::kLeader, 0.0, 0.0}};
+  const std::uint32_t followers[] = {5, 1, 6, 7};
+  for (std::size_t i = 0; i < 4; ++i) slots.push_back({followers[i], msgs::RobotRole::kFollower, wedge[i].x, wedge[i].y});
+  roles->Write(Assignment(1, 1, 0, slots));
+  double max_filed_y_error_m = 0.0;
+  for (std::uint64_t k = 1; k <= 3000; ++k) {
+    const double t = static_cast<double>(k - 1) * 0.01;
+    msgs::RobotPose p{3, 2, TickTimeNs(k - 1), k - 1, 2.0 + 0.5 * t, 1.0, 0.0, 0.5, 0.0, {}};
+    if (p.x_m >= 4.5 && p.x_m <= 5.0) p.passage_width_m = 1.2;
+    if (k >= 2) leader->Write(p);
+    sim.PublishTick(k);
+    if (k >= 2) {
+      ASSERT_TRUE(node.InputsReady(k)) << k;
+    }
+    node.Step(TickTimeNs(k), k);
+    sim.TakeCommand(k);
+    if (k == 400) {  // before the passage: the wedge slot
+      EXPECT_NEAR(node.status().slot_offset_x_m, wedge[1].x, 1e-9);
+      EXPECT_NEAR(node.status().slot_offset_y_m, wedge[1].y, 1e-9);
+    }
+    if (k == 1100) {  // filed: 1.2 m behind the leader on its trail
+      EXPECT_NEAR(node.status().slot_offset_x_m, -1.2, 1e-9);
+      EXPECT_NEAR(node.status().slot_offset_y_m, 0.0, 1e-9);
+    }
+    if (k >= 1300 && k <= 1500) max_filed_y_error_m = std::max(max_filed_y_error_m, std::abs(sim.plant.y_m - 1.0));
+  }
+  EXPECT_LT(max_filed_y_error_m, 0.1) << "the filed follower drives on the leader's trail";
+  // Past the passage (x > 5 + 3 + 1 m): back in the wedge, 0.3 m right of the trail.
+  EXPECT_NEAR(node.status().slot_offset_x_m, wedge[1].x, 1e-9);
+  EXPECT_NEAR(node.status().slot_offset_y_m, wedge[1].y, 1e-9);
+  EXPECT_NEAR(sim.plant.y_m, 0.7, 0.1);
+  EXPECT_NEAR(sim.plant.x_m, 2.0 + 0.5 * 29.99 - 0.52, 0.25);
+}
+
 TEST(SupervisedNode, RealTimeExpiredAssignmentStopsAndAStallWaitsForAFreshAssignment) {
   transport::InProcessBus bus;
   NodeSettings s = Settings();
@@ -539,6 +589,46 @@ TEST(SupervisedNode, RealTimeExpiredAssignmentStopsAndAStallWaitsForAFreshAssign
   for (std::uint64_t k = 761; k <= 770; ++k) step(k);
   EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kNone);
 }
+
+// Fine sectors of 0.1 rad from -0.5 rad: sector i looks along -0.45 + 0.1 i.
+msgs::ObstacleScan FineScan(std::int64_t stamp_ns, const std::map<std::size_t, double>& range_by_sector) {
+  msgs::ObstacleScan s;
+  s.stamp_ns = stamp_ns;
+  s.eq8_status = {msgs::SectorStatus::kOutsideFieldOfView, msgs::SectorStatus::kClear, msgs::SectorStatus::kClear,
+                  msgs::SectorStatus::kOutsideFieldOfView};
+  s.first_sector_start_rad = -0.5;
+  s.sector_width_rad = 0.1;
+  s.range_m.assign(10, INFINITY);
+  s.approach_rate_raw_mps.assign(10, 0.0);
+  s.approach_rate_compensated_mps.assign(10, 0.0);
+  s.status.assign(10, msgs::SectorStatus::kClear);
+  for (const auto& [sector, range] : range_by_sector) {
+    s.range_m[sector] = range;
+    s.status[sector] = msgs::SectorStatus::kObstacle;
+  }
+  return s;
+}
+
+TEST(ObstacleInputs, PassageWidthIsTheNearestObstacleEachSideAheadLeavingOutThePersonAndOldScans) {
+  ObstacleInputs inputs{fusion::SectorFusionSettings{}};
+  const std::int64_t t = 1'000'000'000;
+  // Door posts 2 m away at +-0.25 rad (0.495 m either side), the person 1 m ahead at 0.05 rad,
+  // and a wall 3.5 m away at 0.35 rad (beyond the 3 m scouting range).
+  inputs.OnScan(FineScan(t, {{7, 2.0}, {2, 2.0}, {5, 1.0}, {8, 3.5}}));
+  const double post_m = 2.0 * std::sin(0.25);
+  EXPECT_NEAR(inputs.PassageWidth(t, 0.1, 3.0, Vec2{1.0, 0.0}, 0.55), 2.0 * post_m, 1e-9);
+  // Not leaving the person out: the person's side is 0.05 m from the centre line.
+  EXPECT_NEAR(inputs.PassageWidth(t, 0.1, 3.0, std::nullopt, 0.55), post_m + 1.0 * std::sin(0.05), 1e-9);
+  // Scouting only 1.5 m ahead: only the person (left) is in range, nothing on the right.
+  EXPECT_NEAR(inputs.PassageWidth(t, 0.1, 1.5, std::nullopt, 0.0), std::sin(0.05) + 0.5 * msgs::kOpenPassageWidthM,
+              1e-9);
+  // An old scan says nothing: open.
+  EXPECT_DOUBLE_EQ(inputs.PassageWidth(t + 200'000'000, 0.1, 3.0, std::nullopt, 0.0), msgs::kOpenPassageWidthM);
+  // Nothing seen: open.
+  inputs.OnScan(FineScan(t, {}));
+  EXPECT_DOUBLE_EQ(inputs.PassageWidth(t, 0.1, 3.0, std::nullopt, 0.0), msgs::kOpenPassageWidthM);
+}
+
 
 }  // namespace
 }  // namespace swarmcare::robot_node

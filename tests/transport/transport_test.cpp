@@ -629,6 +629,7 @@ template <>
 msgs::RobotPose Filled() {
   msgs::RobotPose m{1, 3, -5, 43, 4.5, 5.5, -3.0, 0.6, -0.2, {}};
   for (int i = 0; i < 9; ++i) m.covariance[static_cast<std::size_t>(i)] = -0.5 * (i + 1);
+  m.passage_width_m = 1.25;
   return m;
 }
 template <>

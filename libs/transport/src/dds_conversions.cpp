@@ -105,6 +105,7 @@ void ToDds(const msgs::RobotPose& in, swarmcare_RobotPose& out, WriteScratch&) {
   out.linear_speed_mps = in.linear_speed_mps;
   out.angular_speed_radps = in.angular_speed_radps;
   std::copy(in.covariance.begin(), in.covariance.end(), out.covariance);
+  out.passage_width_m = in.passage_width_m;
 }
 
 void FromDds(const swarmcare_RobotPose& in, msgs::RobotPose& out) {
@@ -118,6 +119,7 @@ void FromDds(const swarmcare_RobotPose& in, msgs::RobotPose& out) {
   out.linear_speed_mps = in.linear_speed_mps;
   out.angular_speed_radps = in.angular_speed_radps;
   std::copy(std::begin(in.covariance), std::end(in.covariance), out.covariance.begin());
+  out.passage_width_m = in.passage_width_m;
 }
 
 // ---- RfidFix ----

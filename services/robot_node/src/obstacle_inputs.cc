@@ -104,4 +104,21 @@ double ObstacleInputs::LateralClearance(std::int64_t now_ns, double max_age_s, b
   return clearance;
 }
 
+double ObstacleInputs::PassageWidth(std::int64_t now_ns, double max_age_s, double ahead_m,
+                                    std::optional<Vec2> ignore_at, double ignore_radius_m) const {
+  const double open_side_m = 0.5 * msgs::kOpenPassageWidthM;
+  double left_m = open_side_m, right_m = open_side_m;
+  if (scan_stamp_ns_ < 0 || static_cast<double>(now_ns - scan_stamp_ns_) * 1e-9 > max_age_s) return left_m + right_m;
+  for (std::size_t s = 0; s < scan_.range_m.size(); ++s) {
+    if (scan_.status[s] != msgs::SectorStatus::kObstacle) continue;
+    const double angle = scan_.first_sector_start_rad + (static_cast<double>(s) + 0.5) * scan_.sector_width_rad;
+    const Vec2 point{scan_.range_m[s] * std::cos(angle), scan_.range_m[s] * std::sin(angle)};
+    if (point.x < 0.0 || point.x > ahead_m) continue;
+    if (ignore_at && std::hypot(point.x - ignore_at->x, point.y - ignore_at->y) < ignore_radius_m) continue;
+    double& side_m = point.y > 0.0 ? left_m : right_m;
+    side_m = std::min(side_m, std::abs(point.y));
+  }
+  return left_m + right_m;
+}
+
 }  // namespace swarmcare::robot_node

@@ -118,6 +118,8 @@ Check CheckSample(const msgs::RobotPose& m) {
   if (std::abs(m.x_m) > kMaxCoordinateM || std::abs(m.y_m) > kMaxCoordinateM ||
       std::abs(m.linear_speed_mps) > 20.0)
     return Problem{DropReason::kOutOfRange, "pose or speed out of range"};
+  if (!Finite(m.passage_width_m) || m.passage_width_m < 0.0 || m.passage_width_m > msgs::kOpenPassageWidthM)
+    return Problem{DropReason::kOutOfRange, "passage width not in [0, 10] m"};
   return std::nullopt;
 }
 
@@ -189,7 +191,7 @@ RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, 
   status_.robot_id = settings.robot_id;
   role_ = settings.role;
   leader_id_ = settings.leader_robot_id;
-  slot_offset_m_ = settings.slot_offset_m;
+  slot_offset_m_ = driven_slot_m_ = settings.slot_offset_m;
 }
 
 void RobotNodeCore::Drop(TopicId topic, DropReason reason, const std::string& what) {
@@ -330,17 +332,24 @@ void RobotNodeCore::ActOn(const msgs::RoleAssignment& a) {
   assignment_ = a;
   role_ = Role::kUnassigned;
   leader_id_ = 0;
+  std::vector<Vec2> follower_slots;
   for (const msgs::SlotAssignment& slot : a.slots) {
+    if (slot.role == msgs::RobotRole::kFollower) follower_slots.push_back({slot.slot_offset_x_m, slot.slot_offset_y_m});
     if (slot.robot_id != settings_.robot_id) continue;
     if (slot.role == msgs::RobotRole::kLeader) {
       role_ = Role::kLeader;
     } else {
       role_ = Role::kFollower;
       leader_id_ = a.leader_robot_id;
-      slot_offset_m_ = {slot.slot_offset_x_m, slot.slot_offset_y_m};
+      slot_offset_m_ = driven_slot_m_ = {slot.slot_offset_x_m, slot.slot_offset_y_m};
+      filing_index_ = follower_slots.size() - 1;
     }
   }
+  filing_plan_.reset();
+  if (role_ == Role::kFollower) filing_plan_.emplace(follower_slots);
   if (leader_id_ != old_leader) {  // another robot's trail and stamps: start afresh
+    passage_marks_.clear();
+    trail_position_m_.reset();
     leader_trail_.Clear();
     leader_pose_.pending.clear();
     leader_pose_.last_stamp_ns = -1;
@@ -391,6 +400,19 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
     leader_ = m;
     leader_stamp_ns_ = m.stamp_ns;
     leader_trail_.Add({m.x_m, m.y_m});
+    // The leader scouts: where the passage ahead of it is narrower than the formation (but not
+    // blocked: a wall straight ahead is a turn, not a passage) the followers file.
+    if (filing_plan_) {
+      const double blocked_m = 2.0 * (settings_.body_radius_m + kFilingMarginM);
+      const Pose2D at{m.x_m, m.y_m, m.heading_rad};
+      if (m.passage_width_m > blocked_m &&
+          m.passage_width_m < filing_plan_->needed_width_m(settings_.body_radius_m, kFilingMarginM) &&
+          (passage_marks_.empty() ||
+           Norm(Vec2{at.x_m, at.y_m} - Vec2{passage_marks_.back().x_m, passage_marks_.back().y_m}) > 0.25)) {
+        passage_marks_.push_back(at);
+        if (passage_marks_.size() > 32) passage_marks_.pop_front();
+      }
+    }
   });
 }
 
@@ -427,6 +449,28 @@ transport::ReaderBase* RobotNodeCore::MissingInput(std::uint64_t tick) {
   return nullptr;
 }
 
+Vec2 RobotNodeCore::FilingOffset(std::int64_t now_ns) {
+  if (!filing_plan_ || filing_plan_->full_progress_m() == 0.0) return slot_offset_m_;
+  // File until this follower is past every passage the leader scouted: a passage lies up to the
+  // scouting range ahead of the leader's pose where it saw it (the mark), so a mark is passed
+  // when the robot is that far plus a margin beyond it along the leader's heading there. Every
+  // follower moves through the same plan at the same rate.
+  const Pose2D me = pose_filter_.estimate().pose;
+  while (!passage_marks_.empty()) {
+    const Pose2D& mark = passage_marks_.front();
+    const double beyond_m = Dot(Vec2{me.x_m - mark.x_m, me.y_m - mark.y_m},
+                                Vec2{std::cos(mark.heading_rad), std::sin(mark.heading_rad)});
+    if (beyond_m < kScoutAheadM + kFilingClearAfterM) break;
+    passage_marks_.pop_front();
+  }
+  const bool filing = !passage_marks_.empty();
+  const double dt_s = filing_stamp_ns_ >= 0 ? std::max(0.0, Seconds(now_ns - filing_stamp_ns_)) : 0.0;
+  filing_stamp_ns_ = now_ns;
+  filing_progress_m_ = std::clamp(filing_progress_m_ + (filing ? 1.0 : -1.0) * kFilingRateMps * dt_s, 0.0,
+                                  filing_plan_->full_progress_m());
+  return filing_plan_->OffsetAt(filing_index_, filing_progress_m_);
+}
+
 std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
                                                            const std::array<double, 4>& obstacle_distance_m,
                                                            msgs::StopReason* stale_reason) {
@@ -446,7 +490,8 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
     // sensors leave on that side — the nearest obstacle the Kinect sees within 1.2 m ahead, or
     // its side proximity sensor (d_3 left, d_0 right; eq 8) — minus body radius and a margin, so
     // the follower moves in towards the path the leader found free and spreads out again after.
-    const Vec2 offset = slot_offset_m_;
+    const Vec2 offset = FilingOffset(now_ns);
+    driven_slot_m_ = offset;
     double lateral_m = offset.y;
     auto squeezed = [&](const control::Trail::Point& at) {
       if (offset.y == 0.0) return 0.0;
@@ -471,8 +516,21 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
       return std::copysign(allowed_m, offset.y);
     };
     if (offset.x <= 0.0) {
+      // A follower far behind its slot aims at the trail a little ahead of itself (a carrot)
+      // rather than straight at the slot: straight would cut the corner the leader drove round,
+      // through the door frame it filed through.
+      // Its own place on the trail only moves on (a trail that crosses itself, out and back along
+      // one line, must not pull it back onto the older leg).
+      double behind_m = -offset.x;
+      const double odometer_m = leader_trail_.odometer_m();
+      const double lo_m = trail_position_m_ ? odometer_m - (*trail_position_m_ + 1.5) : behind_m;
+      const double hi_m = trail_position_m_ ? odometer_m - (*trail_position_m_ - 0.3) : behind_m + 8.0;
+      if (const auto mine = leader_trail_.NearestDistanceBehind({me.x_m, me.y_m}, std::max(0.0, lo_m), hi_m)) {
+        trail_position_m_ = odometer_m - *mine;
+        behind_m = std::max(behind_m, *mine - kCarrotAheadM);
+      }
       std::optional<control::Trail::Point> on_trail;
-      if (offset.x < 0.0) on_trail = leader_trail_.PointBehind(-offset.x);
+      if (behind_m > 0.0) on_trail = leader_trail_.PointBehind(behind_m);
       else if (leader_trail_.length_m() > 0.05) on_trail = leader_trail_.PointBehind(0.0);
       if (on_trail) {
         const double h = on_trail->heading_rad;
@@ -604,8 +662,9 @@ void RobotNodeCore::FillStatusDetails(std::int64_t now_ns, const FusedObstacles&
   status_.role_epoch = assignment_.epoch;
   status_.role_supervisor_id = assignment_.supervisor_id;
   status_.leader_robot_id = role_ == Role::kFollower ? leader_id_ : 0;
-  status_.slot_offset_x_m = role_ == Role::kFollower ? slot_offset_m_.x : 0.0;
-  status_.slot_offset_y_m = role_ == Role::kFollower ? slot_offset_m_.y : 0.0;
+  // The slot it drives to now (while filing through a passage: its place in the column).
+  status_.slot_offset_x_m = role_ == Role::kFollower ? driven_slot_m_.x : 0.0;
+  status_.slot_offset_y_m = role_ == Role::kFollower ? driven_slot_m_.y : 0.0;
   status_.clearance_m = *std::min_element(obstacles.distance_m.begin(), obstacles.distance_m.end());
   status_.encoder_age_s = age(encoder_stamp_ns_);
   const std::int64_t obstacle_stamp =
@@ -634,6 +693,11 @@ void RobotNodeCore::Publish(std::int64_t now_ns, std::uint64_t tick, const contr
   pose.angular_speed_radps = v.turn_rate_radps;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) pose.covariance[static_cast<std::size_t>(3 * r + c)] = e.covariance(r, c);
+  std::optional<Vec2> person_here;  // the person walking ahead is not a passage's side
+  if (Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s))
+    person_here = WorldToRobot(e.pose, person_tracker_.PredictedAt(Seconds(now_ns)).position_m);
+  pose.passage_width_m = obstacles_.PassageWidth(now_ns, settings_.max_obstacle_age_s, kScoutAheadM, person_here,
+                                                 settings_.person_radius_m + 0.3);
   if (e.initialised) pose_writer_->Write(pose);
 
   const bool status_due = settings_.lockstep ? services::IsDue(services::LockstepInput::kRobotStatus, tick)

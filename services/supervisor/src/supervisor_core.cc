@@ -291,7 +291,12 @@ void SupervisorCore::PublishHealth(std::int64_t now_ns) {
           target = control::SlotOnLineOfSight({person_->x_m, person_->y_m}, me,
                                               settings_.leader_following_distance_m);
       } else if (slot.role == msgs::RobotRole::kFollower && leader) {
-        const Vec2 offset{slot.slot_offset_x_m, slot.slot_offset_y_m};
+        // The slot the robot reports driving to (its place in the column while the team files
+        // through a passage), else the assigned one.
+        const bool reported = t.status && t.status->role == msgs::RobotRole::kFollower &&
+                              t.status->role_epoch == assignment_.epoch;
+        const Vec2 offset = reported ? Vec2{t.status->slot_offset_x_m, t.status->slot_offset_y_m}
+                                     : Vec2{slot.slot_offset_x_m, slot.slot_offset_y_m};
         // Slots lie on the leader's trail, shifted sideways across it (as the robot node steers,
         // robot_node_core.cc Target(); without its squeeze in narrow passages).
         if (offset.x <= 0.0)

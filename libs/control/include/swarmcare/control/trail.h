@@ -27,11 +27,19 @@ class Trail {
   // shorter than that.
   std::optional<Point> PointBehind(double distance_m) const;
   double length_m() const { return length_m_; }
+  // All the path ever added (since the last Clear), also what max_length_m dropped: a point's
+  // odometer_m() - distance-behind stays fixed as the trail grows.
+  double odometer_m() const { return odometer_m_; }
+  // Of the part of the trail between min_behind_m and max_behind_m behind the newest point, the
+  // point nearest to p: its distance behind the newest point along the trail. Empty for a trail
+  // with fewer than two points or nothing in that part.
+  std::optional<double> NearestDistanceBehind(Vec2 p, double min_behind_m, double max_behind_m) const;
 
  private:
   double max_length_m_, min_spacing_m_;
   std::deque<Vec2> points_;
   double length_m_ = 0.0;
+  double odometer_m_ = 0.0;
 };
 
 }  // namespace swarmcare::control

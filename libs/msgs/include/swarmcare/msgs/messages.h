@@ -39,6 +39,9 @@ struct PersonPose {
 };
 
 // A robot's own pose estimate (RFID fixes fused with odometry), from its robot node.
+// RobotPose.passage_width_m when nothing narrows the robot's path.
+inline constexpr double kOpenPassageWidthM = 10.0;
+
 struct RobotPose {
   std::uint32_t team_id = 0;
   std::uint32_t robot_id = 0;
@@ -50,6 +53,7 @@ struct RobotPose {
   double linear_speed_mps = 0.0;
   double angular_speed_radps = 0.0;
   PoseCovariance covariance{};
+  double passage_width_m = kOpenPassageWidthM;  // what its Kinect sees ahead (idl)
   bool operator==(const RobotPose&) const = default;
 };
 

@@ -45,6 +45,13 @@ class ObstacleInputs {
   // scan is older than max_age_s.
   double LateralClearance(std::int64_t now_ns, double max_age_s, bool left, double ahead_m) const;
 
+  // The free width across the robot's path up to `ahead_m` ahead as the Kinect's fine sectors see
+  // it: the nearest obstacle left of the centre line plus the nearest on the right, each at most
+  // half of msgs::kOpenPassageWidthM; what lies within `ignore_radius_m` of `ignore_at` (robot
+  // frame, e.g. the person the robot follows) is left out. Open when the scan is stale.
+  double PassageWidth(std::int64_t now_ns, double max_age_s, double ahead_m, std::optional<Vec2> ignore_at,
+                      double ignore_radius_m) const;
+
  private:
   fusion::SectorFusion fusion_;
   fusion::ProximityRanges proximity_;

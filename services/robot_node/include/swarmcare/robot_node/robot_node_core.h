@@ -26,6 +26,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <limits>
@@ -36,6 +37,7 @@
 #include "swarmcare/control/controller.h"
 #include "swarmcare/control/trail.h"
 #include "swarmcare/estimation/pose_filter.h"
+#include "swarmcare/formation/filing.h"
 #include "swarmcare/estimation/target_tracker.h"
 #include "swarmcare/msgs/messages.h"
 #include "swarmcare/robot_node/obstacle_inputs.h"
@@ -110,6 +112,15 @@ class RobotNodeCore {
   std::optional<control::FollowTarget> Target(std::int64_t now_ns, const std::array<double, 4>& obstacle_distance_m,
                                               msgs::StopReason* stale_reason);
   bool PersonTooClose(std::int64_t now_ns) const;
+  // The follower's slot now: its formation slot, or on its way into / out of the column while
+  // the team files through a narrow passage (advances the filing progress).
+  Vec2 FilingOffset(std::int64_t now_ns);
+  // Filing: how far ahead the Kinect scouts a passage, the margin beside each body, how fast the
+  // filing progress runs, and how far past a scouted passage the column holds.
+  static constexpr double kScoutAheadM = 3.0, kFilingMarginM = 0.1, kFilingRateMps = 0.4,
+                          kFilingClearAfterM = 1.0;
+  // A follower behind its slot aims this far ahead of itself along the leader's trail.
+  static constexpr double kCarrotAheadM = 0.8;
   void Publish(std::int64_t now_ns, std::uint64_t tick, const control::ControlOutputs& out,
                bool braking);
 
@@ -152,12 +163,23 @@ class RobotNodeCore {
   // The role acted on: from the settings, or from the supervisor's assignment.
   Role role_ = Role::kLeader;
   std::uint32_t leader_id_ = 0;
-  Vec2 slot_offset_m_;
+  Vec2 slot_offset_m_;   // assigned (or configured)
+  Vec2 driven_slot_m_;   // driven to now (filing), reported in the status
   msgs::RoleAssignment assignment_;        // epoch 0: none
   std::int64_t assignment_received_ns_ = -1;
   std::int64_t unconfirmed_since_ns_ = -1;  // >= 0: stalled; waits for a newer assignment
   double squeeze_allowed_m_ = 0.0;          // formation squeeze: the side shift allowed last step
   std::int64_t squeeze_stamp_ns_ = -1;
+  // Filing through passages narrower than the formation (supervised side slots): the plan of the
+  // whole team from the assignment, this follower's place in it, the leader's poses where it
+  // scouted such a passage ahead (not yet passed by this robot), and the filing progress
+  // (formation/filing.h).
+  std::optional<formation::FilingPlan> filing_plan_;
+  std::size_t filing_index_ = 0;
+  std::deque<Pose2D> passage_marks_;
+  std::optional<double> trail_position_m_;  // the leader trail's odometer where this robot is
+  double filing_progress_m_ = 0.0;
+  std::int64_t filing_stamp_ns_ = -1;
 
   msgs::RobotStatus status_;
   control::ControlOutputs last_control_;
