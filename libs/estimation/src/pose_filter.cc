@@ -56,7 +56,12 @@ void PoseFilter::PredictWheelAngles(double right_angle_rad, double left_angle_ra
 
 FixResult PoseFilter::UpdateFix(double x_m, double y_m, double std_dev_m) {
   const double sigma = std_dev_m > 0.0 ? std_dev_m : params_.fix_std_dev_m;
-  const double variance = sigma * sigma + params_.tag_pitch_m * params_.tag_pitch_m / 12.0;
+  // The grid's quantisation error is uniform over a pitch (pitch²/12 per axis) but not white: the
+  // fixes repeat one tag while the robot crosses it, so successive errors are strongly correlated.
+  // Counting the grid term twice keeps the filter from averaging it away as if it were white.
+  constexpr double kCorrelatedQuantisation = 2.0;
+  const double variance =
+      sigma * sigma + kCorrelatedQuantisation * params_.tag_pitch_m * params_.tag_pitch_m / 12.0;
   if (!estimate_.initialised || consecutive_rejections_ >= params_.reinitialise_after_rejections) {
     const double heading = estimate_.initialised ? estimate_.pose.heading_rad : 0.0;
     Initialise({x_m, y_m, heading}, std::sqrt(variance), params_.initial_heading_std_rad);

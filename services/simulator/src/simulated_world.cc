@@ -21,10 +21,10 @@ enum SeedStream : std::uint32_t {
   kPassersByStream = 6,
 };
 
-// 1-sigma of a floor-tag fix: the grid quantisation (uniform over a pitch: pitch/√12 per axis).
-double FloorFixStdDev(const world::RfidModel& model) {
-  return model.tag_pitch_m / std::sqrt(12.0);
-}
+// 1-sigma a floor-tag fix reports: the reader's field jitter. The grid quantisation (pitch/√12
+// per axis) is the robot's to add: its pose filter knows the tag pitch (robot_node.proto
+// rfid_tag_pitch_m) and adds it itself, so reporting it here too counted it twice.
+double FloorFixStdDev(const world::RfidModel& model) { return model.read_jitter_m; }
 
 }  // namespace
 

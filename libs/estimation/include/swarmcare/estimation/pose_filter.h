@@ -6,7 +6,8 @@
 // wheel travel (slip, wheel-radius error): σ_wheel = k_slip·|R·Δθ_w| per wheel, propagated through
 // the Jacobian of the arc model, plus a small floor so the covariance never collapses.
 // Update with an RFID position fix z = [x, y] of the robot's reader antenna (quantised to the floor
-// tag grid, noisy): measurement noise σ_fix² I plus the tag quantisation (pitch²/12 per axis). Fixes
+// tag grid, noisy): measurement noise σ_fix² I (the reader's jitter, as the fix reports it) plus the
+// tag quantisation, 2·pitch²/12 per axis (its errors are correlated from fix to fix). Fixes
 // whose Mahalanobis distance exceeds the 99.9 % χ²(2) gate (13.8) are rejected as outliers and
 // counted; a filter that has rejected many in a row re-initialises on the next fix (kidnapped
 // robot, wrong initial pose). Before the first fix the filter is not initialised and says so.
