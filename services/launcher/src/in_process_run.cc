@@ -1,4 +1,9 @@
+#include <mutex>
 #include <stdexcept>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/launcher/run.h"
@@ -12,12 +17,28 @@ namespace swarmcare::launcher {
 
 namespace {
 constexpr double kTickS = static_cast<double>(services::kTickPeriodNs) * 1e-9;  // lockstep.h
+
+// Every depth frame (614 KB at 640x480) is copied into its reader's queue and freed after the
+// perception service took it, 67 times per simulated second. With glibc's default (dynamic)
+// thresholds a freed frame at the top of a worker thread's heap is trimmed (madvise) and the next
+// copy faults its 150 pages in again: that cost 15-20 % of a batch run (bench_batch profile). Fixed
+// thresholds keep freed frames in the heap for reuse. Process-wide, set once; glibc only.
+void KeepFreedFramesInHeap() {
+#if defined(__GLIBC__)
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);   // the largest value glibc accepts
+    mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);  // trim only beyond 256 MB of free top
+  });
+#endif
+}
 }  // namespace
 
 struct InProcessRun::Impl {
   explicit Impl(const simulator::SimulationSetup& s) : setup(s) {
     if (setup.mode != simulator::SimulationMode::kLockstep)
       throw std::invalid_argument("an in-process run is lockstep only");
+    KeepFreedFramesInHeap();
     transport::InProcessBus::Options bus_options;
     // SampleInfo stamps from simulated time, so even those are reproducible.
     bus_options.clock_ns = [this] { return services::TickTimeNs(sim ? sim->current_tick() : 0); };
