@@ -13,6 +13,16 @@
 #include <emmintrin.h>
 #endif
 
+// AVX2 kernels (four rows or pixels at a time) next to the SSE2 ones, chosen at run time
+// (DepthRenderer::wide_kernels): compiled with a per-function target attribute, so the library
+// still runs on any x86-64. They do the same IEEE operations per pixel as the SSE2 and scalar
+// code (no FMA), so every path renders byte-identical frames.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define SWARMCARE_WORLD_AVX2 1
+#include <immintrin.h>
+#define SWARMCARE_TARGET_AVX2 __attribute__((target("avx2")))
+#endif
+
 namespace swarmcare::world {
 
 namespace {
@@ -25,7 +35,9 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kHalfPi = std::numbers::pi / 2.0;
 constexpr double kBig = 1e300;
 // Columns rendered before their pixels are written out row by row (keeps the stores contiguous).
-constexpr int kTileColumns = 16;
+// 8 columns × 480 rows of doubles (30 KB) stay in the L1 cache between the column pass and the
+// row pass; 16 (61 KB) did not. The frame does not depend on it (noise is keyed by pixel).
+constexpr int kTileColumns = 8;
 
 struct Vec3 {
   double x = 0.0, y = 0.0, z = 0.0;
@@ -417,6 +429,165 @@ inline void DepthFromInverse(const double* inv, int count, double inv_min_range,
   }
 }
 
+#if defined(SWARMCARE_WORLD_AVX2)
+// ---- AVX2 versions of the kernels above: four rows at a time, the same operations per lane -----
+
+SWARMCARE_TARGET_AVX2 void FillFaceRowsAvx2(double a, double b, const double* yn, int v_lo, int v_hi,
+                                            double* buf) {
+  int v = v_lo;
+  const __m256d va = _mm256_set1_pd(a), vb = _mm256_set1_pd(b);
+  for (; v + 3 <= v_hi; v += 4) {
+    const __m256d face = _mm256_add_pd(va, _mm256_mul_pd(vb, _mm256_loadu_pd(yn + v)));
+    _mm256_storeu_pd(buf + v, _mm256_max_pd(_mm256_loadu_pd(buf + v), face));
+  }
+  if (v <= v_hi) FillFaceRows(a, b, yn, v, v_hi, buf);
+}
+
+SWARMCARE_TARGET_AVX2 void FillCylinderRowsAvx2(const CylinderRecord& c, double xn,
+                                                const double* row_df, const double* row_dz,
+                                                int v_lo, int v_hi, double* buf) {
+  const double cap_scale = c.has_cap ? c.inv_cap_dz : 0.0;  // 0 disables the cap
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d vrel_f = _mm256_set1_pd(c.rel_f), vrel_l = _mm256_set1_pd(c.rel_l);
+  const __m256d vc0 = _mm256_set1_pd(c.c0), vinv_c0 = _mm256_set1_pd(c.inv_c0);
+  const __m256d vz_lo = _mm256_set1_pd(c.z_lo_rel), vz_hi = _mm256_set1_pd(c.z_hi_rel);
+  const __m256d vradius2 = _mm256_set1_pd(c.radius2), vcap = _mm256_set1_pd(cap_scale);
+  const __m256d vxn = _mm256_set1_pd(xn), vxn2 = _mm256_set1_pd(xn * xn);
+  const __m256d vrl_xn = _mm256_set1_pd(c.rel_l * xn);
+  int v = v_lo;
+  for (; v + 3 <= v_hi; v += 4) {
+    const __m256d df = _mm256_loadu_pd(row_df + v), dz = _mm256_loadu_pd(row_dz + v);
+    const __m256d a = _mm256_add_pd(_mm256_mul_pd(df, df), vxn2);
+    const __m256d half_b = _mm256_sub_pd(_mm256_mul_pd(vrel_f, df), vrl_xn);
+    const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(half_b, half_b), _mm256_mul_pd(a, vc0));
+    const __m256d side =
+        _mm256_mul_pd(_mm256_sub_pd(_mm256_sqrt_pd(_mm256_max_pd(disc, zero)), half_b), vinv_c0);
+    const __m256d side_ok = _mm256_and_pd(
+        _mm256_and_pd(_mm256_cmp_pd(disc, zero, _CMP_GE_OS), _mm256_cmp_pd(side, zero, _CMP_GT_OS)),
+        _mm256_and_pd(_mm256_cmp_pd(dz, _mm256_mul_pd(vz_lo, side), _CMP_GE_OS),
+                      _mm256_cmp_pd(dz, _mm256_mul_pd(vz_hi, side), _CMP_LE_OS)));
+    const __m256d cap = _mm256_mul_pd(dz, vcap);
+    const __m256d px = _mm256_add_pd(_mm256_mul_pd(vrel_f, cap), df);
+    const __m256d py = _mm256_sub_pd(_mm256_mul_pd(vrel_l, cap), vxn);
+    const __m256d cap_ok = _mm256_and_pd(
+        _mm256_cmp_pd(cap, zero, _CMP_GT_OS),
+        _mm256_cmp_pd(_mm256_add_pd(_mm256_mul_pd(px, px), _mm256_mul_pd(py, py)),
+                      _mm256_mul_pd(_mm256_mul_pd(vradius2, cap), cap), _CMP_LE_OS));
+    const __m256d hit = _mm256_max_pd(_mm256_and_pd(side_ok, side), _mm256_and_pd(cap_ok, cap));
+    _mm256_storeu_pd(buf + v, _mm256_max_pd(_mm256_loadu_pd(buf + v), hit));
+  }
+  if (v <= v_hi) FillCylinderRows(c, xn, row_df, row_dz, v, v_hi, buf);
+}
+
+SWARMCARE_TARGET_AVX2 void DepthFromInverseAvx2(const double* inv, int count, double inv_min_range,
+                                                double inv_max_range, double* depth) {
+  const __m256d one = _mm256_set1_pd(1.0), lo = _mm256_set1_pd(inv_max_range);
+  const __m256d hi = _mm256_set1_pd(inv_min_range);
+  int v = 0;
+  for (; v + 3 < count; v += 4) {
+    const __m256d x = _mm256_loadu_pd(inv + v);
+    const __m256d valid =
+        _mm256_and_pd(_mm256_cmp_pd(x, hi, _CMP_LE_OS), _mm256_cmp_pd(x, lo, _CMP_GE_OS));
+    const __m256d safe = _mm256_or_pd(_mm256_and_pd(valid, x), _mm256_andnot_pd(valid, one));
+    _mm256_storeu_pd(depth + v, _mm256_and_pd(valid, _mm256_div_pd(one, safe)));
+  }
+  if (v < count) DepthFromInverse(inv + v, count - v, inv_min_range, inv_max_range, depth + v);
+}
+
+// Low 64 bits of a·b per 64-bit lane (AVX2 has no 64-bit multiply): a_lo·b_lo + (a_hi·b_lo +
+// a_lo·b_hi)·2³², exactly the wrap-around product of the scalar code.
+SWARMCARE_TARGET_AVX2 inline __m256i MulLo64(__m256i a, std::uint64_t b) {
+  const __m256i b_lo = _mm256_set1_epi64x(static_cast<long long>(b & 0xFFFFFFFFULL));
+  const __m256i b_hi = _mm256_set1_epi64x(static_cast<long long>(b >> 32));
+  const __m256i cross = _mm256_add_epi64(_mm256_mul_epu32(_mm256_srli_epi64(a, 32), b_lo),
+                                         _mm256_mul_epu32(a, b_hi));
+  return _mm256_add_epi64(_mm256_mul_epu32(a, b_lo), _mm256_slli_epi64(cross, 32));
+}
+
+SWARMCARE_TARGET_AVX2 inline __m256i SplitMix64x4(__m256i z) {
+  z = MulLo64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 30)), 0xBF58476D1CE4E5B9ULL);
+  z = MulLo64(_mm256_xor_si256(z, _mm256_srli_epi64(z, 27)), 0x94D049BB133111EBULL);
+  return _mm256_xor_si256(z, _mm256_srli_epi64(z, 31));
+}
+
+// Four depths in metres → millimetre values as int32 (ToMillimetres).
+SWARMCARE_TARGET_AVX2 inline __m128i MillimetresX4(__m256d z) {
+  return _mm256_cvttpd_epi32(_mm256_min_pd(
+      _mm256_add_pd(_mm256_mul_pd(z, _mm256_set1_pd(1000.0)), _mm256_set1_pd(0.5)),
+      _mm256_set1_pd(65535.0)));
+}
+
+// The same with noise: 0 where the depth is invalid or `keep` (the dropout draw) is clear, else
+// the depth plus σ(z)·g, at least 1 mm, in millimetres.
+SWARMCARE_TARGET_AVX2 inline __m128i NoisyMillimetresX4(__m256d z, __m256d keep, __m256d g,
+                                                        double sigma_coeff) {
+  const __m256d kept = _mm256_and_pd(_mm256_cmp_pd(z, _mm256_setzero_pd(), _CMP_GT_OS), keep);
+  const __m256d sigma = _mm256_set1_pd(sigma_coeff);
+  const __m256d noisy_z = _mm256_max_pd(
+      _mm256_add_pd(z, _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(sigma, z), z), g)),
+      _mm256_set1_pd(0.001));
+  return _mm256_cvttpd_epi32(_mm256_and_pd(
+      kept, _mm256_min_pd(_mm256_add_pd(_mm256_mul_pd(noisy_z, _mm256_set1_pd(1000.0)),
+                                        _mm256_set1_pd(0.5)),
+                          _mm256_set1_pd(65535.0))));
+}
+
+// Row pass of one full tile (kTileColumns = 8 columns starting at u0, column-major with stride H)
+// for rows [0, rows4), rows4 a multiple of 4: 4×4 transposes into rows, then per row of 8 pixels
+// the same noise, dropout and millimetre rounding as the SSE2 row pass (the four SplitMix64 hashes
+// of the row's pixel pairs at once), stored as 8 contiguous values.
+SWARMCARE_TARGET_AVX2 void WriteTileRowsAvx2(const double* tile, int H, int rows4, int W, int u0,
+                                             bool noisy, std::uint64_t key,
+                                             std::uint32_t drop_threshold, double sigma_coeff,
+                                             const float* gauss, std::uint16_t* data) {
+  static_assert(kTileColumns == 8, "the AVX2 row pass handles 8-column tiles");
+  constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
+  const __m256d zero = _mm256_setzero_pd();
+  // Lane j hashes the pair (2j, 2j + 1): counter offsets 0, 2, 4, 6 times the golden step.
+  const __m256i pair_offsets = _mm256_set_epi64x(static_cast<long long>(6 * kGolden),
+                                                 static_cast<long long>(4 * kGolden),
+                                                 static_cast<long long>(2 * kGolden), 0);
+  const __m256i low20 = _mm256_set1_epi32(0xFFFFF);
+  const __m256i keep_above = _mm256_set1_epi32(static_cast<int>(drop_threshold) - 1);
+  for (int v = 0; v < rows4; v += 4) {
+    __m256d rows[4][2];  // [row][columns 0-3 / 4-7]
+    for (int half_index = 0; half_index < 2; ++half_index) {
+      const double* col = tile + static_cast<std::size_t>(4 * half_index) * H + v;
+      const __m256d c0 = _mm256_loadu_pd(col), c1 = _mm256_loadu_pd(col + H);
+      const __m256d c2 = _mm256_loadu_pd(col + 2 * H), c3 = _mm256_loadu_pd(col + 3 * H);
+      const __m256d t0 = _mm256_unpacklo_pd(c0, c1), t1 = _mm256_unpackhi_pd(c0, c1);
+      const __m256d t2 = _mm256_unpacklo_pd(c2, c3), t3 = _mm256_unpackhi_pd(c2, c3);
+      rows[0][half_index] = _mm256_permute2f128_pd(t0, t2, 0x20);
+      rows[1][half_index] = _mm256_permute2f128_pd(t1, t3, 0x20);
+      rows[2][half_index] = _mm256_permute2f128_pd(t0, t2, 0x31);
+      rows[3][half_index] = _mm256_permute2f128_pd(t1, t3, 0x31);
+    }
+    for (int r = 0; r < 4; ++r) {
+      std::uint16_t* out = data + static_cast<std::size_t>(v + r) * W + u0;
+      __m256d keep_lo = zero, keep_hi = zero, g_lo = zero, g_hi = zero;
+      if (noisy) {
+        // Counter of pixel pair (u0 + 2j, u0 + 2j + 1) of row v + r: (v + r)·W + u0 + 2j + 1.
+        const std::uint64_t counter0 = static_cast<std::uint64_t>(v + r) * W + u0 + 1;
+        const __m256i bits = SplitMix64x4(_mm256_add_epi64(
+            _mm256_set1_epi64x(static_cast<long long>(key + counter0 * kGolden)), pair_offsets));
+        // As eight 32-bit lanes the hashes are the draws of pixels 0..7 in order (low half first).
+        const __m256 g = _mm256_i32gather_ps(gauss, _mm256_srli_epi32(bits, 20), 4);
+        g_lo = _mm256_cvtps_pd(_mm256_castps256_ps128(g));
+        g_hi = _mm256_cvtps_pd(_mm256_extractf128_ps(g, 1));
+        const __m256i keep = _mm256_cmpgt_epi32(_mm256_and_si256(bits, low20), keep_above);
+        keep_lo = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(keep)));
+        keep_hi = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm256_extracti128_si256(keep, 1)));
+      }
+      const __m128i mm_lo = noisy ? NoisyMillimetresX4(rows[r][0], keep_lo, g_lo, sigma_coeff)
+                                  : MillimetresX4(rows[r][0]);
+      const __m128i mm_hi = noisy ? NoisyMillimetresX4(rows[r][1], keep_hi, g_hi, sigma_coeff)
+                                  : MillimetresX4(rows[r][1]);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out), _mm_packus_epi32(mm_lo, mm_hi));
+    }
+  }
+}
+#endif  // SWARMCARE_WORLD_AVX2
+
 void PrepareFrame(const KinectModel& model, const CameraIntrinsics& intr, DepthFrame* out,
                   double stamp_s) {
   out->width = model.width;
@@ -465,6 +636,16 @@ DepthRenderer::DepthRenderer(const KinectModel& model, std::uint64_t seed)
   ValidateKinectModel(model_);
   intrinsics_ = KinectIntrinsics(model_);
   GaussianTable();  // build the shared constant table up front, not inside the first frame
+  set_wide_kernels(true);
+}
+
+void DepthRenderer::set_wide_kernels(bool enabled) {
+#if defined(SWARMCARE_WORLD_AVX2)
+  wide_kernels_ = enabled && __builtin_cpu_supports("avx2");
+#else
+  wide_kernels_ = false;
+  (void)enabled;
+#endif
 }
 
 void DepthRenderer::Render(const Scene& scene, const Pose2D& robot_pose, const CameraMount& mount,
@@ -544,14 +725,36 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   double* tile = tile_depth_.data();
   std::uint16_t* data = out->data.data();
 
+  // The floor's depth per row (range-gated): a column's rows that no primitive can reach keep it,
+  // so only the rows a primitive may cover need the division. Bit-identical to dividing them.
+  row_floor_depth_.resize(H);
+  DepthFromInverse(row_floor, H, inv_min_range, inv_max_range, row_floor_depth_.data());
+  const double* row_floor_depth = row_floor_depth_.data();
+#if defined(SWARMCARE_WORLD_AVX2)
+  const bool wide = wide_kernels_;
+#else
+  const bool wide = false;
+#endif
+
   for (int u = 0; u < W; ++u) {
     const double xn = (u - cx) / fx;
+    // Rows [touched_lo, touched_hi] contain every row a face or cylinder wrote in this column.
+    int touched_lo = H, touched_hi = -1;
     std::copy(row_floor, row_floor + H, buf);
 
     for (const FaceRecord& f : faces_) {
       if (u < f.column_lo || u > f.column_hi) continue;
       int v_lo = 0, v_hi = -1;
       RowInterval(f.bounds, f.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
+      if (v_lo > v_hi) continue;
+      touched_lo = std::min(touched_lo, v_lo);
+      touched_hi = std::max(touched_hi, v_hi);
+#if defined(SWARMCARE_WORLD_AVX2)
+      if (wide) {
+        FillFaceRowsAvx2(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, v_lo, v_hi, buf);
+        continue;
+      }
+#endif
       FillFaceRows(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, v_lo, v_hi, buf);
     }
 
@@ -574,16 +777,50 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
         v_lo = std::max(0, v_lo - 1);
         v_hi = std::min(H - 1, v_hi + 1);
       }
+      if (v_lo > v_hi) continue;
+      touched_lo = std::min(touched_lo, v_lo);
+      touched_hi = std::max(touched_hi, v_hi);
+#if defined(SWARMCARE_WORLD_AVX2)
+      if (wide) {
+        FillCylinderRowsAvx2(c, xn, row_df, row_dz, v_lo, v_hi, buf);
+        continue;
+      }
+#endif
       FillCylinderRows(c, xn, row_df, row_dz, v_lo, v_hi, buf);
     }
 
     // Inverse depth → depth (0 outside the range gate) into this column's slot of the tile.
     const int slot = u % kTileColumns;
-    DepthFromInverse(buf, H, inv_min_range, inv_max_range, tile + static_cast<std::size_t>(slot) * H);
+    double* column_depth = tile + static_cast<std::size_t>(slot) * H;
+    if (touched_lo > touched_hi) {
+      std::copy(row_floor_depth, row_floor_depth + H, column_depth);
+    } else {
+      std::copy(row_floor_depth, row_floor_depth + touched_lo, column_depth);
+      const int count = touched_hi - touched_lo + 1;
+#if defined(SWARMCARE_WORLD_AVX2)
+      if (wide) {
+        DepthFromInverseAvx2(buf + touched_lo, count, inv_min_range, inv_max_range,
+                             column_depth + touched_lo);
+      } else
+#endif
+      {
+        DepthFromInverse(buf + touched_lo, count, inv_min_range, inv_max_range,
+                         column_depth + touched_lo);
+      }
+      std::copy(row_floor_depth + touched_hi + 1, row_floor_depth + H, column_depth + touched_hi + 1);
+    }
     if (slot == kTileColumns - 1 || u == W - 1) {
       // Write the tile's columns row by row (contiguous stores), with noise and dropouts.
       const int u0 = u - slot, n = slot + 1;
-      for (int v = 0; v < H; ++v) {
+      int v_first = 0;  // rows below it are done by the AVX2 row pass
+#if defined(SWARMCARE_WORLD_AVX2)
+      if (wide && n == kTileColumns) {
+        v_first = H - H % 4;
+        WriteTileRowsAvx2(tile, H, v_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
+                          gauss.data(), data);
+      }
+#endif
+      for (int v = v_first; v < H; ++v) {
         std::uint16_t* row = data + static_cast<std::size_t>(v) * W + u0;
         const double* z_of = tile + v;
         if (!noisy) {

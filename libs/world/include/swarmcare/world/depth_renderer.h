@@ -113,6 +113,11 @@ class DepthRenderer {
   void RenderNoiseless(const Scene& scene, const Pose2D& robot_pose, const CameraMount& mount,
                        double stamp_s, DepthFrame* out);
 
+  // AVX2 kernels (default: on when the CPU has AVX2) or the SSE2/scalar ones. Frames are
+  // byte-identical either way (same operations per pixel); tests switch them to check that.
+  void set_wide_kernels(bool enabled);
+  bool wide_kernels() const { return wide_kernels_; }
+
   const KinectModel& model() const { return model_; }
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
 
@@ -123,9 +128,10 @@ class DepthRenderer {
   KinectModel model_;
   CameraIntrinsics intrinsics_;
   std::mt19937_64 rng_;
+  bool wide_kernels_ = false;
   // Per-frame scratch, reused across frames (no allocation per frame once warmed up).
-  std::vector<double> row_yn_, row_df_, row_dz_, row_floor_inv_depth_, column_inv_depth_,
-      tile_depth_;
+  std::vector<double> row_yn_, row_df_, row_dz_, row_floor_inv_depth_, row_floor_depth_,
+      column_inv_depth_, tile_depth_;
   std::vector<detail::FaceRecord> faces_;
   std::vector<detail::CylinderRecord> cylinders_;
 };
