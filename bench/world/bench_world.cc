@@ -33,6 +33,26 @@ void BM_RenderSetupH(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderSetupH)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
+// The noisy frame with each kernel set (0 SSE2/scalar, 1 AVX2, 2 AVX-512; all give the same
+// frame): what the wider vectors buy. A set the CPU lacks is labelled as such.
+void BM_RenderSetupHKernels(benchmark::State& state) {
+  const SetupHSnapshot h = BuildSetupHSnapshot();
+  const auto requested = static_cast<DepthRenderer::Kernels>(state.range(0));
+  DepthRenderer renderer(KinectModel{}, 1);
+  renderer.set_kernels(requested);
+  const CameraMount mount = PaperKinectMount();
+  DepthFrame frame;
+  double stamp = 0.0;
+  for (auto _ : state) {
+    renderer.Render(h.scene, h.follower_pose, mount, stamp, &frame);
+    benchmark::DoNotOptimize(frame.data.data());
+    stamp += 1.0 / 30.0;
+  }
+  static const char* const kNames[] = {"SSE2/scalar", "AVX2", "AVX-512"};
+  state.SetLabel(renderer.kernels() == requested ? kNames[state.range(0)] : "not on this CPU");
+}
+BENCHMARK(BM_RenderSetupHKernels)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+
 // The same frame from other robots' viewpoints in setup h (the leader looking at the person, a
 // robot in room 2 looking back through the doorway, a high camera seeing table tops).
 void BM_RenderSetupHOtherViews(benchmark::State& state) {

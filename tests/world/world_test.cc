@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -293,34 +294,45 @@ TEST(DepthRenderer, MatchesPerPixelReferenceFromRandomViewpoints) {
   }
 }
 
-// The AVX2 kernels (used when the CPU has AVX2) and the SSE2/scalar ones render byte-identical
-// frames, noisy and noiseless, at both resolutions, from setup h's follower and random viewpoints
-// (tilted, level, looking up and steeply down), frame after frame of the same noise sequence.
+// The AVX2 and AVX-512 kernels (used when the CPU has them) and the SSE2/scalar ones render
+// byte-identical frames, noisy and noiseless, at both resolutions, from setup h's follower and
+// random viewpoints (tilted, level, looking up and steeply down), frame after frame of the same
+// noise sequence.
 TEST(DepthRenderer, WideKernelsRenderTheSameFramesAsTheBaselineKernels) {
+  using Kernels = DepthRenderer::Kernels;
   SetupHSnapshot h = BuildSetupHSnapshot();
-  std::mt19937_64 rng(20261213);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (const KinectModel& model : {KinectModel{}, KinectQvgaModel()}) {
-    DepthRenderer wide(model, 5), baseline(model, 5);
-    baseline.set_wide_kernels(false);
-    EXPECT_FALSE(baseline.wide_kernels());
-    if (!wide.wide_kernels()) GTEST_SKIP() << "no AVX2 on this CPU: only the baseline kernels exist";
-    for (int i = 0; i < 16; ++i) {
-      Pose2D pose = h.follower_pose;
-      CameraMount mount = PaperKinectMount();
-      if (i > 0) {
-        pose = {0.3 + 9.4 * unit(rng), 0.3 + 5.4 * unit(rng), -kPi + 2 * kPi * unit(rng)};
-        mount.z_m = 0.1 + 1.6 * unit(rng);
-        mount.yaw_rad = -0.5 + unit(rng);
-        mount.pitch_down_rad = -0.5 + 1.8 * unit(rng);
+    DepthRenderer baseline(model, 5);
+    baseline.set_kernels(Kernels::kBaseline);
+    EXPECT_EQ(baseline.kernels(), Kernels::kBaseline);
+    for (const Kernels wider : {Kernels::kAvx2, Kernels::kAvx512}) {
+      DepthRenderer wide(model, 5);
+      wide.set_kernels(wider);
+      if (wide.kernels() != wider) {
+        std::printf("kernel set %d not on this CPU: not compared\n", static_cast<int>(wider));
+        continue;
       }
-      DepthFrame a, b;
-      wide.Render(h.scene, pose, mount, 0.0, &a);
-      baseline.Render(h.scene, pose, mount, 0.0, &b);
-      EXPECT_TRUE(a.data == b.data) << "noisy, view " << i;
-      wide.RenderNoiseless(h.scene, pose, mount, 0.0, &a);
-      baseline.RenderNoiseless(h.scene, pose, mount, 0.0, &b);
-      EXPECT_TRUE(a.data == b.data) << "noiseless, view " << i;
+      DepthRenderer reference(model, 5);
+      reference.set_kernels(Kernels::kBaseline);
+      std::mt19937_64 rng(20261213);
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      for (int i = 0; i < 16; ++i) {
+        Pose2D pose = h.follower_pose;
+        CameraMount mount = PaperKinectMount();
+        if (i > 0) {
+          pose = {0.3 + 9.4 * unit(rng), 0.3 + 5.4 * unit(rng), -kPi + 2 * kPi * unit(rng)};
+          mount.z_m = 0.1 + 1.6 * unit(rng);
+          mount.yaw_rad = -0.5 + unit(rng);
+          mount.pitch_down_rad = -0.5 + 1.8 * unit(rng);
+        }
+        DepthFrame a, b;
+        wide.Render(h.scene, pose, mount, 0.0, &a);
+        reference.Render(h.scene, pose, mount, 0.0, &b);
+        EXPECT_TRUE(a.data == b.data) << "noisy, set " << static_cast<int>(wider) << ", view " << i;
+        wide.RenderNoiseless(h.scene, pose, mount, 0.0, &a);
+        reference.RenderNoiseless(h.scene, pose, mount, 0.0, &b);
+        EXPECT_TRUE(a.data == b.data) << "noiseless, set " << static_cast<int>(wider) << ", view " << i;
+      }
     }
   }
 }

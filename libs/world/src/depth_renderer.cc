@@ -13,14 +13,15 @@
 #include <emmintrin.h>
 #endif
 
-// AVX2 kernels (four rows or pixels at a time) next to the SSE2 ones, chosen at run time
-// (DepthRenderer::wide_kernels): compiled with a per-function target attribute, so the library
-// still runs on any x86-64. They do the same IEEE operations per pixel as the SSE2 and scalar
+// AVX2 kernels (four rows or pixels at a time) and AVX-512 ones (eight) next to the SSE2 ones,
+// chosen at run time (DepthRenderer::set_kernels): compiled with per-function target attributes,
+// so the library still runs on any x86-64. They do the same IEEE operations per pixel as the SSE2 and scalar
 // code (no FMA), so every path renders byte-identical frames.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define SWARMCARE_WORLD_AVX2 1
 #include <immintrin.h>
 #define SWARMCARE_TARGET_AVX2 __attribute__((target("avx2")))
+#define SWARMCARE_TARGET_AVX512 __attribute__((target("avx2,avx512f,avx512dq,avx512vl")))
 #endif
 
 namespace swarmcare::world {
@@ -586,6 +587,122 @@ SWARMCARE_TARGET_AVX2 void WriteTileRowsAvx2(const double* tile, int H, int rows
     }
   }
 }
+
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd(), which -Wmaybe-uninitialized
+// reports (a known false positive); silenced for these kernels only.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// ---- AVX-512 versions (eight rows or pixels at a time) of the cylinder and the row pass, the two
+// kernels whose arithmetic (not the divider) bounds them; the same operations per lane ---------
+
+SWARMCARE_TARGET_AVX512 void FillCylinderRowsAvx512(const CylinderRecord& c, double xn,
+                                                    const double* row_df, const double* row_dz,
+                                                    int v_lo, int v_hi, double* buf) {
+  const double cap_scale = c.has_cap ? c.inv_cap_dz : 0.0;  // 0 disables the cap
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d vrel_f = _mm512_set1_pd(c.rel_f), vrel_l = _mm512_set1_pd(c.rel_l);
+  const __m512d vc0 = _mm512_set1_pd(c.c0), vinv_c0 = _mm512_set1_pd(c.inv_c0);
+  const __m512d vz_lo = _mm512_set1_pd(c.z_lo_rel), vz_hi = _mm512_set1_pd(c.z_hi_rel);
+  const __m512d vradius2 = _mm512_set1_pd(c.radius2), vcap = _mm512_set1_pd(cap_scale);
+  const __m512d vxn = _mm512_set1_pd(xn), vxn2 = _mm512_set1_pd(xn * xn);
+  const __m512d vrl_xn = _mm512_set1_pd(c.rel_l * xn);
+  int v = v_lo;
+  for (; v + 7 <= v_hi; v += 8) {
+    const __m512d df = _mm512_loadu_pd(row_df + v), dz = _mm512_loadu_pd(row_dz + v);
+    const __m512d a = _mm512_add_pd(_mm512_mul_pd(df, df), vxn2);
+    const __m512d half_b = _mm512_sub_pd(_mm512_mul_pd(vrel_f, df), vrl_xn);
+    const __m512d disc = _mm512_sub_pd(_mm512_mul_pd(half_b, half_b), _mm512_mul_pd(a, vc0));
+    const __m512d side =
+        _mm512_mul_pd(_mm512_sub_pd(_mm512_sqrt_pd(_mm512_max_pd(disc, zero)), half_b), vinv_c0);
+    const __mmask8 side_ok =
+        _mm512_cmp_pd_mask(disc, zero, _CMP_GE_OS) & _mm512_cmp_pd_mask(side, zero, _CMP_GT_OS) &
+        _mm512_cmp_pd_mask(dz, _mm512_mul_pd(vz_lo, side), _CMP_GE_OS) &
+        _mm512_cmp_pd_mask(dz, _mm512_mul_pd(vz_hi, side), _CMP_LE_OS);
+    const __m512d cap = _mm512_mul_pd(dz, vcap);
+    const __m512d px = _mm512_add_pd(_mm512_mul_pd(vrel_f, cap), df);
+    const __m512d py = _mm512_sub_pd(_mm512_mul_pd(vrel_l, cap), vxn);
+    const __mmask8 cap_ok =
+        _mm512_cmp_pd_mask(cap, zero, _CMP_GT_OS) &
+        _mm512_cmp_pd_mask(_mm512_add_pd(_mm512_mul_pd(px, px), _mm512_mul_pd(py, py)),
+                           _mm512_mul_pd(_mm512_mul_pd(vradius2, cap), cap), _CMP_LE_OS);
+    // maskz gives +0 where a test fails, as the and-masks of the narrower kernels do.
+    const __m512d hit =
+        _mm512_max_pd(_mm512_maskz_mov_pd(side_ok, side), _mm512_maskz_mov_pd(cap_ok, cap));
+    _mm512_storeu_pd(buf + v, _mm512_max_pd(_mm512_loadu_pd(buf + v), hit));
+  }
+  if (v <= v_hi) FillCylinderRowsAvx2(c, xn, row_df, row_dz, v, v_hi, buf);
+}
+
+// The row pass of WriteTileRowsAvx2 for rows [0, rows8), rows8 a multiple of 8: an 8×8 transpose
+// per block, then one row of the tile (8 pixels) per vector; the hashes use the native 64-bit
+// multiply.
+SWARMCARE_TARGET_AVX512 void WriteTileRowsAvx512(const double* tile, int H, int rows8, int W,
+                                                 int u0, bool noisy, std::uint64_t key,
+                                                 std::uint32_t drop_threshold, double sigma_coeff,
+                                                 const float* gauss, std::uint16_t* data) {
+  static_assert(kTileColumns == 8, "the AVX-512 row pass handles 8-column tiles");
+  constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
+  const __m512d zero = _mm512_setzero_pd(), sigma = _mm512_set1_pd(sigma_coeff);
+  const __m512d floor_m = _mm512_set1_pd(0.001), to_mm = _mm512_set1_pd(1000.0);
+  const __m512d half = _mm512_set1_pd(0.5), max_mm = _mm512_set1_pd(65535.0);
+  const __m256i pair_offsets = _mm256_set_epi64x(static_cast<long long>(6 * kGolden),
+                                                 static_cast<long long>(4 * kGolden),
+                                                 static_cast<long long>(2 * kGolden), 0);
+  const __m256i low20 = _mm256_set1_epi32(0xFFFFF);
+  const __m256i threshold = _mm256_set1_epi32(static_cast<int>(drop_threshold));
+  const __m256i mix1 = _mm256_set1_epi64x(static_cast<long long>(0xBF58476D1CE4E5B9ULL));
+  const __m256i mix2 = _mm256_set1_epi64x(static_cast<long long>(0x94D049BB133111EBULL));
+  // permutex2var indices: 128-bit lanes 0 and 2 (rows i, i + 4) or 1 and 3 of two vectors.
+  const __m512i even_lanes = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i odd_lanes = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  for (int v = 0; v < rows8; v += 8) {
+    __m512d col[8];
+    for (int j = 0; j < 8; ++j) col[j] = _mm512_loadu_pd(tile + static_cast<std::size_t>(j) * H + v);
+    __m512d t[8], q[8], rows[8];
+    for (int j = 0; j < 4; ++j) {
+      t[2 * j] = _mm512_unpacklo_pd(col[2 * j], col[2 * j + 1]);      // rows 0, 2, 4, 6
+      t[2 * j + 1] = _mm512_unpackhi_pd(col[2 * j], col[2 * j + 1]);  // rows 1, 3, 5, 7
+    }
+    for (int g = 0; g < 2; ++g) {  // columns 0-3, 4-7
+      const __m512d* tg = t + 4 * g;
+      q[4 * g + 0] = _mm512_permutex2var_pd(tg[0], even_lanes, tg[2]);  // rows 0, 4
+      q[4 * g + 1] = _mm512_permutex2var_pd(tg[0], odd_lanes, tg[2]);   // rows 2, 6
+      q[4 * g + 2] = _mm512_permutex2var_pd(tg[1], even_lanes, tg[3]);  // rows 1, 5
+      q[4 * g + 3] = _mm512_permutex2var_pd(tg[1], odd_lanes, tg[3]);   // rows 3, 7
+    }
+    const int row_of[4] = {0, 2, 1, 3};
+    for (int k = 0; k < 4; ++k) {
+      rows[row_of[k]] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0x44);
+      rows[row_of[k] + 4] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0xEE);
+    }
+    for (int r = 0; r < 8; ++r) {
+      std::uint16_t* out = data + static_cast<std::size_t>(v + r) * W + u0;
+      const __m512d z = rows[r];
+      __m512d mm;
+      if (noisy) {
+        const std::uint64_t counter0 = static_cast<std::uint64_t>(v + r) * W + u0 + 1;
+        __m256i bits = _mm256_add_epi64(
+            _mm256_set1_epi64x(static_cast<long long>(key + counter0 * kGolden)), pair_offsets);
+        bits = _mm256_mullo_epi64(_mm256_xor_si256(bits, _mm256_srli_epi64(bits, 30)), mix1);
+        bits = _mm256_mullo_epi64(_mm256_xor_si256(bits, _mm256_srli_epi64(bits, 27)), mix2);
+        bits = _mm256_xor_si256(bits, _mm256_srli_epi64(bits, 31));
+        const __m512d g =
+            _mm512_cvtps_pd(_mm256_i32gather_ps(gauss, _mm256_srli_epi32(bits, 20), 4));
+        const __mmask8 kept =
+            _mm256_cmpge_epu32_mask(_mm256_and_si256(bits, low20), threshold) &
+            _mm512_cmp_pd_mask(z, zero, _CMP_GT_OS);
+        const __m512d noisy_z = _mm512_max_pd(
+            _mm512_add_pd(z, _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(sigma, z), z), g)), floor_m);
+        mm = _mm512_maskz_min_pd(kept, _mm512_add_pd(_mm512_mul_pd(noisy_z, to_mm), half), max_mm);
+      } else {
+        mm = _mm512_min_pd(_mm512_add_pd(_mm512_mul_pd(z, to_mm), half), max_mm);
+      }
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
+                       _mm256_cvtusepi32_epi16(_mm512_cvttpd_epi32(mm)));
+    }
+  }
+}
+#pragma GCC diagnostic pop
 #endif  // SWARMCARE_WORLD_AVX2
 
 void PrepareFrame(const KinectModel& model, const CameraIntrinsics& intr, DepthFrame* out,
@@ -636,15 +753,22 @@ DepthRenderer::DepthRenderer(const KinectModel& model, std::uint64_t seed)
   ValidateKinectModel(model_);
   intrinsics_ = KinectIntrinsics(model_);
   GaussianTable();  // build the shared constant table up front, not inside the first frame
-  set_wide_kernels(true);
+  set_kernels(Kernels::kAvx512);
 }
 
-void DepthRenderer::set_wide_kernels(bool enabled) {
+void DepthRenderer::set_kernels(Kernels requested) {
+  kernels_ = Kernels::kBaseline;
 #if defined(SWARMCARE_WORLD_AVX2)
-  wide_kernels_ = enabled && __builtin_cpu_supports("avx2");
+  const bool has_avx2 = __builtin_cpu_supports("avx2");
+  const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") &&
+                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
+  if (requested == Kernels::kAvx512 && has_avx512) {
+    kernels_ = Kernels::kAvx512;
+  } else if (requested != Kernels::kBaseline && has_avx2) {
+    kernels_ = Kernels::kAvx2;
+  }
 #else
-  wide_kernels_ = false;
-  (void)enabled;
+  (void)requested;
 #endif
 }
 
@@ -730,11 +854,10 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   row_floor_depth_.resize(H);
   DepthFromInverse(row_floor, H, inv_min_range, inv_max_range, row_floor_depth_.data());
   const double* row_floor_depth = row_floor_depth_.data();
-#if defined(SWARMCARE_WORLD_AVX2)
-  const bool wide = wide_kernels_;
-#else
-  const bool wide = false;
-#endif
+  const bool wide = kernels_ != Kernels::kBaseline;
+  const bool widest = kernels_ == Kernels::kAvx512;
+  (void)wide;
+  (void)widest;
 
   for (int u = 0; u < W; ++u) {
     const double xn = (u - cx) / fx;
@@ -781,6 +904,10 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
       touched_lo = std::min(touched_lo, v_lo);
       touched_hi = std::max(touched_hi, v_hi);
 #if defined(SWARMCARE_WORLD_AVX2)
+      if (widest) {
+        FillCylinderRowsAvx512(c, xn, row_df, row_dz, v_lo, v_hi, buf);
+        continue;
+      }
       if (wide) {
         FillCylinderRowsAvx2(c, xn, row_df, row_dz, v_lo, v_hi, buf);
         continue;
@@ -814,7 +941,11 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
       const int u0 = u - slot, n = slot + 1;
       int v_first = 0;  // rows below it are done by the AVX2 row pass
 #if defined(SWARMCARE_WORLD_AVX2)
-      if (wide && n == kTileColumns) {
+      if (widest && n == kTileColumns) {
+        v_first = H - H % 8;
+        WriteTileRowsAvx512(tile, H, v_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
+                            gauss.data(), data);
+      } else if (wide && n == kTileColumns) {
         v_first = H - H % 4;
         WriteTileRowsAvx2(tile, H, v_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
                           gauss.data(), data);

@@ -113,10 +113,13 @@ class DepthRenderer {
   void RenderNoiseless(const Scene& scene, const Pose2D& robot_pose, const CameraMount& mount,
                        double stamp_s, DepthFrame* out);
 
-  // AVX2 kernels (default: on when the CPU has AVX2) or the SSE2/scalar ones. Frames are
-  // byte-identical either way (same operations per pixel); tests switch them to check that.
-  void set_wide_kernels(bool enabled);
-  bool wide_kernels() const { return wide_kernels_; }
+  // Instruction set of the inner loops: SSE2/scalar, AVX2, or AVX-512 (F, DQ, VL) for the
+  // cylinders and the row pass. Default: the widest the CPU has; a set it lacks falls back to the
+  // next narrower one. Frames are byte-identical with every set (the same IEEE operations per
+  // pixel, no FMA); tests switch between them to check that.
+  enum class Kernels : std::uint8_t { kBaseline, kAvx2, kAvx512 };
+  void set_kernels(Kernels requested);
+  Kernels kernels() const { return kernels_; }
 
   const KinectModel& model() const { return model_; }
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
@@ -128,7 +131,7 @@ class DepthRenderer {
   KinectModel model_;
   CameraIntrinsics intrinsics_;
   std::mt19937_64 rng_;
-  bool wide_kernels_ = false;
+  Kernels kernels_ = Kernels::kBaseline;
   // Per-frame scratch, reused across frames (no allocation per frame once warmed up).
   std::vector<double> row_yn_, row_df_, row_dz_, row_floor_inv_depth_, row_floor_depth_,
       column_inv_depth_, tile_depth_;
