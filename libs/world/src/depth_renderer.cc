@@ -861,27 +861,22 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
 
   for (int u = 0; u < W; ++u) {
     const double xn = (u - cx) / fx;
-    // Rows [touched_lo, touched_hi] contain every row a face or cylinder wrote in this column.
+    // First the row span of every face and cylinder in this column, then the floor only over the
+    // rows [touched_lo, touched_hi] that some span covers (the rest keeps the floor depth below),
+    // then the spans in the same order as before.
     int touched_lo = H, touched_hi = -1;
-    std::copy(row_floor, row_floor + H, buf);
-
-    for (const FaceRecord& f : faces_) {
+    column_spans_.clear();
+    for (int i = 0; i < static_cast<int>(faces_.size()); ++i) {
+      const FaceRecord& f = faces_[i];
       if (u < f.column_lo || u > f.column_hi) continue;
       int v_lo = 0, v_hi = -1;
       RowInterval(f.bounds, f.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
       if (v_lo > v_hi) continue;
-      touched_lo = std::min(touched_lo, v_lo);
-      touched_hi = std::max(touched_hi, v_hi);
-#if defined(SWARMCARE_WORLD_AVX2)
-      if (wide) {
-        FillFaceRowsAvx2(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, v_lo, v_hi, buf);
-        continue;
-      }
-#endif
-      FillFaceRows(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, v_lo, v_hi, buf);
+      column_spans_.push_back({i, v_lo, v_hi});
     }
-
-    for (const CylinderRecord& c : cylinders_) {
+    const std::size_t face_span_count = column_spans_.size();
+    for (int i = 0; i < static_cast<int>(cylinders_.size()); ++i) {
+      const CylinderRecord& c = cylinders_[i];
       if (u < c.column_lo || u > c.column_hi) continue;
       int v_lo = 0, v_hi = H - 1;
       if (c.bound_count > 0) {
@@ -901,19 +896,40 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
         v_hi = std::min(H - 1, v_hi + 1);
       }
       if (v_lo > v_hi) continue;
-      touched_lo = std::min(touched_lo, v_lo);
-      touched_hi = std::max(touched_hi, v_hi);
+      column_spans_.push_back({i, v_lo, v_hi});
+    }
+    for (const detail::RowSpan& span : column_spans_) {
+      touched_lo = std::min(touched_lo, span.v_lo);
+      touched_hi = std::max(touched_hi, span.v_hi);
+    }
+    if (touched_lo <= touched_hi) {
+      std::copy(row_floor + touched_lo, row_floor + touched_hi + 1, buf + touched_lo);
+    }
+    for (std::size_t k = 0; k < face_span_count; ++k) {
+      const detail::RowSpan& span = column_spans_[k];
+      const FaceRecord& f = faces_[span.index];
 #if defined(SWARMCARE_WORLD_AVX2)
-      if (widest) {
-        FillCylinderRowsAvx512(c, xn, row_df, row_dz, v_lo, v_hi, buf);
-        continue;
-      }
       if (wide) {
-        FillCylinderRowsAvx2(c, xn, row_df, row_dz, v_lo, v_hi, buf);
+        FillFaceRowsAvx2(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
         continue;
       }
 #endif
-      FillCylinderRows(c, xn, row_df, row_dz, v_lo, v_hi, buf);
+      FillFaceRows(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
+    }
+    for (std::size_t k = face_span_count; k < column_spans_.size(); ++k) {
+      const detail::RowSpan& span = column_spans_[k];
+      const CylinderRecord& c = cylinders_[span.index];
+#if defined(SWARMCARE_WORLD_AVX2)
+      if (widest) {
+        FillCylinderRowsAvx512(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
+        continue;
+      }
+      if (wide) {
+        FillCylinderRowsAvx2(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
+        continue;
+      }
+#endif
+      FillCylinderRows(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
     }
 
     // Inverse depth → depth (0 outside the range gate) into this column's slot of the tile.

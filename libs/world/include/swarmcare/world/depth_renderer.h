@@ -97,6 +97,11 @@ struct CylinderRecord {
   double slope_lo = 0.0, slope_hi = 0.0;
   int column_lo = 0, column_hi = -1;
 };
+// The rows [v_lo, v_hi] of one column that face or cylinder `index` may cover.
+struct RowSpan {
+  int index = 0;
+  int v_lo = 0, v_hi = -1;
+};
 }  // namespace detail
 
 class DepthRenderer {
@@ -137,6 +142,7 @@ class DepthRenderer {
       column_inv_depth_, tile_depth_;
   std::vector<detail::FaceRecord> faces_;
   std::vector<detail::CylinderRecord> cylinders_;
+  std::vector<detail::RowSpan> column_spans_;
 };
 
 // Slow reference renderer: one exact 3-D ray cast per pixel against every primitive and the floor
