@@ -530,6 +530,73 @@ TYPED_TEST(BusSemantics, PartitionMisuseIsRejected) {
 }
 
 
+// Write(T&&) (the simulator gives its depth frames up): the last matched reader gets the sample
+// moved in, every other one a copy, all equal to what was written; without readers it is a no-op.
+TEST(InProcessBus, MovingWriteDeliversTheSameSampleToEveryReader) {
+  InProcessBus bus;
+  auto writer = bus.CreateWriter<msgs::DepthFrame>(Partition::Team(1));
+  msgs::DepthFrame frame;
+  frame.team_id = 1;
+  frame.robot_id = 2;
+  frame.width = 640;
+  frame.height = 480;
+  frame.data.assign(640 * 480, 0);
+  for (std::size_t i = 0; i < frame.data.size(); ++i) frame.data[i] = static_cast<std::uint16_t>(i * 7);
+  const msgs::DepthFrame written = frame;
+  msgs::DepthFrame unread = frame;
+  writer->Write(std::move(unread));  // nobody matched yet
+
+  auto first = bus.CreateReader<msgs::DepthFrame>(Partition::Team(1));
+  msgs::DepthFrame to_one = frame;
+  writer->Write(std::move(to_one));
+  auto got = first->Take();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].data, written);
+
+  auto second = bus.CreateReader<msgs::DepthFrame>(Partition::Team(1));
+  msgs::DepthFrame to_two = frame;
+  writer->Write(std::move(to_two));
+  got = first->Take();
+  auto got_second = second->Take();
+  ASSERT_EQ(got.size(), 1u);
+  ASSERT_EQ(got_second.size(), 1u);
+  EXPECT_EQ(got[0].data, written);
+  EXPECT_EQ(got_second[0].data, written);
+  // The copying overload leaves the caller's sample alone.
+  writer->Write(frame);
+  EXPECT_EQ(frame, written);
+  EXPECT_EQ(first->Take().at(0).data, written);
+}
+
+// ReaderOptions::only_robot_id: the in-process bus delivers only that robot's samples (copying or
+// moving write alike); an unfiltered reader of the same topic still gets every sample.
+TEST(InProcessBus, OnlyRobotIdReaderGetsOnlyThatRobotsSamples) {
+  InProcessBus bus;
+  auto writer = bus.CreateWriter<msgs::DepthFrame>(Partition::Team(1));
+  ReaderOptions robot_2;
+  robot_2.only_robot_id = 2;
+  auto filtered = bus.CreateReader<msgs::DepthFrame>(Partition::Team(1), robot_2);
+  auto everything = bus.CreateReader<msgs::DepthFrame>(Partition::Team(1));
+  for (std::uint32_t robot = 1; robot <= 3; ++robot) {
+    msgs::DepthFrame frame;
+    frame.team_id = 1;
+    frame.robot_id = robot;
+    frame.data.assign(16, static_cast<std::uint16_t>(robot));
+    if (robot == 3) {
+      writer->Write(std::move(frame));
+    } else {
+      writer->Write(frame);
+    }
+  }
+  const auto got = filtered->Take();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].data.robot_id, 2u);
+  EXPECT_EQ(got[0].data.data, std::vector<std::uint16_t>(16, 2));
+  const auto all = everything->Take();
+  ASSERT_EQ(all.size(), 3u);
+  for (const auto& s : all) EXPECT_EQ(s.data.data, std::vector<std::uint16_t>(16, static_cast<std::uint16_t>(s.data.robot_id)));
+}
+
 TEST(InProcessBus, SameCallsGiveTheSameSamplesAndInfos) {
   // The batch runner's guarantee: with a simulated clock, two runs are identical, SampleInfo
   // included.

@@ -7,6 +7,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <utility>
@@ -69,6 +70,11 @@ class ReaderNode {
   virtual void UnmatchWriter(const EndpointInfo& writer, Pending& pending) = 0;
   virtual void Deliver(const void* sample, const SampleInfo& info, const EndpointInfo& writer,
                        Pending& pending) = 0;
+  // The same, moving from *sample (a T the writer gave up).
+  virtual void DeliverMoving(void* sample, const SampleInfo& info, const EndpointInfo& writer,
+                             Pending& pending) = 0;
+  // False if the reader's only_robot_id hint excludes the sample.
+  virtual bool Wants(const void* sample) const = 0;
   // Called with the bus mutex held.
   virtual bool HasUnreadLocked() const = 0;
   virtual const InProcessCore* core() const = 0;
@@ -151,6 +157,19 @@ class InProcessCore {
     }
   }
 
+  // Publish of a sample the writer gave up: copies to every matched reader but the last, which
+  // gets it moved (a depth frame is 614 KB; its one reader is the robot's perception service).
+  void PublishMoving(const WriterNode& writer, void* sample, const SampleInfo& info,
+                     Pending& pending) {
+    ReaderNode* last = nullptr;
+    for (ReaderNode* reader : readers_) {
+      if (!reader->IsMatched(writer.info().id) || !reader->Wants(sample)) continue;
+      if (last != nullptr) last->Deliver(sample, info, writer.info(), pending);
+      last = reader;
+    }
+    if (last != nullptr) last->DeliverMoving(sample, info, writer.info(), pending);
+  }
+
   std::uint32_t MatchedReaders(std::uint64_t writer_id) const {
     std::uint32_t count = 0;
     for (const ReaderNode* reader : readers_) {
@@ -200,16 +219,19 @@ class InProcessWriter final : public Writer<T>, public WriterNode {
     Pending pending;
     {
       std::lock_guard lock(core_->mutex);
-      const SampleInfo sample_info{core_->NowNs(), info_.id};
-      if (info_.qos.durability == Durability::kTransientLocal) {
-        auto& kept = history_[msgs::KeyOf(sample)];
-        kept.push_back({sample, sample_info});
-        if (info_.qos.history == History::kKeepLast &&
-            kept.size() > static_cast<std::size_t>(info_.qos.history_depth)) {
-          kept.pop_front();
-        }
-      }
+      const SampleInfo sample_info = Keep(sample);
       core_->Publish(*this, &sample, sample_info, pending);
+    }
+    core_->changed.notify_all();
+    RunPending(pending);
+  }
+
+  void Write(T&& sample) override {
+    Pending pending;
+    {
+      std::lock_guard lock(core_->mutex);
+      const SampleInfo sample_info = Keep(sample);
+      core_->PublishMoving(*this, &sample, sample_info, pending);
     }
     core_->changed.notify_all();
     RunPending(pending);
@@ -224,6 +246,21 @@ class InProcessWriter final : public Writer<T>, public WriterNode {
     std::unique_lock lock(core_->mutex);
     return WaitUntil(core_->changed, lock, timeout,
                      [&] { return core_->MatchedReaders(info_.id) >= count; });
+  }
+
+  // The sample's SampleInfo; a transient-local writer also keeps a copy for late readers. Called
+  // with the bus mutex held.
+  SampleInfo Keep(const T& sample) {
+    const SampleInfo sample_info{core_->NowNs(), info_.id};
+    if (info_.qos.durability == Durability::kTransientLocal) {
+      auto& kept = history_[msgs::KeyOf(sample)];
+      kept.push_back({sample, sample_info});
+      if (info_.qos.history == History::kKeepLast &&
+          kept.size() > static_cast<std::size_t>(info_.qos.history_depth)) {
+        kept.pop_front();
+      }
+    }
+    return sample_info;
   }
 
   void ReplayHistoryTo(ReaderNode& reader, Pending& pending) const override {
@@ -244,7 +281,8 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
   InProcessReader(std::shared_ptr<InProcessCore> core, EndpointInfo info, ReaderOptions options)
       : core_(std::move(core)),
         info_(std::move(info)),
-        on_liveliness_changed_(std::move(options.on_liveliness_changed)) {
+        on_liveliness_changed_(std::move(options.on_liveliness_changed)),
+        only_robot_id_(options.only_robot_id) {
     Pending pending;
     {
       std::lock_guard lock(core_->mutex);
@@ -335,7 +373,24 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
 
   void Deliver(const void* sample, const SampleInfo& sample_info, const EndpointInfo& writer,
                Pending&) override {
-    const T& typed = *static_cast<const T*>(sample);
+    Accept(*static_cast<const T*>(sample), sample_info, writer);
+  }
+
+  void DeliverMoving(void* sample, const SampleInfo& sample_info, const EndpointInfo& writer,
+                     Pending&) override {
+    Accept(std::move(*static_cast<T*>(sample)), sample_info, writer);
+  }
+
+  bool Wants(const void* sample) const override {
+    return !only_robot_id_ || msgs::KeyOf(*static_cast<const T*>(sample)).robot_id == *only_robot_id_;
+  }
+
+ private:
+  // Stores a delivered sample (copied or moved in) in its instance's history, unless exclusive
+  // ownership rejects the writer.
+  template <class Typed>
+  void Accept(Typed&& typed, const SampleInfo& sample_info, const EndpointInfo& writer) {
+    if (!Wants(&typed)) return;
     Instance& instance = instances_[msgs::KeyOf(typed)];
     if (info_.qos.ownership == Ownership::kExclusive) {
       // Accept the owner, or a writer that beats it (higher strength; equal strength: the
@@ -348,7 +403,7 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
       instance.owner_id = writer.id;
       instance.owner_strength = writer.strength;
     }
-    instance.samples.push_back({{typed, sample_info}, false});
+    instance.samples.push_back({{std::forward<Typed>(typed), sample_info}, false});
     ++unread_;
     if (info_.qos.history == History::kKeepLast &&
         instance.samples.size() > static_cast<std::size_t>(info_.qos.history_depth)) {
@@ -357,7 +412,6 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
     }
   }
 
- private:
   struct Entry {
     Sample<T> sample;
     bool read = false;
@@ -379,6 +433,7 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
   std::shared_ptr<InProcessCore> core_;
   EndpointInfo info_;
   std::function<void(const LivelinessChange&)> on_liveliness_changed_;
+  std::optional<std::uint32_t> only_robot_id_;
   std::map<msgs::InstanceKey, Instance> instances_;
   std::set<std::uint64_t> matched_writers_;
   std::size_t unread_ = 0;

@@ -80,6 +80,7 @@ PerceptionServiceCore::PerceptionServiceCore(transport::Bus& bus, const ServiceS
   encoders.history_depth = 8;  // lockstep: the node may run a tick ahead of its frames
   transport::ReaderOptions frames = reader;
   if (settings.lockstep) frames.reliability = transport::Reliability::kReliable;  // lockstep.h
+  frames.only_robot_id = settings.robot_id;  // Poll still checks: the hint is not binding
   frame_reader_ = bus.CreateReader<msgs::DepthFrame>(team, frames);
   encoder_reader_ = bus.CreateReader<msgs::WheelEncoders>(team, encoders);
   scan_writer_ = bus.CreateWriter<msgs::ObstacleScan>(team, writer);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "swarmcare/services/lockstep.h"
 
@@ -177,7 +178,9 @@ void Simulator::PublishDepth(std::size_t index, std::uint64_t tick, std::int64_t
   world_.RenderDepth(index, stamp_s, &depth_message_);
   depth_message_.stamp_ns = stamp_ns;
   depth_message_.sim_tick = tick;
-  team_writers_[team_index_of_robot_[index]]->depth->Write(depth_message_);
+  // Given up to the bus: in-process the frame moves to its perception service instead of being
+  // copied (RenderDepth refills the message's buffer next time).
+  team_writers_[team_index_of_robot_[index]]->depth->Write(std::move(depth_message_));
 }
 
 void Simulator::PublishPersonPoses(std::uint64_t tick, std::int64_t stamp_ns) {

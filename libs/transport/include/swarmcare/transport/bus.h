@@ -86,6 +86,11 @@ struct ReaderOptions {
   // Override the profile's reliability (a reliable reader matches only reliable writers). Lockstep
   // runs ask for reliable depth frames: a lost frame would stall the tick it belongs to.
   std::optional<Reliability> reliability;
+  // A hint: this reader wants only samples whose instance key has this robot_id. A bus may drop the
+  // others before they reach the reader (InProcessBus does: a team's perception services then do
+  // not each get a 614 KB copy of the other robots' depth frames); DdsBus delivers them all, so
+  // readers still check.
+  std::optional<std::uint32_t> only_robot_id;
   std::function<void(const LivelinessChange&)> on_liveliness_changed;
   std::function<void(const DeadlineMissed&)> on_deadline_missed;
 };
@@ -138,6 +143,10 @@ class Writer : public WriterBase {
  public:
   // Publishes one sample. Throws DdsError (DdsBus) if the middleware refuses it.
   virtual void Write(const T& sample) = 0;
+  // The same for a sample the caller gives up: a bus may move it to a reader instead of copying
+  // (InProcessBus does, for the last matched reader), so `sample` is left valid but unspecified.
+  // Default: Write(const T&) (DdsBus serializes either way).
+  virtual void Write(T&& sample) { Write(static_cast<const T&>(sample)); }
 };
 
 // Waits on several readers at once (e.g. a lockstep node waiting until every input of tick k
