@@ -104,6 +104,7 @@ class DdsWriter final : public Writer<M> {
 
   TopicId topic() const override { return id_; }
 
+  using Writer<M>::Write;  // Write(M&&) keeps the base's copying default: DDS serializes anyway
   void Write(const M& sample) override {
     std::lock_guard lock(write_mutex_);
     dds::ToDds(sample, c_sample_, scratch_);
