@@ -456,6 +456,22 @@ SWARMCARE_TARGET_AVX2 void FillCylinderRowsAvx2(const CylinderRecord& c, double 
   const __m256d vxn = _mm256_set1_pd(xn), vxn2 = _mm256_set1_pd(xn * xn);
   const __m256d vrl_xn = _mm256_set1_pd(c.rel_l * xn);
   int v = v_lo;
+  if (!c.has_cap) {
+    // No cap (camera between the body's bottom and top): the side alone, as in the AVX-512 kernel.
+    for (; v + 3 <= v_hi; v += 4) {
+      const __m256d df = _mm256_loadu_pd(row_df + v), dz = _mm256_loadu_pd(row_dz + v);
+      const __m256d a = _mm256_add_pd(_mm256_mul_pd(df, df), vxn2);
+      const __m256d half_b = _mm256_sub_pd(_mm256_mul_pd(vrel_f, df), vrl_xn);
+      const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(half_b, half_b), _mm256_mul_pd(a, vc0));
+      const __m256d side = _mm256_mul_pd(
+          _mm256_sub_pd(_mm256_sqrt_pd(_mm256_max_pd(disc, zero)), half_b), vinv_c0);
+      const __m256d side_ok = _mm256_and_pd(
+          _mm256_and_pd(_mm256_cmp_pd(disc, zero, _CMP_GE_OS), _mm256_cmp_pd(side, zero, _CMP_GT_OS)),
+          _mm256_and_pd(_mm256_cmp_pd(dz, _mm256_mul_pd(vz_lo, side), _CMP_GE_OS),
+                        _mm256_cmp_pd(dz, _mm256_mul_pd(vz_hi, side), _CMP_LE_OS)));
+      _mm256_storeu_pd(buf + v, _mm256_max_pd(_mm256_loadu_pd(buf + v), _mm256_and_pd(side_ok, side)));
+    }
+  }
   for (; v + 3 <= v_hi; v += 4) {
     const __m256d df = _mm256_loadu_pd(row_df + v), dz = _mm256_loadu_pd(row_dz + v);
     const __m256d a = _mm256_add_pd(_mm256_mul_pd(df, df), vxn2);
@@ -607,6 +623,24 @@ SWARMCARE_TARGET_AVX512 void FillCylinderRowsAvx512(const CylinderRecord& c, dou
   const __m512d vxn = _mm512_set1_pd(xn), vxn2 = _mm512_set1_pd(xn * xn);
   const __m512d vrl_xn = _mm512_set1_pd(c.rel_l * xn);
   int v = v_lo;
+  if (!c.has_cap) {
+    // The camera is between the body's bottom and top (a person seen from a robot): no cap, so
+    // the hit is the side's alone (max(side, +0) there equals the side-or-0 value below).
+    for (; v + 7 <= v_hi; v += 8) {
+      const __m512d df = _mm512_loadu_pd(row_df + v), dz = _mm512_loadu_pd(row_dz + v);
+      const __m512d a = _mm512_add_pd(_mm512_mul_pd(df, df), vxn2);
+      const __m512d half_b = _mm512_sub_pd(_mm512_mul_pd(vrel_f, df), vrl_xn);
+      const __m512d disc = _mm512_sub_pd(_mm512_mul_pd(half_b, half_b), _mm512_mul_pd(a, vc0));
+      const __m512d side = _mm512_mul_pd(
+          _mm512_sub_pd(_mm512_sqrt_pd(_mm512_max_pd(disc, zero)), half_b), vinv_c0);
+      const __mmask8 side_ok =
+          _mm512_cmp_pd_mask(disc, zero, _CMP_GE_OS) & _mm512_cmp_pd_mask(side, zero, _CMP_GT_OS) &
+          _mm512_cmp_pd_mask(dz, _mm512_mul_pd(vz_lo, side), _CMP_GE_OS) &
+          _mm512_cmp_pd_mask(dz, _mm512_mul_pd(vz_hi, side), _CMP_LE_OS);
+      _mm512_storeu_pd(buf + v, _mm512_max_pd(_mm512_loadu_pd(buf + v),
+                                              _mm512_maskz_mov_pd(side_ok, side)));
+    }
+  }
   for (; v + 7 <= v_hi; v += 8) {
     const __m512d df = _mm512_loadu_pd(row_df + v), dz = _mm512_loadu_pd(row_dz + v);
     const __m512d a = _mm512_add_pd(_mm512_mul_pd(df, df), vxn2);
