@@ -14,3 +14,6 @@ add_library(swarmcare::world ALIAS swarmcare_world)
 target_include_directories(swarmcare_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swarmcare_world PUBLIC swarmcare::common)
 swarmcare_target_defaults(swarmcare_world)
+# The renderer's AVX-512 kernels are compiled for a target that has FMA; no contraction of a·b + c
+# into one FMA, so that every kernel set does the same IEEE operations and renders the same frames.
+set_source_files_properties(src/depth_renderer.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
