@@ -97,6 +97,11 @@ struct CylinderRecord {
   double slope_lo = 0.0, slope_hi = 0.0;
   int column_lo = 0, column_hi = -1;
 };
+// The rows [v_lo, v_hi] of one column that face or cylinder `index` may cover.
+struct RowSpan {
+  int index = 0;
+  int v_lo = 0, v_hi = -1;
+};
 }  // namespace detail
 
 class DepthRenderer {
@@ -113,6 +118,14 @@ class DepthRenderer {
   void RenderNoiseless(const Scene& scene, const Pose2D& robot_pose, const CameraMount& mount,
                        double stamp_s, DepthFrame* out);
 
+  // Instruction set of the inner loops: SSE2/scalar, AVX2, or AVX-512 (F, DQ, VL) for the
+  // cylinders and the row pass. Default: the widest the CPU has; a set it lacks falls back to the
+  // next narrower one. Frames are byte-identical with every set (the same IEEE operations per
+  // pixel, no FMA); tests switch between them to check that.
+  enum class Kernels : std::uint8_t { kBaseline, kAvx2, kAvx512 };
+  void set_kernels(Kernels requested);
+  Kernels kernels() const { return kernels_; }
+
   const KinectModel& model() const { return model_; }
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
 
@@ -123,11 +136,13 @@ class DepthRenderer {
   KinectModel model_;
   CameraIntrinsics intrinsics_;
   std::mt19937_64 rng_;
+  Kernels kernels_ = Kernels::kBaseline;
   // Per-frame scratch, reused across frames (no allocation per frame once warmed up).
-  std::vector<double> row_yn_, row_df_, row_dz_, row_floor_inv_depth_, column_inv_depth_,
-      tile_depth_;
+  std::vector<double> row_yn_, row_df_, row_dz_, row_floor_inv_depth_, row_floor_depth_,
+      column_inv_depth_, tile_depth_;
   std::vector<detail::FaceRecord> faces_;
   std::vector<detail::CylinderRecord> cylinders_;
+  std::vector<detail::RowSpan> column_spans_;
 };
 
 // Slow reference renderer: one exact 3-D ray cast per pixel against every primitive and the floor
