@@ -234,9 +234,13 @@ class CpuSampler {
 
 // The monitoring participant: every robot's WheelCommand and RobotStatus (all teams) and team 1's
 // WheelEncoders (to know when the simulator's run starts and ends). Its participant lives in a
-// thread of its own which can run SCHED_FIFO (above the run's children): a starved monitor loses
-// commands (socket buffers overflow) and reports gaps the nodes never had. The launcher's thread
-// stays at normal priority, so the children it forks start at normal priority.
+// thread of its own which can run SCHED_FIFO: a starved monitor loses commands (socket buffers
+// overflow) and reports gaps the nodes never had. It runs below the simulator and the nodes
+// (SCHED_FIFO 15 by default) and off the simulator's CPU: at SCHED_FIFO 40 anywhere, its Cyclone
+// threads, woken by every team-1 encoder sample, preempted the simulator on its own CPU in the
+// middle of its sends (perf sched_switch) and the run's deadlines suffered for the benchmark.
+// The launcher's thread stays at normal priority, so the children it forks start at normal
+// priority.
 class Monitor {
  public:
   // watch_commands: also every WheelCommand (1600 samples/s for 16 robots), to check the nodes'
@@ -246,6 +250,17 @@ class Monitor {
     std::future<void> started = ready.get_future();
     thread_ = std::thread([this, domain, realtime_priority, &ready] {
       try {
+        // Off the last CPU (the launcher puts the simulator there); threads created from here
+        // on (the participant's) inherit the mask.
+        cpu_set_t allowed;
+        if (sched_getaffinity(0, sizeof allowed, &allowed) == 0 && CPU_COUNT(&allowed) >= 2) {
+          int last = -1;
+          for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+            if (CPU_ISSET(cpu, &allowed)) last = cpu;
+          CPU_CLR(last, &allowed);
+          if (sched_setaffinity(0, sizeof allowed, &allowed) != 0)
+            std::fprintf(stderr, "bench_scale: monitor not pinned (%s)\n", std::strerror(errno));
+        }
         if (realtime_priority > 0) {
           sched_param param{};
           param.sched_priority = realtime_priority;
@@ -392,7 +407,7 @@ const char* ModeName(msgs::RobotMode mode) {
 
 struct Priorities {
   launcher::RealtimePriorities realtime;  // SCHED_FIFO by role, as swarmcare run sets them
-  int monitor = 40;                       // the monitor's participant thread (0: normal)
+  int monitor = 15;                       // the monitor's participant thread (0: normal); below the run's
   bool watch_commands = false;
 };
 
