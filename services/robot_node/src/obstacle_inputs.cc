@@ -73,7 +73,7 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
 
 bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s, double distance_m,
                                           double speed_mps, double body_radius_m) const {
-  if (scan_stamp_ns_ < 0 || static_cast<double>(now_ns - scan_stamp_ns_) * 1e-9 > max_age_s) return false;
+  if (!ScanFresh(now_ns, max_age_s)) return false;
   auto moving_close = [&](msgs::SectorStatus status, double range, double rate, double from_edge) {
     return status == msgs::SectorStatus::kObstacle && std::isfinite(rate) && rate < -speed_mps &&
            range - from_edge < distance_m;
@@ -89,18 +89,34 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
   return false;
 }
 
+namespace {
+
+// Calls fn(point) for every fine sector that sees an obstacle from 0 to ahead_m ahead; the point
+// is in the robot frame (x ahead, y left). Fine-sector ranges are from the camera's floor
+// projection, which sits on the centre line.
+template <class Fn>
+void ForEachObstacleAhead(const msgs::ObstacleScan& scan, double ahead_m, Fn fn) {
+  for (std::size_t s = 0; s < scan.range_m.size(); ++s) {
+    if (scan.status[s] != msgs::SectorStatus::kObstacle) continue;
+    const double angle = scan.first_sector_start_rad + (static_cast<double>(s) + 0.5) * scan.sector_width_rad;
+    const Vec2 point{scan.range_m[s] * std::cos(angle), scan.range_m[s] * std::sin(angle)};
+    if (point.x >= 0.0 && point.x <= ahead_m) fn(point);
+  }
+}
+
+}  // namespace
+
+bool ObstacleInputs::ScanFresh(std::int64_t now_ns, double max_age_s) const {
+  return scan_stamp_ns_ >= 0 && static_cast<double>(now_ns - scan_stamp_ns_) * 1e-9 <= max_age_s;
+}
+
 double ObstacleInputs::LateralClearance(std::int64_t now_ns, double max_age_s, bool left,
                                         double ahead_m) const {
   double clearance = std::numeric_limits<double>::infinity();
-  if (scan_stamp_ns_ < 0 || static_cast<double>(now_ns - scan_stamp_ns_) * 1e-9 > max_age_s) return clearance;
-  for (std::size_t s = 0; s < scan_.range_m.size(); ++s) {
-    if (scan_.status[s] != msgs::SectorStatus::kObstacle) continue;
-    const double angle = scan_.first_sector_start_rad + (static_cast<double>(s) + 0.5) * scan_.sector_width_rad;
-    // Fine-sector ranges are from the camera's floor projection, which sits on the centre line.
-    const double ahead = scan_.range_m[s] * std::cos(angle), lateral = scan_.range_m[s] * std::sin(angle);
-    if (ahead < 0.0 || ahead > ahead_m || (lateral > 0.0) != left) continue;
-    clearance = std::min(clearance, std::abs(lateral));
-  }
+  if (!ScanFresh(now_ns, max_age_s)) return clearance;
+  ForEachObstacleAhead(scan_, ahead_m, [&](Vec2 point) {
+    if ((point.y > 0.0) == left) clearance = std::min(clearance, std::abs(point.y));
+  });
   return clearance;
 }
 
@@ -108,16 +124,12 @@ double ObstacleInputs::PassageWidth(std::int64_t now_ns, double max_age_s, doubl
                                     std::optional<Vec2> ignore_at, double ignore_radius_m) const {
   const double open_side_m = 0.5 * msgs::kOpenPassageWidthM;
   double left_m = open_side_m, right_m = open_side_m;
-  if (scan_stamp_ns_ < 0 || static_cast<double>(now_ns - scan_stamp_ns_) * 1e-9 > max_age_s) return left_m + right_m;
-  for (std::size_t s = 0; s < scan_.range_m.size(); ++s) {
-    if (scan_.status[s] != msgs::SectorStatus::kObstacle) continue;
-    const double angle = scan_.first_sector_start_rad + (static_cast<double>(s) + 0.5) * scan_.sector_width_rad;
-    const Vec2 point{scan_.range_m[s] * std::cos(angle), scan_.range_m[s] * std::sin(angle)};
-    if (point.x < 0.0 || point.x > ahead_m) continue;
-    if (ignore_at && std::hypot(point.x - ignore_at->x, point.y - ignore_at->y) < ignore_radius_m) continue;
+  if (!ScanFresh(now_ns, max_age_s)) return left_m + right_m;
+  ForEachObstacleAhead(scan_, ahead_m, [&](Vec2 point) {
+    if (ignore_at && std::hypot(point.x - ignore_at->x, point.y - ignore_at->y) < ignore_radius_m) return;
     double& side_m = point.y > 0.0 ? left_m : right_m;
     side_m = std::min(side_m, std::abs(point.y));
-  }
+  });
   return left_m + right_m;
 }
 

@@ -53,6 +53,8 @@ class ObstacleInputs {
                       double ignore_radius_m) const;
 
  private:
+  bool ScanFresh(std::int64_t now_ns, double max_age_s) const;
+
   fusion::SectorFusion fusion_;
   fusion::ProximityRanges proximity_;
   std::optional<perception::PerceptionResult> kinect_;
