@@ -213,10 +213,10 @@ std::vector<double> RawRound(RawPair& ping, int round_trips, int warm_up) {
 class SimulatorSide {
  public:
   explicit SimulatorSide(DdsBus& bus)
-      : encoders_(bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(kNodeTeam))),
-        proximity_(bus.CreateWriter<msgs::ProximityRanges>(Partition::Team(kNodeTeam))),
+      : encoders_(bus.CreateWriter<msgs::WheelEncoders>(Partition::Robot(kNodeTeam, kRobotId))),
+        proximity_(bus.CreateWriter<msgs::ProximityRanges>(Partition::Robot(kNodeTeam, kRobotId))),
         rfid_(bus.CreateWriter<msgs::RfidFix>(Partition::Team(kNodeTeam))),
-        scan_(bus.CreateWriter<msgs::ObstacleScan>(Partition::Team(kNodeTeam))),
+        scan_(bus.CreateWriter<msgs::ObstacleScan>(Partition::Robot(kNodeTeam, kRobotId))),
         commands_(bus.CreateReader<msgs::WheelCommand>(Partition::Team(kNodeTeam))),
         statuses_(bus.CreateReader<msgs::RobotStatus>(Partition::Team(kNodeTeam))) {}
 

@@ -301,7 +301,7 @@ class Monitor {
     deep.history_depth = 256;  // never lose a command while this process is descheduled
     if (watch_commands_) commands_ = bus_->CreateReader<msgs::WheelCommand>(transport::Partition::AllTeams(), deep);
     statuses_ = bus_->CreateReader<msgs::RobotStatus>(transport::Partition::AllTeams(), deep);
-    encoders_ = bus_->CreateReader<msgs::WheelEncoders>(transport::Partition::Team(1), deep);
+    encoders_ = bus_->CreateReader<msgs::WheelEncoders>(transport::Partition::TeamRobots(1), deep);
     waitset_ = bus_->CreateWaitSet();
     if (commands_) waitset_->Attach(*commands_);
     waitset_->Attach(*statuses_);
@@ -418,10 +418,10 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
   std::printf("bench_scale: %u teams x 2 robots, real time, Kinect %s, %.0f s, domain %u, out %s\n", teams,
               kinect.c_str(), duration_s, domain, out_dir.c_str());
   std::printf("load average before: %s (%ld cores online); children ask for SCHED_FIFO (0: none) simulator %d, "
-              "nodes %d, perception %d; nice perception %d, supervisors %d; monitor SCHED_FIFO %d\n",
+              "nodes %d, perception %d; nice perception %d, supervisors %d, simulator and nodes %d; monitor SCHED_FIFO %d\n",
               LoadAverage().c_str(), sysconf(_SC_NPROCESSORS_ONLN), priorities.realtime.simulator,
               priorities.realtime.robot_node, priorities.realtime.perception, priorities.realtime.perception_nice,
-              priorities.realtime.supervisor_nice, priorities.monitor);
+              priorities.realtime.supervisor_nice, priorities.realtime.realtime_nice, priorities.monitor);
   {
     std::ifstream rt("/proc/sys/kernel/sched_rt_runtime_us");
     long rt_runtime_us = 0;
@@ -614,6 +614,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(-20, 19))
       ->capture_default_str();
   app.add_option("--nice-supervisors", priorities.realtime.supervisor_nice, "Nice value of the supervisors")
+      ->check(CLI::Range(-20, 19))
+      ->capture_default_str();
+  app.add_option("--nice-realtime", priorities.realtime.realtime_nice,
+                 "Nice value of the simulator and the nodes (their time-shared Cyclone threads inherit it)")
       ->check(CLI::Range(-20, 19))
       ->capture_default_str();
   bool no_realtime_priority = false;

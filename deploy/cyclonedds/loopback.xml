@@ -38,6 +38,18 @@
            while the machine was overloaded) is found again within 5 s. -->
       <SPDPInterval>5s</SPDPInterval>
     </Discovery>
+    <!-- Real-time runs (bench/scale/README.md): the robot nodes and the simulator run at
+         SCHED_FIFO, and every Cyclone thread inherits that unless named here. Discovery and
+         housekeeping (dq.builtins: SPDP/SEDP processing, recv: the discovery socket, gc: lease
+         checks and cleanup, tev: heartbeats, acknacks, SPDP sends) run time-shared instead, so
+         a 19 ms burst of discovery work can no longer hold the 16 nodes' CPU at real-time
+         priority; the data path (recvUC, the services' own threads) keeps the priority.
+         Processes at normal scheduling (lockstep, tests) are unaffected. -->
+    <Threads>
+      <Thread name="dq.builtins"><Scheduling><Class>timeshare</Class><Priority>0</Priority></Scheduling></Thread>
+      <Thread name="recv"><Scheduling><Class>timeshare</Class><Priority>0</Priority></Scheduling></Thread>
+      <Thread name="gc"><Scheduling><Class>timeshare</Class><Priority>0</Priority></Scheduling></Thread>
+    </Threads>
     <Internal>
       <!-- Room for a few depth frames in flight per socket; Cyclone warns (and carries on) when
            the kernel's net.core.rmem_max caps it lower. -->

@@ -215,9 +215,10 @@ TEST(MultiProcess, GarbageSamplesAreDroppedAndCountedWhileTheRobotKeepsWorking) 
       bus_options.cyclone_config = "file://" SWARMCARE_LOOPBACK_CONFIG;
       transport::DdsBus bus(bus_options);
       const auto team = transport::Partition::Team(1);
-      auto encoders = bus.CreateWriter<msgs::WheelEncoders>(team);
-      auto proximity = bus.CreateWriter<msgs::ProximityRanges>(team);
-      auto frames = bus.CreateWriter<msgs::DepthFrame>(team);
+      const auto robot = transport::Partition::Robot(1, 1);  // robot 1-1's own sensor partition
+      auto encoders = bus.CreateWriter<msgs::WheelEncoders>(robot);
+      auto proximity = bus.CreateWriter<msgs::ProximityRanges>(robot);
+      auto frames = bus.CreateWriter<msgs::DepthFrame>(robot);
       auto rfid = bus.CreateWriter<msgs::RfidFix>(team);
       auto status = bus.CreateReader<msgs::RobotStatus>(team);
       std::this_thread::sleep_for(4s);  // let the run start

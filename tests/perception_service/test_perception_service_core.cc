@@ -50,9 +50,9 @@ struct Rig {
   }
   explicit Rig(bool lockstep)
       : core(bus, Settings(lockstep)),
-        frames(bus.CreateWriter<msgs::DepthFrame>(Partition::Team(2), FrameWriter(lockstep))),
-        encoders(bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(2))),
-        scans(bus.CreateReader<msgs::ObstacleScan>(Partition::Team(2))) {}
+        frames(bus.CreateWriter<msgs::DepthFrame>(Partition::Robot(2, 5), FrameWriter(lockstep))),
+        encoders(bus.CreateWriter<msgs::WheelEncoders>(Partition::Robot(2, 5))),
+        scans(bus.CreateReader<msgs::ObstacleScan>(Partition::Robot(2, 5))) {}
   transport::InProcessBus bus;
   PerceptionServiceCore core;
   std::unique_ptr<transport::Writer<msgs::DepthFrame>> frames;

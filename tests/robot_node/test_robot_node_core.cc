@@ -43,10 +43,10 @@ NodeSettings Settings(Role role = Role::kLeader) {
 struct Simulator {
   Simulator(transport::Bus& bus, const NodeSettings& s, Pose2D start)
       : settings(s),
-        encoders(bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(s.team_id), WriterQos(s))),
+        encoders(bus.CreateWriter<msgs::WheelEncoders>(Partition::Robot(s.team_id, s.robot_id), WriterQos(s))),
         rfid(bus.CreateWriter<msgs::RfidFix>(Partition::Team(s.team_id), WriterQos(s))),
-        proximity(bus.CreateWriter<msgs::ProximityRanges>(Partition::Team(s.team_id), WriterQos(s))),
-        scans(bus.CreateWriter<msgs::ObstacleScan>(Partition::Team(s.team_id), WriterQos(s))),
+        proximity(bus.CreateWriter<msgs::ProximityRanges>(Partition::Robot(s.team_id, s.robot_id), WriterQos(s))),
+        scans(bus.CreateWriter<msgs::ObstacleScan>(Partition::Robot(s.team_id, s.robot_id), WriterQos(s))),
         commands(bus.CreateReader<msgs::WheelCommand>(Partition::Team(s.team_id), ReaderQos(s))) {
     plant.x_m = start.x_m;
     plant.y_m = start.y_m;
@@ -220,9 +220,9 @@ TEST(RobotNode, GarbageIsDroppedAndCountedWhileTheRobotKeepsWorking) {
   const NodeSettings s = Settings();
   Simulator sim(bus, s, {0.0, 1.0, 0.0});
   RobotNodeCore node(bus, s);
-  auto garbage_encoders = bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(3), Simulator::Lockstep());
-  auto garbage_proximity = bus.CreateWriter<msgs::ProximityRanges>(Partition::Team(3), Simulator::Lockstep());
-  auto garbage_scan = bus.CreateWriter<msgs::ObstacleScan>(Partition::Team(3), Simulator::Lockstep());
+  auto garbage_encoders = bus.CreateWriter<msgs::WheelEncoders>(Partition::Robot(3, 1), Simulator::Lockstep());
+  auto garbage_proximity = bus.CreateWriter<msgs::ProximityRanges>(Partition::Robot(3, 1), Simulator::Lockstep());
+  auto garbage_scan = bus.CreateWriter<msgs::ObstacleScan>(Partition::Robot(3, 1), Simulator::Lockstep());
   ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 500));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (std::uint64_t k = 501; k <= 1500; ++k) {
@@ -295,15 +295,19 @@ TEST(RobotNode, FollowerTakesItsSlotBehindTheLeader) {
 }
 
 TEST(RobotNode, RealTimeStepIsDueOnlyForItsOwnEncoders) {
-  // Both robots of a team share the encoder topic's partition: a teammate's sample wakes the
+  // Encoders are robot-scoped: a teammate's, in its own partition, never reach this node. A sample
+  // with another robot's key in this robot's partition (a misconfigured driver) wakes the
   // node's trigger reader but must not make a control step due.
   transport::InProcessBus bus;
   NodeSettings s = Settings();
   s.lockstep = false;
   RobotNodeCore node(bus, s);
-  auto encoders = bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(s.team_id));
+  auto teammate = bus.CreateWriter<msgs::WheelEncoders>(Partition::Robot(s.team_id, 2));
+  auto encoders = bus.CreateWriter<msgs::WheelEncoders>(Partition::Robot(s.team_id, s.robot_id));
   const std::int64_t now_ns = 1'000'000'000'000;
-  encoders->Write({s.team_id, 2, now_ns - 2'000'000, 0, 0.0, 0.0, 0.0, 0.0});  // the teammate's
+  teammate->Write({s.team_id, 2, now_ns - 3'000'000, 0, 0.0, 0.0, 0.0, 0.0});
+  EXPECT_FALSE(node.trigger()->WaitForData(std::chrono::milliseconds(0)));
+  encoders->Write({s.team_id, 2, now_ns - 2'000'000, 0, 0.0, 0.0, 0.0, 0.0});  // wrong key
   EXPECT_TRUE(node.trigger()->WaitForData(std::chrono::milliseconds(0)));
   EXPECT_FALSE(node.NewOwnEncoders(now_ns));
   encoders->Write({s.team_id, s.robot_id, now_ns - 1'000'000, 0, 0.0, 0.0, 0.0, 0.0});
@@ -323,7 +327,7 @@ TEST(RobotNode, StaleEncodersCutTheMotorsInsteadOfPushingAgainstAFrozenReading) 
   ASSERT_GT(sim.Speed(), 0.3);
   // The encoder feed dies; everything else keeps coming.
   auto silent = std::move(sim.encoders);
-  sim.encoders = bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(99), Simulator::Lockstep());
+  sim.encoders = bus.CreateWriter<msgs::WheelEncoders>(Partition::Robot(99, 1), Simulator::Lockstep());
   double min_speed = 1.0;
   for (std::uint64_t k = 1501; k <= 1800; ++k) {
     sim.PublishTick(k);
@@ -345,8 +349,8 @@ TEST(RobotNode, ForgedFutureSamplesImplausibleRatesAndWheelJumpsAreDropped) {
   const NodeSettings s = Settings();
   Simulator sim(bus, s, {0.0, 1.0, 0.0});
   RobotNodeCore node(bus, s);
-  auto forger = bus.CreateWriter<msgs::WheelEncoders>(Partition::Team(3), Simulator::Lockstep());
-  auto forged_scan = bus.CreateWriter<msgs::ObstacleScan>(Partition::Team(3), Simulator::Lockstep());
+  auto forger = bus.CreateWriter<msgs::WheelEncoders>(Partition::Robot(3, 1), Simulator::Lockstep());
+  auto forged_scan = bus.CreateWriter<msgs::ObstacleScan>(Partition::Robot(3, 1), Simulator::Lockstep());
   ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 500));
   // Lockstep: a sample of a later tick is never legitimate while tick 501 is awaited.
   forger->Write({3, 1, TickTimeNs(510), 510, 0, 0, -20.0, -20.0});

@@ -59,10 +59,11 @@ struct Listener {
     options.deadline = transport::kInfinite;
     options.liveliness_lease = transport::kInfinite;
     const Partition team = Partition::Team(team_id);
-    encoders = bus.CreateReader<msgs::WheelEncoders>(team, options);
-    proximity = bus.CreateReader<msgs::ProximityRanges>(team, options);
+    const Partition robots = Partition::TeamRobots(team_id);  // robot-scoped topics, every robot
+    encoders = bus.CreateReader<msgs::WheelEncoders>(robots, options);
+    proximity = bus.CreateReader<msgs::ProximityRanges>(robots, options);
     rfid = bus.CreateReader<msgs::RfidFix>(team, options);
-    depth = bus.CreateReader<msgs::DepthFrame>(team, options);
+    depth = bus.CreateReader<msgs::DepthFrame>(robots, options);
     person = bus.CreateReader<msgs::PersonPose>(team, options);
     ticks = bus.CreateReader<msgs::SimTick>(Partition::Simulation(), options);
   }
@@ -573,20 +574,21 @@ TEST(SimulatorLockstep, WaitForNodesNamesWhatIsMissing) {
   Simulator sim(TestSetup(), bus);
   const std::string missing = sim.WaitForNodes(20ms, /*expect_perception=*/true);
   EXPECT_NE(missing.find("WheelCommand writers: 0 of 2"), std::string::npos) << missing;
-  EXPECT_NE(missing.find("team 1 DepthFrame readers: 0 of 2"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("robot 1-2 DepthFrame has no reader"), std::string::npos) << missing;
   // Two nodes (each: sensor readers, then its command writer) and two perception services.
   std::vector<std::unique_ptr<transport::ReaderBase>> readers;
   std::vector<std::unique_ptr<CommandSender>> writers;
-  for (int robot = 0; robot < 2; ++robot) {
-    readers.push_back(bus.CreateReader<msgs::WheelEncoders>(Partition::Team(1)));
-    readers.push_back(bus.CreateReader<msgs::ProximityRanges>(Partition::Team(1)));
+  for (std::uint32_t robot = 1; robot <= 2; ++robot) {
+    readers.push_back(bus.CreateReader<msgs::WheelEncoders>(Partition::Robot(1, robot)));
+    readers.push_back(bus.CreateReader<msgs::ProximityRanges>(Partition::Robot(1, robot)));
     readers.push_back(bus.CreateReader<msgs::RfidFix>(Partition::Team(1)));
     writers.push_back(std::make_unique<CommandSender>(bus));
   }
   EXPECT_EQ(sim.WaitForNodes(20ms, /*expect_perception=*/false), "");
   EXPECT_NE(sim.WaitForNodes(20ms, /*expect_perception=*/true), "");
-  for (int robot = 0; robot < 2; ++robot) {
-    readers.push_back(bus.CreateReader<msgs::DepthFrame>(Partition::Team(1)));
+  for (std::uint32_t robot = 1; robot <= 2; ++robot) {
+    readers.push_back(bus.CreateReader<msgs::DepthFrame>(Partition::Robot(1, robot)));
+    EXPECT_EQ(sim.WaitForNodes(20ms, /*expect_perception=*/true).empty(), robot == 2);
   }
   EXPECT_EQ(sim.WaitForNodes(20ms, /*expect_perception=*/true), "");
 }
@@ -747,11 +749,11 @@ TEST(SimulatorDds, LockstepOverDdsMatchesInProcess) {
   lockstep_reader.deadline = transport::kInfinite;
   lockstep_reader.liveliness_lease = transport::kInfinite;
   std::vector<std::unique_ptr<transport::ReaderBase>> sensor_readers;
-  for (int robot = 0; robot < 2; ++robot) {
+  for (std::uint32_t robot = 1; robot <= 2; ++robot) {
     sensor_readers.push_back(
-        node_bus->CreateReader<msgs::WheelEncoders>(Partition::Team(1), lockstep_reader));
+        node_bus->CreateReader<msgs::WheelEncoders>(Partition::Robot(1, robot), lockstep_reader));
     sensor_readers.push_back(
-        node_bus->CreateReader<msgs::ProximityRanges>(Partition::Team(1), lockstep_reader));
+        node_bus->CreateReader<msgs::ProximityRanges>(Partition::Robot(1, robot), lockstep_reader));
     sensor_readers.push_back(
         node_bus->CreateReader<msgs::RfidFix>(Partition::Team(1), lockstep_reader));
   }

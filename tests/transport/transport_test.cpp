@@ -108,6 +108,10 @@ TEST(TopicTable, TopicsMarkdownMirrorsTheTable) {
     ASSERT_NE(row, std::string::npos) << "missing row for " << info.topic_name;
     const std::string line = markdown.substr(row, markdown.find('\n', row) - row);
     EXPECT_NE(line.find(std::string(ProfileName(info.profile))), std::string::npos) << line;
+    const char* scope = info.scope == PartitionScope::kTeam    ? " | team | "
+                        : info.scope == PartitionScope::kRobot ? " | robot | "
+                                                               : " | simulation | ";
+    EXPECT_NE(line.find(scope), std::string::npos) << line;
     const std::string deadline =
         info.deadline == kInfinite
             ? std::string("none")
@@ -422,7 +426,7 @@ TYPED_TEST(BusSemantics, SameRobotIdInTwoTeamsStaysTwoInstances) {
 TYPED_TEST(BusSemantics, WaitSetWakesOnAnyAttachedReader) {
   auto bus = this->MakeBus(12);
   auto poses = bus->template CreateReader<msgs::RobotPose>(Partition::Team(1));
-  auto scans = bus->template CreateReader<msgs::ObstacleScan>(Partition::Team(1));
+  auto scans = bus->template CreateReader<msgs::ObstacleScan>(Partition::Robot(1, 1));
   auto waitset = bus->CreateWaitSet();
   waitset->Attach(*poses);
   waitset->Attach(*scans);
@@ -430,7 +434,7 @@ TYPED_TEST(BusSemantics, WaitSetWakesOnAnyAttachedReader) {
   EXPECT_FALSE(waitset->Wait(50ms));
   EXPECT_GE(Clock::now() - start, 45ms);
 
-  auto scan_writer = bus->template CreateWriter<msgs::ObstacleScan>(Partition::Team(1));
+  auto scan_writer = bus->template CreateWriter<msgs::ObstacleScan>(Partition::Robot(1, 1));
   ASSERT_TRUE(scan_writer->WaitForReaders(1, this->kWait));
   msgs::ObstacleScan scan;
   scan.team_id = 1;
@@ -497,8 +501,8 @@ TYPED_TEST(BusSemantics, LivelinessCallbackSeesAWriterLeave) {
     if (change.alive_count_change > 0) gained += change.alive_count_change;
     if (change.alive_count_change < 0) lost -= change.alive_count_change;
   };
-  auto reader = bus->template CreateReader<msgs::ObstacleScan>(Partition::Team(1), options);
-  auto writer = bus->template CreateWriter<msgs::ObstacleScan>(Partition::Team(1));
+  auto reader = bus->template CreateReader<msgs::ObstacleScan>(Partition::Robot(1, 1), options);
+  auto writer = bus->template CreateWriter<msgs::ObstacleScan>(Partition::Robot(1, 1));
   msgs::ObstacleScan scan;
   scan.team_id = 1;
   writer->Write(scan);  // DDS: liveliness is learnt from the writer's first message
@@ -527,6 +531,40 @@ TYPED_TEST(BusSemantics, PartitionMisuseIsRejected) {
   EXPECT_THROW(bus->template CreateReader<msgs::RobotPose>(Partition::Team(1),
                                                            ReaderWithDepth(0)),
                std::invalid_argument);
+  // Robot-scoped topics live in robot partitions, team-scoped ones in team partitions.
+  EXPECT_THROW(bus->template CreateReader<msgs::WheelEncoders>(Partition::Team(1)), std::invalid_argument);
+  EXPECT_THROW(bus->template CreateWriter<msgs::DepthFrame>(Partition::Team(1)), std::invalid_argument);
+  EXPECT_THROW(bus->template CreateWriter<msgs::RobotPose>(Partition::Robot(1, 1)), std::invalid_argument);
+  EXPECT_THROW(bus->template CreateReader<msgs::RobotStatus>(Partition::TeamRobots(1)), std::invalid_argument);
+  EXPECT_THROW(bus->template CreateWriter<msgs::ObstacleScan>(Partition::TeamRobots(1)), std::invalid_argument);
+}
+
+// A robot's own partition carries only its samples; TeamRobots(t) reads every robot of team t,
+// AllTeams every robot of every team. (Team 1 and team 11 share a prefix: no cross-match.)
+TYPED_TEST(BusSemantics, RobotPartitionsCarryOneRobotAndWildcardsReadMany) {
+  auto bus = this->MakeBus(13);
+  auto robot_1 = bus->template CreateWriter<msgs::WheelEncoders>(Partition::Robot(1, 1));
+  auto robot_2 = bus->template CreateWriter<msgs::WheelEncoders>(Partition::Robot(1, 2));
+  auto team_11 = bus->template CreateWriter<msgs::WheelEncoders>(Partition::Robot(11, 1));
+  auto own = bus->template CreateReader<msgs::WheelEncoders>(Partition::Robot(1, 2));
+  auto team = bus->template CreateReader<msgs::WheelEncoders>(Partition::TeamRobots(1));
+  auto all = bus->template CreateReader<msgs::WheelEncoders>(Partition::AllTeams());
+  ASSERT_TRUE(all->WaitForWriters(3, this->kWait));
+  ASSERT_TRUE(team->WaitForWriters(2, this->kWait));
+  ASSERT_TRUE(own->WaitForWriters(1, this->kWait));
+  robot_1->Write({1, 1, 10, 1, 0.1, 0.1, 0, 0});
+  robot_2->Write({1, 2, 10, 1, 0.2, 0.2, 0, 0});
+  team_11->Write({11, 1, 10, 1, 0.3, 0.3, 0, 0});
+  const auto everything = this->TakeAtLeast(*all, 3);
+  EXPECT_EQ(everything.size(), 3u);
+  const auto of_team = this->TakeAtLeast(*team, 2);
+  ASSERT_EQ(of_team.size(), 2u);
+  for (const auto& sample : of_team) EXPECT_EQ(sample.data.team_id, 1u);
+  const auto mine = this->TakeAtLeast(*own, 1);
+  ASSERT_EQ(mine.size(), 1u);
+  EXPECT_EQ(mine[0].data.robot_id, 2u);
+  EXPECT_EQ(own->Status().matched_writers, 1u);
+  EXPECT_FALSE(own->WaitForData(TypeParam::kIsDds ? 200ms : 0ms));  // nothing else arrives
 }
 
 
@@ -534,7 +572,7 @@ TYPED_TEST(BusSemantics, PartitionMisuseIsRejected) {
 // moved in, every other one a copy, all equal to what was written; without readers it is a no-op.
 TEST(InProcessBus, MovingWriteDeliversTheSameSampleToEveryReader) {
   InProcessBus bus;
-  auto writer = bus.CreateWriter<msgs::DepthFrame>(Partition::Team(1));
+  auto writer = bus.CreateWriter<msgs::DepthFrame>(Partition::Robot(1, 2));
   msgs::DepthFrame frame;
   frame.team_id = 1;
   frame.robot_id = 2;
@@ -546,14 +584,14 @@ TEST(InProcessBus, MovingWriteDeliversTheSameSampleToEveryReader) {
   msgs::DepthFrame unread = frame;
   writer->Write(std::move(unread));  // nobody matched yet
 
-  auto first = bus.CreateReader<msgs::DepthFrame>(Partition::Team(1));
+  auto first = bus.CreateReader<msgs::DepthFrame>(Partition::Robot(1, 2));
   msgs::DepthFrame to_one = frame;
   writer->Write(std::move(to_one));
   auto got = first->Take();
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0].data, written);
 
-  auto second = bus.CreateReader<msgs::DepthFrame>(Partition::Team(1));
+  auto second = bus.CreateReader<msgs::DepthFrame>(Partition::Robot(1, 2));
   msgs::DepthFrame to_two = frame;
   writer->Write(std::move(to_two));
   got = first->Take();
@@ -566,35 +604,6 @@ TEST(InProcessBus, MovingWriteDeliversTheSameSampleToEveryReader) {
   writer->Write(frame);
   EXPECT_EQ(frame, written);
   EXPECT_EQ(first->Take().at(0).data, written);
-}
-
-// ReaderOptions::only_robot_id: the in-process bus delivers only that robot's samples (copying or
-// moving write alike); an unfiltered reader of the same topic still gets every sample.
-TEST(InProcessBus, OnlyRobotIdReaderGetsOnlyThatRobotsSamples) {
-  InProcessBus bus;
-  auto writer = bus.CreateWriter<msgs::DepthFrame>(Partition::Team(1));
-  ReaderOptions robot_2;
-  robot_2.only_robot_id = 2;
-  auto filtered = bus.CreateReader<msgs::DepthFrame>(Partition::Team(1), robot_2);
-  auto everything = bus.CreateReader<msgs::DepthFrame>(Partition::Team(1));
-  for (std::uint32_t robot = 1; robot <= 3; ++robot) {
-    msgs::DepthFrame frame;
-    frame.team_id = 1;
-    frame.robot_id = robot;
-    frame.data.assign(16, static_cast<std::uint16_t>(robot));
-    if (robot == 3) {
-      writer->Write(std::move(frame));
-    } else {
-      writer->Write(frame);
-    }
-  }
-  const auto got = filtered->Take();
-  ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].data.robot_id, 2u);
-  EXPECT_EQ(got[0].data.data, std::vector<std::uint16_t>(16, 2));
-  const auto all = everything->Take();
-  ASSERT_EQ(all.size(), 3u);
-  for (const auto& s : all) EXPECT_EQ(s.data.data, std::vector<std::uint16_t>(16, static_cast<std::uint16_t>(s.data.robot_id)));
 }
 
 TEST(InProcessBus, SameCallsGiveTheSameSamplesAndInfos) {
@@ -825,8 +834,8 @@ template <class T>
 void ExpectEchoRoundTrip(Bus& bus) {
   SCOPED_TRACE(std::string(TopicOf<T>().topic_name));
   const bool sim = std::is_same_v<T, msgs::SimTick>;
-  auto writer = bus.CreateWriter<T>(sim ? Partition::Simulation() : Partition::Team(1));
-  auto reader = bus.CreateReader<T>(sim ? Partition::Simulation() : Partition::Team(2));
+  auto writer = bus.CreateWriter<T>(PartitionFor<T>(1, 1));
+  auto reader = bus.CreateReader<T>(PartitionFor<T>(2, 1));
   // The peer's reader, plus our own reader for SimTick (same partition).
   ASSERT_TRUE(writer->WaitForReaders(sim ? 2 : 1, 10s));
   ASSERT_TRUE(reader->WaitForWriters(sim ? 2 : 1, 10s));
@@ -864,8 +873,8 @@ TEST(DdsBus, VgaDepthFrameRoundTripsThroughAnotherProcess) {
   auto peer = StartPeer("echo", kDomain, 60);
   ASSERT_TRUE(peer.started());
   auto bus = MakeDdsBus(kDomain);
-  auto writer = bus->CreateWriter<msgs::DepthFrame>(Partition::Team(1));
-  auto reader = bus->CreateReader<msgs::DepthFrame>(Partition::Team(2));
+  auto writer = bus->CreateWriter<msgs::DepthFrame>(Partition::Robot(1, 1));
+  auto reader = bus->CreateReader<msgs::DepthFrame>(Partition::Robot(2, 1));
   ASSERT_TRUE(writer->WaitForReaders(1, 10s));
   ASSERT_TRUE(reader->WaitForWriters(1, 10s));
   msgs::DepthFrame frame;

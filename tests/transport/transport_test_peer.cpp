@@ -1,7 +1,8 @@
 // A second process for the DDS tests in transport_test.cpp (not a test itself).
 //
 //   transport_test_peer echo <domain> <config> <seconds>
-//       Echoes every topic: samples read in Partition::Team(1) are written back in Team(2);
+//       Echoes every topic: samples read in Partition::Team(1) are written back in Team(2)
+//       (robot-scoped topics: Robot(1, 1) to Robot(2, 1));
 //       SimTick samples with simulation_id 1 are written back with simulation_id 2. Exits after
 //       <seconds>.
 //   transport_test_peer pose-writer <domain> <config> <seconds> [robot_id [period_ms]]
@@ -38,13 +39,9 @@ struct EchoLinkBase {
 template <class T>
 struct EchoLink final : EchoLinkBase {
   explicit EchoLink(Bus& bus) {
-    if constexpr (std::is_same_v<T, msgs::SimTick>) {
-      in = bus.CreateReader<T>(Partition::Simulation());
-      out = bus.CreateWriter<T>(Partition::Simulation());
-    } else {
-      in = bus.CreateReader<T>(Partition::Team(1));
-      out = bus.CreateWriter<T>(Partition::Team(2));
-    }
+    // Team-scoped topics: Team(1) -> Team(2); robot-scoped: Robot(1, 1) -> Robot(2, 1).
+    in = bus.CreateReader<T>(PartitionFor<T>(1, 1));
+    out = bus.CreateWriter<T>(PartitionFor<T>(2, 1));
   }
   ReaderBase& reader() override { return *in; }
   void Pump() override {

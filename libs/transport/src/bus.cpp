@@ -16,12 +16,30 @@ void Bus::ValidatePartition(const TopicInfo& info, const Partition& partition, b
     return;
   }
   if (partition.kind() == Partition::Kind::kSimulation) {
-    throw std::invalid_argument("topic " + topic +
-                                " is per team: use Partition::Team(id) or AllTeams()");
+    throw std::invalid_argument("topic " + topic + " is per " +
+                                (info.scope == PartitionScope::kRobot ? "robot: use Partition::Robot(team, robot)"
+                                                                      : "team: use Partition::Team(id)") +
+                                " or a wildcard");
   }
-  if (for_writer && partition.kind() == Partition::Kind::kAllTeams) {
-    throw std::invalid_argument("a writer of " + topic +
-                                " needs one team's partition, not AllTeams()");
+  if (for_writer && partition.wildcard()) {
+    throw std::invalid_argument("a writer of " + topic + " needs one " +
+                                (info.scope == PartitionScope::kRobot ? "robot's" : "team's") +
+                                " partition, not the wildcard " + partition.name());
+  }
+  // A reader may use a wildcard; otherwise the partition must be of the topic's scope (a team
+  // partition never matches a robot-scoped topic's writers, and the reverse).
+  const bool robot_partition = partition.kind() == Partition::Kind::kRobot;
+  const bool team_partition = partition.kind() == Partition::Kind::kTeam;
+  if ((info.scope == PartitionScope::kRobot && team_partition) ||
+      (info.scope == PartitionScope::kTeam && robot_partition)) {
+    throw std::invalid_argument("topic " + topic + " is per " +
+                                (info.scope == PartitionScope::kRobot ? "robot: use Partition::Robot(team, robot)"
+                                                                      : "team: use Partition::Team(id)") +
+                                ", not " + partition.name());
+  }
+  if (info.scope == PartitionScope::kTeam && partition.kind() == Partition::Kind::kTeamRobots) {
+    throw std::invalid_argument("topic " + topic + " is per team: " + partition.name() +
+                                " matches robot partitions only");
   }
 }
 

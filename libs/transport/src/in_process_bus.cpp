@@ -73,8 +73,6 @@ class ReaderNode {
   // The same, moving from *sample (a T the writer gave up).
   virtual void DeliverMoving(void* sample, const SampleInfo& info, const EndpointInfo& writer,
                              Pending& pending) = 0;
-  // False if the reader's only_robot_id hint excludes the sample.
-  virtual bool Wants(const void* sample) const = 0;
   // Called with the bus mutex held.
   virtual bool HasUnreadLocked() const = 0;
   virtual const InProcessCore* core() const = 0;
@@ -101,11 +99,7 @@ class InProcessCore {
   // DDS matching: same topic, partitions match, requested-vs-offered QoS compatible.
   static bool Matches(const EndpointInfo& writer, const EndpointInfo& reader) {
     if (writer.topic != reader.topic) return false;
-    const bool partition_ok =
-        writer.partition.name() == reader.partition.name() ||
-        (reader.partition.kind() == Partition::Kind::kAllTeams &&
-         writer.partition.kind() == Partition::Kind::kTeam);
-    if (!partition_ok) return false;
+    if (!reader.partition.Covers(writer.partition)) return false;
     const QosPolicy& w = writer.qos;
     const QosPolicy& r = reader.qos;
     return w.reliability >= r.reliability && w.durability >= r.durability &&
@@ -163,7 +157,7 @@ class InProcessCore {
                      Pending& pending) {
     ReaderNode* last = nullptr;
     for (ReaderNode* reader : readers_) {
-      if (!reader->IsMatched(writer.info().id) || !reader->Wants(sample)) continue;
+      if (!reader->IsMatched(writer.info().id)) continue;
       if (last != nullptr) last->Deliver(sample, info, writer.info(), pending);
       last = reader;
     }
@@ -281,8 +275,7 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
   InProcessReader(std::shared_ptr<InProcessCore> core, EndpointInfo info, ReaderOptions options)
       : core_(std::move(core)),
         info_(std::move(info)),
-        on_liveliness_changed_(std::move(options.on_liveliness_changed)),
-        only_robot_id_(options.only_robot_id) {
+        on_liveliness_changed_(std::move(options.on_liveliness_changed)) {
     Pending pending;
     {
       std::lock_guard lock(core_->mutex);
@@ -381,16 +374,11 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
     Accept(std::move(*static_cast<T*>(sample)), sample_info, writer);
   }
 
-  bool Wants(const void* sample) const override {
-    return !only_robot_id_ || msgs::KeyOf(*static_cast<const T*>(sample)).robot_id == *only_robot_id_;
-  }
-
  private:
   // Stores a delivered sample (copied or moved in) in its instance's history, unless exclusive
   // ownership rejects the writer.
   template <class Typed>
   void Accept(Typed&& typed, const SampleInfo& sample_info, const EndpointInfo& writer) {
-    if (!Wants(&typed)) return;
     Instance& instance = instances_[msgs::KeyOf(typed)];
     if (info_.qos.ownership == Ownership::kExclusive) {
       // Accept the owner, or a writer that beats it (higher strength; equal strength: the
@@ -433,7 +421,6 @@ class InProcessReader final : public Reader<T>, public ReaderNode {
   std::shared_ptr<InProcessCore> core_;
   EndpointInfo info_;
   std::function<void(const LivelinessChange&)> on_liveliness_changed_;
-  std::optional<std::uint32_t> only_robot_id_;
   std::map<msgs::InstanceKey, Instance> instances_;
   std::set<std::uint64_t> matched_writers_;
   std::size_t unread_ = 0;

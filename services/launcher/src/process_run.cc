@@ -104,7 +104,8 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
     std::vector<std::string> argv{o.executables.robot_node, "--config", node_file.string(), "--domain",
                                   domain, "--log-level", o.log_level};
     if (lockstep) argv.push_back("--lockstep");
-    start(child("robot-node-" + id, with_priority(argv, o.realtime_priorities.robot_node, 0, node_cpus)));
+    start(child("robot-node-" + id, with_priority(argv, o.realtime_priorities.robot_node,
+                                                  o.realtime_priorities.realtime_nice, node_cpus)));
     if (plan.with_perception) {
       const auto perception_file = o.out_dir / "config" / ("perception-" + id + ".pbtxt");
       WriteText(perception_file, plan.perception, header);
@@ -125,7 +126,8 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
   }
   if (o.duration_s) sim_argv.insert(sim_argv.end(), {"--duration", std::to_string(*o.duration_s)});
   if (o.seed) sim_argv.insert(sim_argv.end(), {"--seed", std::to_string(*o.seed)});
-  const pid_t sim_pid = group.Start(child("simulator", with_priority(sim_argv, o.realtime_priorities.simulator, 0, simulator_cpus)));
+  const pid_t sim_pid = group.Start(child("simulator", with_priority(sim_argv, o.realtime_priorities.simulator,
+                                                                     o.realtime_priorities.realtime_nice, simulator_cpus)));
   pids["simulator"] = sim_pid;
   spdlog::info("started {} processes; logs in {}", pids.size(), (o.out_dir / "logs").string());
   if (o.on_started) o.on_started(group, pids);

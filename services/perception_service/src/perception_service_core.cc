@@ -73,17 +73,17 @@ msgs::ObstacleScan ToScan(const perception::PerceptionResult& r, const msgs::Dep
 
 PerceptionServiceCore::PerceptionServiceCore(transport::Bus& bus, const ServiceSettings& settings)
     : settings_(settings), processor_(settings.perception) {
-  const transport::Partition team = transport::Partition::Team(settings.team_id);
+  // Its robot's own partition: the teammates' frames and encoders never reach this process.
+  const transport::Partition own = transport::Partition::Robot(settings.team_id, settings.robot_id);
   const transport::ReaderOptions reader = services::ReaderOptionsFor(settings.lockstep);
   const transport::WriterOptions writer = services::WriterOptionsFor(settings.lockstep);
   transport::ReaderOptions encoders = reader;
   encoders.history_depth = 8;  // lockstep: the node may run a tick ahead of its frames
   transport::ReaderOptions frames = reader;
   if (settings.lockstep) frames.reliability = transport::Reliability::kReliable;  // lockstep.h
-  frames.only_robot_id = settings.robot_id;  // Poll still checks: the hint is not binding
-  frame_reader_ = bus.CreateReader<msgs::DepthFrame>(team, frames);
-  encoder_reader_ = bus.CreateReader<msgs::WheelEncoders>(team, encoders);
-  scan_writer_ = bus.CreateWriter<msgs::ObstacleScan>(team, writer);
+  frame_reader_ = bus.CreateReader<msgs::DepthFrame>(own, frames);
+  encoder_reader_ = bus.CreateReader<msgs::WheelEncoders>(own, encoders);
+  scan_writer_ = bus.CreateWriter<msgs::ObstacleScan>(own, writer);
 }
 
 void PerceptionServiceCore::Process(msgs::DepthFrame& m, const perception::EgoMotion& ego) {

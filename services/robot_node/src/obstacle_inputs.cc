@@ -71,12 +71,14 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   return out;
 }
 
-bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s, double distance_m,
-                                          double speed_mps, double body_radius_m) const {
+bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
+                                          const MovingObstacleTest& test) const {
   if (!ScanFresh(now_ns, max_age_s)) return false;
   auto moving_close = [&](msgs::SectorStatus status, double range, double rate, double from_edge) {
-    return status == msgs::SectorStatus::kObstacle && std::isfinite(rate) && rate < -speed_mps &&
-           range - from_edge < distance_m;
+    if (status != msgs::SectorStatus::kObstacle || !std::isfinite(rate) || range - from_edge >= test.distance_m)
+      return false;
+    const double own_motion = std::abs(test.forward_speed_mps) + std::abs(test.yaw_rate_radps) * range;
+    return rate < -(test.speed_mps + test.ego_motion_share * own_motion);
   };
   for (std::size_t i = 1; i <= 2; ++i)  // sensor sectors start at the front corners: ranges from the edge
     if (moving_close(scan_.eq8_status[i], scan_.eq8_range_m[i],
@@ -84,7 +86,7 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
       return true;
   for (std::size_t s = 0; s < scan_.range_m.size(); ++s)  // fine sectors start at the camera
     if (moving_close(scan_.status[s], scan_.range_m[s], scan_.approach_rate_compensated_mps[s],
-                     body_radius_m))
+                     test.body_radius_m))
       return true;
   return false;
 }

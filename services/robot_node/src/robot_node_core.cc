@@ -174,10 +174,13 @@ RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, 
   transport::ReaderOptions deep = reader;
   deep.history_depth = 4;  // own fix and person tag share an instance per kind; a leader may be
                            // one tick ahead of its follower (lockstep.h)
-  encoder_reader_ = bus.CreateReader<msgs::WheelEncoders>(team, reader);
+  // Its own sensors and scans from its own partition (transport/topics.h): a teammate's never
+  // reach this process.
+  const transport::Partition own = transport::Partition::Robot(settings.team_id, settings.robot_id);
+  encoder_reader_ = bus.CreateReader<msgs::WheelEncoders>(own, reader);
   rfid_reader_ = bus.CreateReader<msgs::RfidFix>(team, deep);
-  proximity_reader_ = bus.CreateReader<msgs::ProximityRanges>(team, reader);
-  scan_reader_ = bus.CreateReader<msgs::ObstacleScan>(team, reader);
+  proximity_reader_ = bus.CreateReader<msgs::ProximityRanges>(own, reader);
+  scan_reader_ = bus.CreateReader<msgs::ObstacleScan>(own, reader);
   // A supervised node may become a follower at any time: it always reads the team's poses.
   if (settings.role == Role::kFollower || settings.supervised)
     pose_reader_ = bus.CreateReader<msgs::RobotPose>(team, deep);
@@ -559,7 +562,7 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
       control::SlotOnLineOfSight(person.position_m, {me.x_m, me.y_m}, distance), heading, speed};
 }
 
-bool RobotNodeCore::PersonTooClose(std::int64_t now_ns) const {
+bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const {
   if (role_ == Role::kLeader &&
       Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s)) {
     const Pose2D me = pose_filter_.estimate().pose;
@@ -568,9 +571,14 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns) const {
                        settings_.person_radius_m;
     if (gap < settings_.allowed_person_distance_m) return true;
   }
-  return obstacles_.MovingObstacleWithin(now_ns, settings_.max_obstacle_age_s,
-                                         settings_.allowed_person_distance_m,
-                                         settings_.moving_obstacle_speed_mps, settings_.body_radius_m);
+  ObstacleInputs::MovingObstacleTest test;
+  test.distance_m = settings_.allowed_person_distance_m;
+  test.body_radius_m = settings_.body_radius_m;
+  test.speed_mps = settings_.moving_obstacle_speed_mps;
+  test.ego_motion_share = settings_.moving_obstacle_ego_motion_share;
+  test.forward_speed_mps = own.speed_mps;
+  test.yaw_rate_radps = own.turn_rate_radps;
+  return obstacles_.MovingObstacleWithin(now_ns, settings_.max_obstacle_age_s, test);
 }
 
 void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
@@ -611,7 +619,7 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   if (reason == msgs::StopReason::kNone) target = Target(now_ns, obstacles.distance_m, &reason);
   bool person_close = false;
   if (reason == msgs::StopReason::kNone) {
-    if (PersonTooClose(now_ns)) last_person_close_ns_ = now_ns;
+    if (PersonTooClose(now_ns, own)) last_person_close_ns_ = now_ns;
     person_close = last_person_close_ns_ != std::numeric_limits<std::int64_t>::min() &&
                    Seconds(now_ns - last_person_close_ns_) < settings_.stop_hold_s;
     if (person_close) reason = msgs::StopReason::kPersonTooClose;

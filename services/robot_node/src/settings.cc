@@ -43,6 +43,7 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
   s.require_kinect = n.require_kinect();
   s.allowed_person_distance_m = n.allowed_person_distance_m();
   s.moving_obstacle_speed_mps = n.moving_obstacle_speed_mps();
+  s.moving_obstacle_ego_motion_share = n.moving_obstacle_ego_motion_share();
   s.stop_hold_s = n.stop_hold_s();
   s.body_radius_m = r.body().body_radius_m();
   s.proximity_max_range_m = r.proximity().range_max_m();

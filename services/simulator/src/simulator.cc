@@ -53,32 +53,45 @@ const char* OutcomeName(RunResult::Outcome outcome) {
   return "?";
 }
 
-struct Simulator::TeamWriters {
+struct Simulator::TeamWriters {  // team-scoped topics
   std::unique_ptr<transport::Writer<msgs::PersonPose>> person_pose;
   std::unique_ptr<transport::Writer<msgs::RfidFix>> rfid;
+  std::uint32_t robot_count = 0;
+};
+
+struct Simulator::RobotWriters {  // robot-scoped topics (the robot's own partition)
+  std::uint32_t team_id = 0;
+  std::uint32_t robot_id = 0;
   std::unique_ptr<transport::Writer<msgs::WheelEncoders>> encoders;
   std::unique_ptr<transport::Writer<msgs::ProximityRanges>> proximity;
   std::unique_ptr<transport::Writer<msgs::DepthFrame>> depth;
-  std::uint32_t robot_count = 0;
 };
 
 Simulator::Simulator(const SimulationSetup& setup, transport::Bus& bus, SimulatorOptions options)
     : world_(setup), bus_(bus), options_(options) {
   const bool lockstep = setup.mode == SimulationMode::kLockstep;
+  transport::WriterOptions depth_options;
+  // Lockstep: a depth frame of tick k must arrive (the node waits for its scan); reliable and
+  // keep-last-1 cannot queue stale frames, since the next one is published only after tick k.
+  if (lockstep) depth_options.reliability = transport::Reliability::kReliable;
   for (const TeamSetup& team : world_.setup().teams) {
     auto writers = std::make_unique<TeamWriters>();
     const transport::Partition partition = transport::Partition::Team(team.team_id);
     writers->person_pose = bus_.CreateWriter<msgs::PersonPose>(partition);
     writers->rfid = bus_.CreateWriter<msgs::RfidFix>(partition);
-    writers->encoders = bus_.CreateWriter<msgs::WheelEncoders>(partition);
-    writers->proximity = bus_.CreateWriter<msgs::ProximityRanges>(partition);
-    transport::WriterOptions depth_options;
-    // Lockstep: a depth frame of tick k must arrive (the node waits for its scan); reliable and
-    // keep-last-1 cannot queue stale frames, since the next one is published only after tick k.
-    if (lockstep) depth_options.reliability = transport::Reliability::kReliable;
-    writers->depth = bus_.CreateWriter<msgs::DepthFrame>(partition, depth_options);
     writers->robot_count = static_cast<std::uint32_t>(team.robots.size());
     team_writers_.push_back(std::move(writers));
+    // World robot index order: team by team, robot by robot (SimulatedWorld).
+    for (const RobotSetup& robot : team.robots) {
+      auto own = std::make_unique<RobotWriters>();
+      const transport::Partition robot_partition = transport::Partition::Robot(team.team_id, robot.robot_id);
+      own->team_id = team.team_id;
+      own->robot_id = robot.robot_id;
+      own->encoders = bus_.CreateWriter<msgs::WheelEncoders>(robot_partition);
+      own->proximity = bus_.CreateWriter<msgs::ProximityRanges>(robot_partition);
+      own->depth = bus_.CreateWriter<msgs::DepthFrame>(robot_partition, depth_options);
+      robot_writers_.push_back(std::move(own));
+    }
   }
   for (std::size_t t = 0; t < world_.setup().teams.size(); ++t) {
     for (std::size_t r = 0; r < world_.setup().teams[t].robots.size(); ++r) {
@@ -129,16 +142,20 @@ std::string Simulator::WaitForNodes(std::chrono::nanoseconds timeout, bool expec
   for (std::size_t t = 0; t < team_writers_.size(); ++t) {
     TeamWriters& w = *team_writers_[t];
     const std::string team = "team " + std::to_string(world_.setup().teams[t].team_id);
+    if (!w.rfid->WaitForReaders(w.robot_count, remaining())) {
+      missing += team + " RfidFix readers: " + std::to_string(w.rfid->MatchedReaders()) + " of " +
+                 std::to_string(w.robot_count) + "; ";
+    }
+  }
+  for (const auto& own : robot_writers_) {
+    const std::string robot =
+        "robot " + std::to_string(own->team_id) + "-" + std::to_string(own->robot_id);
     auto check = [&](transport::WriterBase& writer, const char* topic) {
-      if (!writer.WaitForReaders(w.robot_count, remaining())) {
-        missing += team + " " + topic + " readers: " + std::to_string(writer.MatchedReaders()) +
-                   " of " + std::to_string(w.robot_count) + "; ";
-      }
+      if (!writer.WaitForReaders(1, remaining())) missing += robot + " " + topic + " has no reader; ";
     };
-    check(*w.encoders, "WheelEncoders");
-    check(*w.proximity, "ProximityRanges");
-    check(*w.rfid, "RfidFix");
-    if (expect_perception && world_.setup().kinect_enabled) check(*w.depth, "DepthFrame");
+    check(*own->encoders, "WheelEncoders");
+    check(*own->proximity, "ProximityRanges");
+    if (expect_perception && world_.setup().kinect_enabled) check(*own->depth, "DepthFrame");
   }
   return missing;
 }
@@ -150,14 +167,14 @@ void Simulator::PublishEncoders(std::size_t index, std::uint64_t tick, std::int6
   msgs::WheelEncoders m = world_.ReadEncoders(index, stamp_s, kTickPeriodS);
   m.stamp_ns = stamp_ns;
   m.sim_tick = tick;
-  team_writers_[team_index_of_robot_[index]]->encoders->Write(m);
+  robot_writers_[index]->encoders->Write(m);
 }
 
 void Simulator::PublishProximity(std::size_t index, std::uint64_t tick, std::int64_t stamp_ns) {
   msgs::ProximityRanges m = world_.ReadProximity(index);
   m.stamp_ns = stamp_ns;
   m.sim_tick = tick;
-  team_writers_[team_index_of_robot_[index]]->proximity->Write(m);
+  robot_writers_[index]->proximity->Write(m);
 }
 
 void Simulator::PublishRfid(std::size_t index, std::uint64_t tick, std::int64_t stamp_ns,
@@ -180,7 +197,7 @@ void Simulator::PublishDepth(std::size_t index, std::uint64_t tick, std::int64_t
   depth_message_.sim_tick = tick;
   // Given up to the bus: in-process the frame moves to its perception service instead of being
   // copied (RenderDepth refills the message's buffer next time).
-  team_writers_[team_index_of_robot_[index]]->depth->Write(std::move(depth_message_));
+  robot_writers_[index]->depth->Write(std::move(depth_message_));
 }
 
 void Simulator::PublishPersonPoses(std::uint64_t tick, std::int64_t stamp_ns) {

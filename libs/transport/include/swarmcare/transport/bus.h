@@ -86,11 +86,6 @@ struct ReaderOptions {
   // Override the profile's reliability (a reliable reader matches only reliable writers). Lockstep
   // runs ask for reliable depth frames: a lost frame would stall the tick it belongs to.
   std::optional<Reliability> reliability;
-  // A hint: this reader wants only samples whose instance key has this robot_id. A bus may drop the
-  // others before they reach the reader (InProcessBus does: a team's perception services then do
-  // not each get a 614 KB copy of the other robots' depth frames); DdsBus delivers them all, so
-  // readers still check.
-  std::optional<std::uint32_t> only_robot_id;
   std::function<void(const LivelinessChange&)> on_liveliness_changed;
   std::function<void(const DeadlineMissed&)> on_deadline_missed;
 };

@@ -109,25 +109,46 @@ constexpr std::string_view ProfileName(QosProfile profile) {
 // "swarmcare.team.<id>": DDS then never delivers one team's 100 Hz data to another team's
 // processes (8 teams on one domain would otherwise cost every node 8x the traffic), and team_id
 // stays in every key so readers of all teams ("swarmcare.team.*") keep robots apart.
+// Robot-scoped topics (one robot's own sensors and its scans: encoders, proximity, depth frames,
+// obstacle scans) live in "swarmcare.team.<id>.robot.<id>", so a robot's node and perception
+// service never receive their teammates' 100 Hz encoders or 150-600 kB depth frames (bench/scale);
+// "swarmcare.team.*" still matches them, and "swarmcare.team.<id>.robot.*" reads a whole team.
 // Simulation-scoped topics (SimTick) live in "swarmcare.sim".
-enum class PartitionScope : std::uint8_t { kTeam, kSimulation };
+enum class PartitionScope : std::uint8_t { kTeam, kRobot, kSimulation };
 
 class Partition {
  public:
-  enum class Kind : std::uint8_t { kTeam, kAllTeams, kSimulation };
+  enum class Kind : std::uint8_t { kTeam, kRobot, kAllTeams, kTeamRobots, kSimulation };
 
-  // One team's partition.
+  // One team's partition (team-scoped topics).
   static Partition Team(std::uint32_t team_id) {
     return Partition(Kind::kTeam, "swarmcare.team." + std::to_string(team_id));
   }
-  // Every team's partition (a wildcard): for readers only (simulator, supervisors of several
-  // teams, tools). Creating a writer with it throws std::invalid_argument.
+  // One robot's partition (robot-scoped topics).
+  static Partition Robot(std::uint32_t team_id, std::uint32_t robot_id) {
+    return Partition(Kind::kRobot, "swarmcare.team." + std::to_string(team_id) + ".robot." +
+                                       std::to_string(robot_id));
+  }
+  // Wildcards, for readers only (simulator, supervisors of several teams, tools); creating a
+  // writer with one throws std::invalid_argument. AllTeams: every team's and every robot's
+  // partition. TeamRobots: every robot partition of one team (robot-scoped topics).
   static Partition AllTeams() { return Partition(Kind::kAllTeams, "swarmcare.team.*"); }
+  static Partition TeamRobots(std::uint32_t team_id) {
+    return Partition(Kind::kTeamRobots, "swarmcare.team." + std::to_string(team_id) + ".robot.*");
+  }
   // The simulation-wide partition, for PartitionScope::kSimulation topics.
   static Partition Simulation() { return Partition(Kind::kSimulation, "swarmcare.sim"); }
 
   Kind kind() const { return kind_; }
   const std::string& name() const { return name_; }
+  bool wildcard() const { return kind_ == Kind::kAllTeams || kind_ == Kind::kTeamRobots; }
+  // DDS partition matching as Cyclone does it for these names: equal, or this wildcard ("...*")
+  // covers the other's name.
+  bool Covers(const Partition& writer) const {
+    if (!wildcard()) return name_ == writer.name_;
+    const std::string_view prefix(name_.data(), name_.size() - 1);
+    return !writer.wildcard() && writer.name_.starts_with(prefix);
+  }
   bool operator==(const Partition&) const = default;
 
  private:
@@ -177,17 +198,17 @@ inline constexpr std::array kTopics = {
               "team_id, robot_id, kind", PartitionScope::kTeam, QosProfile::kControl, 250ms,
               "10 Hz"},
     TopicInfo{TopicId::kWheelEncoders, "swarmcare/wheel_encoders", "swarmcare::WheelEncoders",
-              "team_id, robot_id", PartitionScope::kTeam, QosProfile::kControl, 100ms, "100 Hz"},
+              "team_id, robot_id", PartitionScope::kRobot, QosProfile::kControl, 100ms, "100 Hz"},
     TopicInfo{TopicId::kWheelCommand, "swarmcare/wheel_command", "swarmcare::WheelCommand",
               "team_id, robot_id", PartitionScope::kTeam, QosProfile::kControl, 100ms, "100 Hz"},
     TopicInfo{TopicId::kProximityRanges, "swarmcare/proximity_ranges",
-              "swarmcare::ProximityRanges", "team_id, robot_id", PartitionScope::kTeam,
+              "swarmcare::ProximityRanges", "team_id, robot_id", PartitionScope::kRobot,
               QosProfile::kControl, 100ms, "50 Hz"},
     TopicInfo{TopicId::kDepthFrame, "swarmcare/depth_frame", "swarmcare::DepthFrame",
-              "team_id, robot_id", PartitionScope::kTeam, QosProfile::kDepthFrame, 100ms,
+              "team_id, robot_id", PartitionScope::kRobot, QosProfile::kDepthFrame, 100ms,
               "30 Hz"},
     TopicInfo{TopicId::kObstacleScan, "swarmcare/obstacle_scan", "swarmcare::ObstacleScan",
-              "team_id, robot_id", PartitionScope::kTeam, QosProfile::kControl, 100ms, "30 Hz"},
+              "team_id, robot_id", PartitionScope::kRobot, QosProfile::kControl, 100ms, "30 Hz"},
     TopicInfo{TopicId::kRobotStatus, "swarmcare/robot_status", "swarmcare::RobotStatus",
               "team_id, robot_id", PartitionScope::kTeam, QosProfile::kTeamState, kInfinite,
               "10 Hz"},
@@ -254,6 +275,21 @@ constexpr QosPolicy TopicQos(TopicId id) {
   QosPolicy qos = ProfilePolicy(TopicOf(id).profile);
   qos.deadline = TopicOf(id).deadline;
   return qos;
+}
+
+// The partition in which (team_id, robot_id) publishes topic id, by the topic's scope (robot_id
+// is ignored for team-scoped topics, both for SimTick).
+inline Partition PartitionFor(TopicId id, std::uint32_t team_id, std::uint32_t robot_id) {
+  switch (TopicOf(id).scope) {
+    case PartitionScope::kTeam: return Partition::Team(team_id);
+    case PartitionScope::kRobot: return Partition::Robot(team_id, robot_id);
+    case PartitionScope::kSimulation: return Partition::Simulation();
+  }
+  return Partition::Simulation();
+}
+template <class T>
+Partition PartitionFor(std::uint32_t team_id, std::uint32_t robot_id) {
+  return PartitionFor(TopicOf<T>().id, team_id, robot_id);
 }
 
 // Calls f.template operator()<T>() with the msgs type of topic id (for implementations that

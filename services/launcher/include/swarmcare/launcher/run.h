@@ -38,6 +38,10 @@ struct Executables {
 // unpinned, 25 pinned, bench/scale). Without permission (root or CAP_SYS_NICE) a child logs one
 // warning and runs at normal priority. 0: leave as is. Lockstep runs have no deadlines and never
 // ask for any of it.
+// realtime_nice: the nice value of the SCHED_FIFO processes (simulator, nodes). It matters only for
+// their Cyclone threads that the DDS configuration runs time-shared (deploy/cyclonedds/loopback.xml:
+// discovery, lease checks), which inherit it: at -10 they are not starved behind the perception
+// services during discovery.
 struct RealtimePriorities {
   int simulator = 30;        // SCHED_FIFO priority
   int robot_node = 20;       // SCHED_FIFO priority
@@ -45,7 +49,8 @@ struct RealtimePriorities {
   int perception_nice = -10;
   int supervisor_nice = -10;
   bool split_cpus = true;
-  static RealtimePriorities Off() { return {0, 0, 0, 0, 0, false}; }
+  int realtime_nice = -10;
+  static RealtimePriorities Off() { return {0, 0, 0, 0, 0, false, 0}; }
 };
 
 struct ProcessRunOptions {

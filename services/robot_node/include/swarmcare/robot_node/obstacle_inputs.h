@@ -33,11 +33,21 @@ class ObstacleInputs {
 
   FusedObstacles Fuse(std::int64_t now_ns, double forward_speed_mps, double yaw_rate_radps);
 
-  // A Kinect sector that sees something moving towards the robot on its own faster than
-  // `speed_mps` within `distance_m` of the body edge (body_radius_m is subtracted from ranges
-  // measured from the camera).
-  bool MovingObstacleWithin(std::int64_t now_ns, double max_age_s, double distance_m,
-                            double speed_mps, double body_radius_m) const;
+  // What counts as a person moving in on the robot (Figure 6's stop).
+  struct MovingObstacleTest {
+    double distance_m = 0.35;    // from the body edge (body_radius_m is subtracted from ranges
+    double body_radius_m = 0.2;  // measured from the camera)
+    double speed_mps = 0.25;     // ego-compensated approach faster than this ...
+    // ... plus this share of the robot's own motion seen from the sector, |v| + |ω|·range: the
+    // compensation is exact for a fixed point only; while the robot drives or turns, the nearest
+    // point of a static surface slides along it and reads as approaching by up to about that much
+    // (perception/types.h, "Limitation").
+    double ego_motion_share = 0.5;
+    double forward_speed_mps = 0.0;  // the robot's own motion now
+    double yaw_rate_radps = 0.0;
+  };
+  // A Kinect sector that sees something moving towards the robot on its own (see the test above).
+  bool MovingObstacleWithin(std::int64_t now_ns, double max_age_s, const MovingObstacleTest& test) const;
 
   // Of what the Kinect's fine sectors see up to `ahead_m` ahead on one side (left: y > 0), the
   // smallest lateral distance from the robot's centre line: the room a side slot has in a narrow

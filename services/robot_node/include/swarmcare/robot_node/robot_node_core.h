@@ -111,7 +111,7 @@ class RobotNodeCore {
   // `obstacle_distance_m`: the fused d_i (eq 8), for squeezing a side slot in narrow passages.
   std::optional<control::FollowTarget> Target(std::int64_t now_ns, const std::array<double, 4>& obstacle_distance_m,
                                               msgs::StopReason* stale_reason);
-  bool PersonTooClose(std::int64_t now_ns) const;
+  bool PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const;
   // The follower's slot now: its formation slot, or on its way into / out of the column while
   // the team files through a narrow passage (advances the filing progress).
   Vec2 FilingOffset(std::int64_t now_ns);

@@ -150,6 +150,7 @@ class Simulator {
 
  private:
   struct TeamWriters;
+  struct RobotWriters;
   enum class DropReason : std::uint8_t { kNonFinite, kOutOfRange, kUnknownRobot, kOutOfOrder };
 
   void PublishDueSamples(std::uint64_t tick, std::int64_t stamp_ns, double stamp_s);
@@ -169,6 +170,7 @@ class Simulator {
   transport::Bus& bus_;
   SimulatorOptions options_;
   std::vector<std::unique_ptr<TeamWriters>> team_writers_;
+  std::vector<std::unique_ptr<RobotWriters>> robot_writers_;  // by world robot index
   std::unique_ptr<transport::Writer<msgs::SimTick>> tick_writer_;
   std::unique_ptr<transport::Reader<msgs::WheelCommand>> command_reader_;
   std::unique_ptr<transport::Reader<msgs::RobotStatus>> status_reader_;
