@@ -634,29 +634,29 @@ TEST(ObstacleInputs, PassageWidthIsTheNearestObstacleEachSideAheadLeavingOutTheP
 }
 
 
-// Figure 6's stop for something moving in: the ego-compensated approach rate must beat the bare
-// threshold plus a share of the robot's own motion as the sector sees it. The numbers are setup
-// d's: a table edge 0.5 m from the camera read as approaching at 0.335 m/s while the robot turned
-// in place at 1.5 rad/s, and at 0.35 m/s while it braked from 0.45 m/s turning at 0.86 rad/s.
-TEST(ObstacleInputs, AMovingObstacleMustApproachFasterThanTheRobotsOwnMotionCanFake) {
+// Figure 6's stop for something moving in, with the optional turning share: the ego-compensated
+// approach rate must beat the bare threshold plus a share of the robot's own turning as the sector
+// sees it. The numbers are setup d's: a table edge 0.5 m from the camera read as approaching at
+// 0.335 m/s while the robot turned in place at 1.5 rad/s.
+TEST(ObstacleInputs, WithATurningShareAMovingObstacleMustApproachFasterThanTurningCanFake) {
   ObstacleInputs inputs{fusion::SectorFusionSettings{}};
   const std::int64_t t = 1'000'000'000;
   msgs::ObstacleScan scan = FineScan(t, {{5, 0.5}});
   scan.approach_rate_compensated_mps[5] = -0.335;
   inputs.OnScan(scan);
-  ObstacleInputs::MovingObstacleTest test;  // 0.35 m from the body edge, 0.25 m/s, share 0.5
+  ObstacleInputs::MovingObstacleTest test;  // 0.35 m from the body edge, 0.25 m/s, share 0 (default)
   test.body_radius_m = 0.2;
-  EXPECT_TRUE(inputs.MovingObstacleWithin(t, 0.1, test)) << "standing still: 0.335 > 0.25";
-  test.yaw_rate_radps = 1.5;  // threshold 0.25 + 0.5 * 1.5 * 0.5 = 0.625
+  test.yaw_rate_radps = 1.5;
+  EXPECT_TRUE(inputs.MovingObstacleWithin(t, 0.1, test)) << "share 0: the bare threshold, 0.335 > 0.25";
+  test.ego_motion_share = 0.5;  // threshold 0.25 + 0.5 * 1.5 * 0.5 = 0.625
   EXPECT_FALSE(inputs.MovingObstacleWithin(t, 0.1, test));
-  test.yaw_rate_radps = -0.86;
-  test.forward_speed_mps = 0.45;  // 0.25 + 0.5 * (0.45 + 0.86 * 0.5) = 0.69
-  EXPECT_FALSE(inputs.MovingObstacleWithin(t, 0.1, test));
-  // A passer-by walking in at 1 m/s is still seen while the robot drives at 0.5 m/s (0.5).
+  test.yaw_rate_radps = 0.0;
+  test.forward_speed_mps = 0.45;  // driving straight does not raise it
+  EXPECT_TRUE(inputs.MovingObstacleWithin(t, 0.1, test));
+  // A passer-by walking in at 1 m/s is seen while the robot turns at 1 rad/s (0.25 + 0.25).
   scan.approach_rate_compensated_mps[5] = -1.0;
   inputs.OnScan(scan);
-  test.yaw_rate_radps = 0.0;
-  test.forward_speed_mps = 0.5;
+  test.yaw_rate_radps = 1.0;
   EXPECT_TRUE(inputs.MovingObstacleWithin(t, 0.1, test));
   // Share 0: the bare threshold, whatever the robot does.
   scan.approach_rate_compensated_mps[5] = -0.335;

@@ -77,7 +77,7 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
   auto moving_close = [&](msgs::SectorStatus status, double range, double rate, double from_edge) {
     if (status != msgs::SectorStatus::kObstacle || !std::isfinite(rate) || range - from_edge >= test.distance_m)
       return false;
-    const double own_motion = std::abs(test.forward_speed_mps) + std::abs(test.yaw_rate_radps) * range;
+    const double own_motion = std::abs(test.yaw_rate_radps) * range;
     return rate < -(test.speed_mps + test.ego_motion_share * own_motion);
   };
   for (std::size_t i = 1; i <= 2; ++i)  // sensor sectors start at the front corners: ranges from the edge

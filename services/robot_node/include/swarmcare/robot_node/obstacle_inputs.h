@@ -38,11 +38,11 @@ class ObstacleInputs {
     double distance_m = 0.35;    // from the body edge (body_radius_m is subtracted from ranges
     double body_radius_m = 0.2;  // measured from the camera)
     double speed_mps = 0.25;     // ego-compensated approach faster than this ...
-    // ... plus this share of the robot's own motion seen from the sector, |v| + |ω|·range: the
-    // compensation is exact for a fixed point only; while the robot drives or turns, the nearest
-    // point of a static surface slides along it and reads as approaching by up to about that much
-    // (perception/types.h, "Limitation").
-    double ego_motion_share = 0.5;
+    // ... plus this share of the robot's own turning seen from the sector, |ω|·range: the
+    // compensation is exact for a fixed point only; while the robot turns, the nearest point of a
+    // static surface slides along it and reads as approaching (perception/types.h, "Limitation").
+    // 0 (the default): the bare threshold.
+    double ego_motion_share = 0.0;
     double forward_speed_mps = 0.0;  // the robot's own motion now
     double yaw_rate_radps = 0.0;
   };

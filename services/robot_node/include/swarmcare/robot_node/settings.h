@@ -36,7 +36,7 @@ struct NodeSettings {
   double allowed_person_distance_m = 0.35;  // from the body edge
   double person_radius_m = 0.25;
   double moving_obstacle_speed_mps = 0.25;
-  double moving_obstacle_ego_motion_share = 0.5;
+  double moving_obstacle_ego_motion_share = 0.0;
   double stop_hold_s = 0.5;
 
   double body_radius_m = 0.2;
