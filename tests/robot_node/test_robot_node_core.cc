@@ -671,5 +671,32 @@ TEST(ObstacleInputs, WithATurningShareAMovingObstacleMustApproachFasterThanTurni
   EXPECT_FALSE(inputs.MovingObstacleWithin(t, 0.1, test));
 }
 
+// Someone walking in from the side, where only the side proximity sensor (0 left, 3 right) sees:
+// the stop needs an approach faster than twice the threshold plus what the robot's own turning
+// sweeps (|ω|·(range + body radius)); a wall the robot drives along never triggers it.
+TEST(ObstacleInputs, ASideSensorSeesSomeoneWalkingInButNotAWallAlongside) {
+  ObstacleInputs::MovingObstacleTest test;  // within 0.35 m of the edge, 0.25 m/s
+  test.body_radius_m = 0.2;
+  auto run = [&](double range_start_m, double approach_mps, double yaw_rate_radps) {
+    ObstacleInputs inputs{fusion::SectorFusionSettings{}};
+    test.yaw_rate_radps = yaw_rate_radps;
+    bool seen = false;
+    const std::int64_t t0 = 1'000'000'000;
+    for (int k = 0; k <= 10; ++k) {  // 50 Hz for 0.2 s
+      const std::int64_t t = t0 + k * 20'000'000;
+      const double range = range_start_m - approach_mps * 0.02 * k;
+      inputs.OnProximity({3, 1, t, 0, {0.8, 0.8, 0.8, range}, {false, false, false, true}, 0.8});
+      inputs.OnScan(FineScan(t, {}));  // the camera sees nothing ahead
+      inputs.Fuse(t, 0.0, yaw_rate_radps);
+      seen = inputs.MovingObstacleWithin(t, 0.1, test) || seen;
+    }
+    return seen;
+  };
+  EXPECT_TRUE(run(0.45, 1.0, 0.0)) << "a passer-by at 1 m/s from the right";
+  EXPECT_FALSE(run(0.45, 0.4, 0.0)) << "0.4 m/s is below twice the threshold";
+  EXPECT_FALSE(run(0.30, 0.0, 0.0)) << "a wall alongside at 0.3 m";
+  EXPECT_FALSE(run(0.45, 1.0, 1.5)) << "turning at 1.5 rad/s sweeps up to 0.75 m/s";
+}
+
 }  // namespace
 }  // namespace swarmcare::robot_node

@@ -59,6 +59,7 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   ego.valid = std::isfinite(forward_speed_mps) && std::isfinite(yaw_rate_radps);
   const fusion::FusedRanges fused =
       fusion_.Fuse(static_cast<double>(now_ns) * 1e-9, proximity_, kinect_ ? &*kinect_ : nullptr, ego);
+  last_fused_ = fused;
   FusedObstacles out;
   out.all_valid = true;
   for (std::size_t i = 0; i < 4; ++i) {
@@ -84,6 +85,18 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
     if (moving_close(scan_.eq8_status[i], scan_.eq8_range_m[i],
                      scan_.eq8_approach_rate_compensated_mps[i], 0.0))
       return true;
+  // What only the side sensors see (sectors 0 and 3, outside the camera's view): someone walking in
+  // from the side. Ranges from the sensor on the body's edge.
+  // A side sensor sweeps along whatever it sees as the robot turns, and its compensated rate
+  // is noisier than the camera's: it must see an approach twice as fast, plus the sweep.
+  for (const std::size_t i : {std::size_t{0}, std::size_t{3}}) {
+    const fusion::FusedRange& sector = last_fused_[i];
+    if (!sector.valid || !sector.rate_valid || sector.source != fusion::RangeSource::kProximity ||
+        !std::isfinite(sector.approach_rate_compensated_mps) || sector.range_m >= test.distance_m)
+      continue;
+    const double sweep = std::abs(test.yaw_rate_radps) * (sector.range_m + test.body_radius_m);
+    if (sector.approach_rate_compensated_mps < -(2.0 * test.speed_mps + sweep)) return true;
+  }
   for (std::size_t s = 0; s < scan_.range_m.size(); ++s)  // fine sectors start at the camera
     if (moving_close(scan_.status[s], scan_.range_m[s], scan_.approach_rate_compensated_mps[s],
                      test.body_radius_m))

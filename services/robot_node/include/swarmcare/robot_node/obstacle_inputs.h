@@ -69,6 +69,7 @@ class ObstacleInputs {
   fusion::ProximityRanges proximity_;
   std::optional<perception::PerceptionResult> kinect_;
   msgs::ObstacleScan scan_;  // for the fine sectors
+  fusion::FusedRanges last_fused_{};  // of the last Fuse()
   std::int64_t scan_stamp_ns_ = -1;
 };
 
