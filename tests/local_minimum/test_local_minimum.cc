@@ -12,12 +12,14 @@
 #include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "swarmcare/config/robot_config.h"
@@ -104,13 +106,14 @@ const metrics::CriterionResult* Criterion(const metrics::RunMetrics& m, const st
   return nullptr;
 }
 
-// Setup d with the escape, shortened to 23 s (the team is back on its slots from about 21 s; the
-// scenario's 30 s add following along the rest of the walk). Every pass criterion of d.pbtxt but
+// Setup d with the escape, the scenario's 30 s. The team is back on its slots at about 21 s; the
+// leader then stops 1.5 s at 22 s (the side-sensor person stop, README "Robot node", fires by the
+// south wall the walk follows) and is on its slot again by the end. Every pass criterion of d.pbtxt but
 // the mean following error holds: that mean is over the whole run and includes the forced detour
 // (the leader's slot walks across the table while the robot goes round it, errors up to 2.5 m), so
 // it is reported (README) rather than asserted; on the slots again is asserted instead.
 TEST(LocalMinimumSetups, SetupDWithTheEscapeGetsRoundTheTableAndRejoins) {
-  const Outcome o = RunSetup("d", Law::kEscape, 23.0);
+  const Outcome o = RunSetup("d", Law::kEscape, 30.0);
   const metrics::RunMetrics& m = o.metrics;
   for (const auto& c : m.criteria) {
     if (c.name == "max_mean_following_error_m") continue;
@@ -121,12 +124,26 @@ TEST(LocalMinimumSetups, SetupDWithTheEscapeGetsRoundTheTableAndRejoins) {
   EXPECT_EQ(m.collisions.size(), 0u);
   EXPECT_GE(m.MinClearanceToPerson(), 0.3);
   EXPECT_GT(m.MinClearanceToObstacles(), 0.1);
-  // Round the table (x ∈ [2.2, 2.8]) and back on the slots behind the walking person.
+  // Round the table (x ∈ [2.2, 2.8]: each robot got to x < 2.0, robots.csv) and back on the slots
+  // behind the walking person.
+  std::vector<double> min_x(o.final_pose.size(), INFINITY);
+  std::istringstream rows(o.robots_csv);
+  std::string row;
+  std::getline(rows, row);  // header: sim_tick,time_s,team_id,robot_id,x_m,...
+  while (std::getline(rows, row)) {
+    std::istringstream fields(row);
+    std::string field;
+    std::vector<std::string> f;
+    for (int i = 0; i < 5 && std::getline(fields, field, ','); ++i) f.push_back(field);
+    if (f.size() < 5) continue;
+    const std::size_t robot = std::stoul(f[3]) - 1;
+    if (robot < min_x.size()) min_x[robot] = std::min(min_x[robot], std::stod(f[4]));
+  }
   for (std::size_t r = 0; r < o.final_pose.size(); ++r) {
-    EXPECT_LT(o.final_pose[r].x_m, 2.2 - 0.2) << "robot " << r;
+    EXPECT_LT(min_x[r], 2.2 - 0.2) << "robot " << r;
     EXPECT_LT(o.tail_following_error_m[r], 0.3) << "robot " << r;
   }
-  std::printf("d, escape, 23 s: tail following error %.3f / %.3f m, mean %.3f / %.3f m, clearance to "
+  std::printf("d, escape, 30 s: tail following error %.3f / %.3f m, mean %.3f / %.3f m, clearance to "
               "the person %.3f m\n", o.tail_following_error_m[0], o.tail_following_error_m[1],
               m.robots[0].mean_following_error_m, m.robots[1].mean_following_error_m,
               m.MinClearanceToPerson());

@@ -270,9 +270,11 @@ launcher::ProcessRunOptions OneTeam(const std::string& mode, const std::string& 
 
 TEST(LauncherPriorities, RealTimeRunGivesEachChildItsRolesPriority) {
   launcher::ProcessRunOptions o = OneTeam("realtime", "realtime");
-  o.realtime_priorities = {33, 22, 11, -4, -3};
+  o.realtime_priorities = {33, 22, 11, -4, -3, true, -2};
   const std::map<std::string, int> expected{{"simulator", 33}, {"robot-node", 22}, {"perception", 11}};
-  const std::map<std::string, int> expected_nice{{"perception", -4}, {"supervisor", -3}};
+  // The real-time processes get a nice value too: their time-shared Cyclone threads inherit it.
+  const std::map<std::string, int> expected_nice{
+      {"perception", -4}, {"supervisor", -3}, {"simulator", -2}, {"robot-node", -2}};
   const bool privileged = MayUseRealtimeScheduling();
   std::atomic<bool> checked{false};
   std::map<std::string, std::optional<int>> arguments, nice_arguments;

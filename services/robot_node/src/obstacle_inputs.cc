@@ -74,21 +74,11 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
 
 bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
                                           const MovingObstacleTest& test) const {
-  if (!ScanFresh(now_ns, max_age_s)) return false;
-  auto moving_close = [&](msgs::SectorStatus status, double range, double rate, double from_edge) {
-    if (status != msgs::SectorStatus::kObstacle || !std::isfinite(rate) || range - from_edge >= test.distance_m)
-      return false;
-    const double own_motion = std::abs(test.yaw_rate_radps) * range;
-    return rate < -(test.speed_mps + test.ego_motion_share * own_motion);
-  };
-  for (std::size_t i = 1; i <= 2; ++i)  // sensor sectors start at the front corners: ranges from the edge
-    if (moving_close(scan_.eq8_status[i], scan_.eq8_range_m[i],
-                     scan_.eq8_approach_rate_compensated_mps[i], 0.0))
-      return true;
   // What only the side sensors see (sectors 0 and 3, outside the camera's view): someone walking in
-  // from the side. Ranges from the sensor on the body's edge.
-  // A side sensor sweeps along whatever it sees as the robot turns, and its compensated rate
-  // is noisier than the camera's: it must see an approach twice as fast, plus the sweep.
+  // from the side. Ranges from the sensor on the body's edge. A side sensor sweeps along whatever
+  // it sees as the robot turns, and its compensated rate is noisier than the camera's: it must see
+  // an approach twice as fast, plus the sweep. (Fuse() ran this step: the fused ranges are fresh
+  // or not valid.)
   for (const std::size_t i : {std::size_t{0}, std::size_t{3}}) {
     const fusion::FusedRange& sector = last_fused_[i];
     if (!sector.valid || !sector.rate_valid || sector.source != fusion::RangeSource::kProximity ||
@@ -97,6 +87,17 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
     const double sweep = std::abs(test.yaw_rate_radps) * (sector.range_m + test.body_radius_m);
     if (sector.approach_rate_compensated_mps < -(2.0 * test.speed_mps + sweep)) return true;
   }
+  if (!ScanFresh(now_ns, max_age_s)) return false;
+  auto moving_close = [&](msgs::SectorStatus status, double range, double rate, double from_edge) {
+    if (status != msgs::SectorStatus::kObstacle || !std::isfinite(rate) || range - from_edge >= test.distance_m)
+      return false;
+    const double own_turning = std::abs(test.yaw_rate_radps) * range;
+    return rate < -(test.speed_mps + test.ego_motion_share * own_turning);
+  };
+  for (std::size_t i = 1; i <= 2; ++i)  // sensor sectors start at the front corners: ranges from the edge
+    if (moving_close(scan_.eq8_status[i], scan_.eq8_range_m[i],
+                     scan_.eq8_approach_rate_compensated_mps[i], 0.0))
+      return true;
   for (std::size_t s = 0; s < scan_.range_m.size(); ++s)  // fine sectors start at the camera
     if (moving_close(scan_.status[s], scan_.range_m[s], scan_.approach_rate_compensated_mps[s],
                      test.body_radius_m))

@@ -46,7 +46,10 @@ class ObstacleInputs {
     double forward_speed_mps = 0.0;  // the robot's own motion now
     double yaw_rate_radps = 0.0;
   };
-  // A Kinect sector that sees something moving towards the robot on its own (see the test above).
+  // Something moving in on the robot within the test's distance: a Kinect sector (the scan no
+  // older than max_age_s) that sees an approach on its own faster than the test's speed (plus the
+  // turning share), or a side proximity sensor (sectors 0 and 3, as of the last Fuse()) that
+  // sees one faster than twice that speed plus its turning sweep, |ω|·(range + body radius).
   bool MovingObstacleWithin(std::int64_t now_ns, double max_age_s, const MovingObstacleTest& test) const;
 
   // Of what the Kinect's fine sectors see up to `ahead_m` ahead on one side (left: y > 0), the
