@@ -650,8 +650,7 @@ TEST(ObstacleInputs, WithATurningShareAMovingObstacleMustApproachFasterThanTurni
   EXPECT_TRUE(inputs.MovingObstacleWithin(t, 0.1, test)) << "share 0: the bare threshold, 0.335 > 0.25";
   test.ego_motion_share = 0.5;  // threshold 0.25 + 0.5 * 1.5 * 0.5 = 0.625
   EXPECT_FALSE(inputs.MovingObstacleWithin(t, 0.1, test));
-  test.yaw_rate_radps = 0.0;
-  test.forward_speed_mps = 0.45;  // driving straight does not raise it
+  test.yaw_rate_radps = 0.0;  // not turning: the bare threshold
   EXPECT_TRUE(inputs.MovingObstacleWithin(t, 0.1, test));
   // A passer-by walking in at 1 m/s is seen while the robot turns at 1 rad/s (0.25 + 0.25).
   scan.approach_rate_compensated_mps[5] = -1.0;

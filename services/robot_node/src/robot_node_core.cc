@@ -576,7 +576,6 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelo
   test.body_radius_m = settings_.body_radius_m;
   test.speed_mps = settings_.moving_obstacle_speed_mps;
   test.ego_motion_share = settings_.moving_obstacle_ego_motion_share;
-  test.forward_speed_mps = own.speed_mps;
   test.yaw_rate_radps = own.turn_rate_radps;
   return obstacles_.MovingObstacleWithin(now_ns, settings_.max_obstacle_age_s, test);
 }

@@ -43,8 +43,7 @@ class ObstacleInputs {
     // static surface slides along it and reads as approaching (perception/types.h, "Limitation").
     // 0 (the default): the bare threshold.
     double ego_motion_share = 0.0;
-    double forward_speed_mps = 0.0;  // the robot's own motion now
-    double yaw_rate_radps = 0.0;
+    double yaw_rate_radps = 0.0;  // the robot's own turning now
   };
   // Something moving in on the robot within the test's distance: a Kinect sector (the scan no
   // older than max_age_s) that sees an approach on its own faster than the test's speed (plus the
