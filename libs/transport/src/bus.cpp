@@ -7,39 +7,30 @@
 namespace swarmcare::transport {
 
 void Bus::ValidatePartition(const TopicInfo& info, const Partition& partition, bool for_writer) {
+  using Kind = Partition::Kind;
+  const Kind kind = partition.kind();
+  // The partitions each scope's topics live in; AllTeams and TeamRobots are readers' wildcards.
+  bool fits = false;
+  const char* use = "";
+  switch (info.scope) {
+    case PartitionScope::kSimulation:
+      fits = kind == Kind::kSimulation;
+      use = "simulation-wide: use Partition::Simulation()";
+      break;
+    case PartitionScope::kTeam:
+      fits = kind == Kind::kTeam || kind == Kind::kAllTeams;
+      use = "per team: use Partition::Team(id) or, to read, AllTeams()";
+      break;
+    case PartitionScope::kRobot:
+      fits = kind == Kind::kRobot || kind == Kind::kTeamRobots || kind == Kind::kAllTeams;
+      use = "per robot: use Partition::Robot(team, robot) or, to read, TeamRobots(team) or AllTeams()";
+      break;
+  }
   const std::string topic(info.topic_name);
-  if (info.scope == PartitionScope::kSimulation) {
-    if (partition.kind() != Partition::Kind::kSimulation) {
-      throw std::invalid_argument("topic " + topic +
-                                  " is simulation-wide: use Partition::Simulation()");
-    }
-    return;
-  }
-  if (partition.kind() == Partition::Kind::kSimulation) {
-    throw std::invalid_argument("topic " + topic + " is per " +
-                                (info.scope == PartitionScope::kRobot ? "robot: use Partition::Robot(team, robot)"
-                                                                      : "team: use Partition::Team(id)") +
-                                " or a wildcard");
-  }
+  if (!fits) throw std::invalid_argument("topic " + topic + " is " + use + ", not " + partition.name());
   if (for_writer && partition.wildcard()) {
-    throw std::invalid_argument("a writer of " + topic + " needs one " +
-                                (info.scope == PartitionScope::kRobot ? "robot's" : "team's") +
-                                " partition, not the wildcard " + partition.name());
-  }
-  // A reader may use a wildcard; otherwise the partition must be of the topic's scope (a team
-  // partition never matches a robot-scoped topic's writers, and the reverse).
-  const bool robot_partition = partition.kind() == Partition::Kind::kRobot;
-  const bool team_partition = partition.kind() == Partition::Kind::kTeam;
-  if ((info.scope == PartitionScope::kRobot && team_partition) ||
-      (info.scope == PartitionScope::kTeam && robot_partition)) {
-    throw std::invalid_argument("topic " + topic + " is per " +
-                                (info.scope == PartitionScope::kRobot ? "robot: use Partition::Robot(team, robot)"
-                                                                      : "team: use Partition::Team(id)") +
-                                ", not " + partition.name());
-  }
-  if (info.scope == PartitionScope::kTeam && partition.kind() == Partition::Kind::kTeamRobots) {
-    throw std::invalid_argument("topic " + topic + " is per team: " + partition.name() +
-                                " matches robot partitions only");
+    throw std::invalid_argument("a writer of " + topic + " needs one partition, not the wildcard " +
+                                partition.name());
   }
 }
 
