@@ -211,17 +211,14 @@ void Simulator::PublishPersonPoses(std::uint64_t tick, std::int64_t stamp_ns) {
 
 void Simulator::PublishDueSamples(std::uint64_t tick, std::int64_t stamp_ns, double stamp_s) {
   const bool kinect_enabled = world_.setup().kinect_enabled;
-  // Every robot's small samples first, its depth frame after: a control step starts on its
-  // encoder sample, and in real time the last robot's would otherwise wait for the renders of all
-  // the others (16 robots at 320×240: ~3 ms). Lockstep results do not depend on the order (every
-  // node waits for all of a tick's inputs).
   for (std::size_t i = 0; i < world_.robot_count(); ++i) {
     if (IsDue(LockstepInput::kWheelEncoders, tick)) PublishEncoders(i, tick, stamp_ns, stamp_s);
     if (IsDue(LockstepInput::kProximity, tick)) PublishProximity(i, tick, stamp_ns);
     if (IsDue(LockstepInput::kRfid, tick)) PublishRfid(i, tick, stamp_ns, stamp_s);
+    if (kinect_enabled && IsDue(LockstepInput::kDepthFrame, tick)) {
+      PublishDepth(i, tick, stamp_ns, stamp_s);
+    }
   }
-  if (kinect_enabled && IsDue(LockstepInput::kDepthFrame, tick))
-    for (std::size_t i = 0; i < world_.robot_count(); ++i) PublishDepth(i, tick, stamp_ns, stamp_s);
   if (IsDue(LockstepInput::kPersonPose, tick)) PublishPersonPoses(tick, stamp_ns);
 }
 
