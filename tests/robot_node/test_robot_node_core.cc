@@ -100,16 +100,11 @@ struct Simulator {
       s.eq8_status = {msgs::SectorStatus::kOutsideFieldOfView, msgs::SectorStatus::kClear,
                       msgs::SectorStatus::kClear, msgs::SectorStatus::kOutsideFieldOfView};
       s.max_range_m = 4.5;
-      // Three fine sectors; what the camera sees is straight ahead, in the middle one (the moving-
-      // obstacle stop looks at sectors nearer than both neighbours only).
-      s.first_sector_start_rad = -0.15;
       s.sector_width_rad = 0.1;
-      s.range_m = {INFINITY, scan_range_m, INFINITY};
-      s.approach_rate_raw_mps = {0.0, scan_rate_mps, 0.0};
-      s.approach_rate_compensated_mps = {0.0, scan_rate_mps, 0.0};
-      s.status = {msgs::SectorStatus::kClear,
-                  std::isfinite(scan_range_m) ? msgs::SectorStatus::kObstacle : msgs::SectorStatus::kClear,
-                  msgs::SectorStatus::kClear};
+      s.range_m = {scan_range_m};
+      s.approach_rate_raw_mps = {scan_rate_mps};
+      s.approach_rate_compensated_mps = {scan_rate_mps};
+      s.status = {std::isfinite(scan_range_m) ? msgs::SectorStatus::kObstacle : msgs::SectorStatus::kClear};
       scans->Write(s);
     }
   }
@@ -673,46 +668,6 @@ TEST(ObstacleInputs, WithATurningShareAMovingObstacleMustApproachFasterThanTurni
   scan.range_m[5] = 0.6;
   inputs.OnScan(scan);
   EXPECT_FALSE(inputs.MovingObstacleWithin(t, 0.1, test));
-}
-
-// Figure 6's stop counts a fine sector only where it holds a local minimum of range between two
-// neighbours: a wall seen obliquely (its foot outside the view, or in another sector) reads as
-// approaching in every sector while the robot turns (setup d: up to -0.6 m/s at 0.5 m), but
-// only at its foot is the nearest point fixed on the wall, where the compensation is exact.
-TEST(ObstacleInputs, AMovingObstacleCountsOnlyWhereItsSectorIsNearestNotAlongAnObliqueWall) {
-  const std::int64_t t = 1'000'000'000;
-  ObstacleInputs::MovingObstacleTest test;  // within 0.35 m of the body edge, faster than 0.25 m/s
-  test.body_radius_m = 0.2;
-  // A wall 0.45 m from the camera whose foot lies at bearing `foot_rad`; sector i looks along
-  // -0.45 + 0.1 i. Every sector it covers within 0.6 m reads `rate` unless `only_at` names one.
-  auto wall = [&](double foot_rad, double rate, std::optional<std::size_t> only_at = std::nullopt) {
-    std::map<std::size_t, double> ranges;
-    for (std::size_t i = 0; i < 10; ++i) {
-      const double r = 0.45 / std::cos(-0.45 + 0.1 * static_cast<double>(i) - foot_rad);
-      if (r < 0.6) ranges[i] = r;
-    }
-    msgs::ObstacleScan scan = FineScan(t, ranges);
-    for (const auto& [i, r] : ranges)
-      if (!only_at || *only_at == i) scan.approach_rate_compensated_mps[i] = rate;
-    ObstacleInputs inputs{fusion::SectorFusionSettings{}};
-    inputs.OnScan(scan);
-    return inputs.MovingObstacleWithin(t, 0.1, test);
-  };
-  EXPECT_FALSE(wall(0.6, -0.5)) << "foot right of the view: the outermost sector is not a minimum";
-  EXPECT_FALSE(wall(0.05, -0.5, 3)) << "an oblique part of the wall reads as approaching";
-  EXPECT_TRUE(wall(0.05, -0.5, 5)) << "the foot itself approaches: the wall (or a person) comes in";
-  EXPECT_FALSE(wall(0.05, -0.2, 5)) << "slower than 0.25 m/s";
-
-  // Someone walking in at the edge of the view counts once a sector inside it sees them nearest.
-  auto edge = [&](const std::map<std::size_t, double>& ranges) {
-    msgs::ObstacleScan scan = FineScan(t, ranges);
-    for (const auto& [i, r] : ranges) scan.approach_rate_compensated_mps[i] = -1.0;
-    ObstacleInputs inputs{fusion::SectorFusionSettings{}};
-    inputs.OnScan(scan);
-    return inputs.MovingObstacleWithin(t, 0.1, test);
-  };
-  EXPECT_FALSE(edge({{9, 0.45}})) << "only the outermost sector sees them";
-  EXPECT_TRUE(edge({{8, 0.42}, {9, 0.45}}));
 }
 
 // Someone walking in from the side, where only the side proximity sensor (0 left, 3 right) sees:

@@ -98,24 +98,10 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
     if (moving_close(scan_.eq8_status[i], scan_.eq8_range_m[i],
                      scan_.eq8_approach_rate_compensated_mps[i], 0.0))
       return true;
-  // Fine sectors (ranges from the camera): only where the sector holds a local minimum of range
-  // between two neighbours. There the nearest point is one that stays put on the surface (a
-  // wall's foot, a table's corner, a person's front), so the ego-motion compensation is exact. On a
-  // surface oblique to the rays the sector's nearest point slides along it as the robot turns or
-  // drives and reads as approaching (perception/types.h, "Limitation"); the neighbour towards the
-  // surface's foot is nearer then, and at the edge of the view the foot may lie outside it, so the
-  // outermost sectors count only through their neighbour (someone walking in from the side shows
-  // there one sector later, and the side proximity sensors watch that side above).
-  const std::size_t n = scan_.range_m.size();
-  auto nearer = [&](std::size_t j, double range) {
-    return scan_.status[j] == msgs::SectorStatus::kObstacle && scan_.range_m[j] < range;
-  };
-  for (std::size_t s = 1; s + 1 < n; ++s) {
-    if (nearer(s - 1, scan_.range_m[s]) || nearer(s + 1, scan_.range_m[s])) continue;
+  for (std::size_t s = 0; s < scan_.range_m.size(); ++s)  // fine sectors start at the camera
     if (moving_close(scan_.status[s], scan_.range_m[s], scan_.approach_rate_compensated_mps[s],
                      test.body_radius_m))
       return true;
-  }
   return false;
 }
 

@@ -47,10 +47,8 @@ class ObstacleInputs {
   };
   // Something moving in on the robot within the test's distance: a Kinect sector (the scan no
   // older than max_age_s) that sees an approach on its own faster than the test's speed (plus the
-  // turning share) — of the fine sectors only one nearer than both its neighbours, where the
-  // nearest point is fixed on the surface — or a side proximity sensor (sectors 0 and 3, as of the
-  // last Fuse()) that sees one faster than twice that speed plus its turning sweep,
-  // |ω|·(range + body radius).
+  // turning share), or a side proximity sensor (sectors 0 and 3, as of the last Fuse()) that
+  // sees one faster than twice that speed plus its turning sweep, |ω|·(range + body radius).
   bool MovingObstacleWithin(std::int64_t now_ns, double max_age_s, const MovingObstacleTest& test) const;
 
   // Of what the Kinect's fine sectors see up to `ahead_m` ahead on one side (left: y > 0), the
