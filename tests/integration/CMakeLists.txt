@@ -1,7 +1,7 @@
 # Multi-process tests: real simulator, robot node and perception processes over DDS on loopback.
 # DDS domain ids 150-169 belong to this suite (one per test, so tests never cross-talk).
 add_executable(test_integration test_multiprocess.cc test_supervisor_failover.cc)
-target_link_libraries(test_integration PRIVATE swarmcare_run swarmcare::transport GTest::gtest_main)
+target_link_libraries(test_integration PRIVATE swarmcare_run swarmcare::transport swarmcare::testing GTest::gtest_main)
 target_compile_definitions(test_integration PRIVATE
   SWARMCARE_LOOPBACK_CONFIG="${SWARMCARE_SOURCE_DIR}/deploy/cyclonedds/loopback.xml"
   SWARMCARE_SCENARIO_DIR="${SWARMCARE_SOURCE_DIR}/deploy/scenarios/paper"

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "swarmcare/launcher/run.h"
+#include "swarmcare/testing/csv_table.h"
 #include "swarmcare/transport/dds_bus.h"
 
 namespace swarmcare::launcher {
@@ -20,37 +21,12 @@ namespace {
 using namespace std::chrono_literals;
 
 std::filesystem::path OutDir(const std::string& test) {
-  const auto dir = std::filesystem::path(testing::TempDir()) / ("swarmcare-it-" + test);
+  const auto dir = std::filesystem::path(::testing::TempDir()) / ("swarmcare-it-" + test);
   std::filesystem::remove_all(dir);
   return dir;
 }
 
-// robots.csv / people.csv of the simulator's ground truth, by column name.
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int Col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-  static Csv Read(const std::filesystem::path& path) {
-    Csv csv;
-    std::ifstream in(path);
-    std::string line;
-    std::getline(in, line);
-    std::stringstream h(line);
-    for (std::string f; std::getline(h, f, ',');) csv.header.push_back(f);
-    while (std::getline(in, line)) {
-      std::vector<double> row;
-      std::stringstream r(line);
-      for (std::string f; std::getline(r, f, ',');) row.push_back(std::strtod(f.c_str(), nullptr));
-      csv.rows.push_back(row);
-    }
-    return csv;
-  }
-};
+using Csv = testing::CsvTable;  // robots.csv / people.csv of the simulator's ground truth
 
 nlohmann::json Summary(const ProcessRunResult& r) {
   std::ifstream in(r.summary_path);

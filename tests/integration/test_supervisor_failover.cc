@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "swarmcare/launcher/run.h"
+#include "swarmcare/testing/csv_table.h"
 #include "swarmcare/transport/dds_bus.h"
 
 namespace swarmcare::launcher {
@@ -27,7 +28,7 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
 std::filesystem::path OutDir(const std::string& test) {
-  const auto dir = std::filesystem::path(testing::TempDir()) / ("swarmcare-sup-" + test);
+  const auto dir = std::filesystem::path(::testing::TempDir()) / ("swarmcare-sup-" + test);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -73,27 +74,12 @@ struct GroundTruth {
   std::vector<Row> rows;
   static GroundTruth Read(const std::filesystem::path& path) {
     GroundTruth g;
-    std::ifstream in(path);
-    std::string line;
-    std::getline(in, line);
-    std::vector<std::string> header;
-    std::stringstream h(line);
-    for (std::string f; std::getline(h, f, ',');) header.push_back(f);
-    auto col = [&](const std::string& name) {
-      for (std::size_t i = 0; i < header.size(); ++i)
-        if (header[i] == name) return i;
-      ADD_FAILURE() << "no column " << name;
-      return std::size_t{0};
-    };
-    const std::size_t t = col("time_s"), x = col("x_m"), y = col("y_m"), v = col("speed_mps"),
-                      team = col("team_id"), id = col("robot_id"), c = col("collision");
-    while (std::getline(in, line)) {
-      std::vector<double> f;
-      std::stringstream r(line);
-      for (std::string s; std::getline(r, s, ',');) f.push_back(std::strtod(s.c_str(), nullptr));
+    const testing::CsvTable csv = testing::CsvTable::Read(path);
+    const int t = csv.Col("time_s"), x = csv.Col("x_m"), y = csv.Col("y_m"), v = csv.Col("speed_mps"),
+              team = csv.Col("team_id"), id = csv.Col("robot_id"), c = csv.Col("collision");
+    for (const std::vector<double>& f : csv.rows)
       g.rows.push_back({f[t], f[x], f[y], f[v], static_cast<int>(f[team]), static_cast<int>(f[id]),
                         static_cast<int>(f[c])});
-    }
     return g;
   }
   int Collisions() const {

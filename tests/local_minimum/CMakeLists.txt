@@ -2,6 +2,6 @@
 # local-minimum escape (libs/control local_minimum_escape.h).
 add_executable(test_local_minimum test_local_minimum.cc)
 target_link_libraries(test_local_minimum PRIVATE swarmcare_run swarmcare_scenario swarmcare_metrics
-                      swarmcare::config GTest::gtest_main)
+                      swarmcare::config swarmcare::testing GTest::gtest_main)
 swarmcare_target_defaults(test_local_minimum)
 gtest_discover_tests(test_local_minimum DISCOVERY_TIMEOUT 60)

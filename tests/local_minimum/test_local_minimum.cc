@@ -23,6 +23,7 @@
 #include <string>
 
 #include "swarmcare/config/robot_config.h"
+#include "swarmcare/testing/csv_table.h"
 #include "swarmcare/launcher/run.h"
 #include "swarmcare/metrics/metrics.h"
 #include "swarmcare/scenario/scenario.h"
@@ -38,7 +39,7 @@ const char* LawName(Law law) { return law == Law::kPrinted ? "printed" : "escape
 // The shipped default robot configuration with the escape switched off.
 std::string PrintedLawConfig() {
   const std::filesystem::path path =
-      std::filesystem::path(testing::TempDir()) / "swarmcare-robot-printed-law.pbtxt";
+      std::filesystem::path(::testing::TempDir()) / "swarmcare-robot-printed-law.pbtxt";
   config::RobotConfig robot = config::LoadRobotConfig(config::DefaultRobotConfigPath());
   EXPECT_EQ(robot.local_minimum_escape().method(), config::LocalMinimumEscape::BOUNDARY_FOLLOWING);
   robot.mutable_local_minimum_escape()->set_method(config::LocalMinimumEscape::NONE);
@@ -70,7 +71,7 @@ Outcome RunSetup(const std::string& id, Law law, std::optional<double> duration_
   if (duration_s) setup.duration_s = *duration_s;
   launcher::InProcessRun run(setup);
   const simulator::RunResult result = run.Run();
-  std::filesystem::path dir = std::filesystem::path(testing::TempDir()) /
+  std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
                               ("swarmcare-local-minimum-" + id + "-" + LawName(law));
   if (const char* keep = std::getenv("SWARMCARE_LOCAL_MINIMUM_OUT"))
     dir = std::filesystem::path(keep) / (id + "-" + LawName(law));
@@ -128,16 +129,11 @@ TEST(LocalMinimumSetups, SetupDWithTheEscapeGetsRoundTheTableAndRejoins) {
   // behind the walking person.
   std::vector<double> min_x(o.final_pose.size(), INFINITY);
   std::istringstream rows(o.robots_csv);
-  std::string row;
-  std::getline(rows, row);  // header: sim_tick,time_s,team_id,robot_id,x_m,...
-  while (std::getline(rows, row)) {
-    std::istringstream fields(row);
-    std::string field;
-    std::vector<std::string> f;
-    for (int i = 0; i < 5 && std::getline(fields, field, ','); ++i) f.push_back(field);
-    if (f.size() < 5) continue;
-    const std::size_t robot = std::stoul(f[3]) - 1;
-    if (robot < min_x.size()) min_x[robot] = std::min(min_x[robot], std::stod(f[4]));
+  const testing::CsvTable csv = testing::CsvTable::Parse(rows);
+  const int id = csv.Col("robot_id"), x = csv.Col("x_m");
+  for (const std::vector<double>& row : csv.rows) {
+    const std::size_t robot = static_cast<std::size_t>(row[id]) - 1;
+    if (robot < min_x.size()) min_x[robot] = std::min(min_x[robot], row[x]);
   }
   for (std::size_t r = 0; r < o.final_pose.size(); ++r) {
     EXPECT_LT(min_x[r], 2.2 - 0.2) << "robot " << r;
