@@ -697,5 +697,64 @@ TEST(ObstacleInputs, ASideSensorSeesSomeoneWalkingInButNotAWallAlongside) {
   EXPECT_FALSE(run(0.45, 1.0, 1.5)) << "turning at 1.5 rad/s sweeps up to 0.75 m/s";
 }
 
+
+// The obstacle memory in the node's fusion: a table edge the Kinect saw 1.2 m ahead and no longer
+// sees (after 0.8 m of driving it is above the camera's view) still counts for the front
+// sensors; without the memory they report nothing there.
+TEST(ObstacleInputs, WithTheMemoryATableTopOutOfViewStillCountsForTheFrontSensors) {
+  auto run = [](bool with_memory) {
+    std::optional<ObstacleMemoryUse> use;
+    if (with_memory) use = ObstacleMemoryUse{};  // fine sectors from 0.1 m ahead of the axle
+    ObstacleInputs inputs{fusion::SectorFusionSettings{}, use};
+    const std::int64_t t0 = 1'000'000'000, t1 = 2'600'000'000;
+    msgs::ObstacleScan seen = FineScan(t0, {{4, 1.2}, {5, 1.2}});  // static: compensated rate 0
+    inputs.OnScan(seen);
+    for (int k = 0; k < 160; ++k) inputs.AdvanceBy(0.005, 0.0);  // 0.8 m ahead in 1.6 s
+    inputs.OnProximity({3, 1, t1, 0, {0.8, 0.8, 0.8, 0.8}, {false, false, false, false}, 0.8});
+    inputs.OnScan(FineScan(t1, {}));  // the camera sees nothing there now
+    return inputs.Fuse(t1, 0.5, 0.0);
+  };
+  const FusedObstacles without = run(false), with = run(true);
+  ASSERT_TRUE(without.all_valid);
+  ASSERT_TRUE(with.all_valid);
+  for (std::size_t i : {std::size_t{1}, std::size_t{2}}) {
+    EXPECT_EQ(without.distance_m[i], INFINITY) << i;
+    EXPECT_LT(with.distance_m[i], 0.40) << i;  // the edge is ~0.35 m ahead of the front corners
+    EXPECT_GT(with.distance_m[i], 0.33) << i;
+    EXPECT_TRUE(with.remembered[i]) << i;
+  }
+  EXPECT_FALSE(with.remembered[0] || with.remembered[3]) << "nothing beside the robot";
+}
+
+
+// The memory wired into the node: a leader driving after a person 8 m ahead sees a static edge
+// 1.2 m ahead of its camera for 0.1 s, then the camera loses it. With the memory (default) the
+// node brakes for it as it gets within d_max, as for anything its sensors see; with the memory
+// off it drives on at speed.
+TEST(RobotNode, BrakesForAnObstacleTheCameraSawAndLostOnlyWithTheMemory) {
+  auto min_speed_after_losing_it = [](double lifetime_s) {
+    transport::InProcessBus bus;
+    NodeSettings s = Settings();
+    s.obstacle_memory_lifetime_s = lifetime_s;
+    Simulator sim(bus, s, {0.0, 1.0, 0.0});
+    sim.person = [](std::int64_t t) { return Vec2{8.0 + 0.5 * static_cast<double>(t) * 1e-9, 1.0}; };
+    RobotNodeCore node(bus, s);
+    RunTicks(sim, node, 1, 400);  // catching up at full speed
+    sim.scan_range_m = 1.2;       // static (rate 0), along the fake scan's one sector
+    sim.scan_rate_mps = 0.0;
+    RunTicks(sim, node, 401, 410);
+    sim.scan_range_m = INFINITY;
+    double min_speed = INFINITY;
+    for (std::uint64_t k = 411; k <= 600; ++k) {
+      RunTicks(sim, node, k, k);
+      min_speed = std::min(min_speed, sim.Speed());
+    }
+    return min_speed;
+  };
+  const double with_memory = min_speed_after_losing_it(2.5), without = min_speed_after_losing_it(0.0);
+  EXPECT_GT(without, 0.6) << "nothing seen: no braking";
+  EXPECT_LT(with_memory, without - 0.2) << "the remembered edge brakes it (F1, eq 8)";
+}
+
 }  // namespace
 }  // namespace swarmcare::robot_node

@@ -86,6 +86,7 @@ std::vector<RobotPlan> PlanNodes(const simulator::SimulationSetup& setup, bool s
       p.node.set_initial_heading_rad(robot.initial_pose.heading_rad);
       p.node.set_rfid_tag_pitch_m(setup.noise.rfid.tag_pitch_m);
       p.node.set_require_kinect(setup.kinect_enabled);
+      p.node.set_kinect_origin_x_m(setup.camera_mount.x_m);
       p.with_perception = setup.kinect_enabled;
       // Lockstep start-up: the pose of tick 1 must reach the robots that follow this one — with
       // roles from the supervisor any teammate may, so each waits for all of them.

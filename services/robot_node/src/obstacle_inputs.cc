@@ -25,15 +25,39 @@ bool HasData(msgs::SectorStatus s) {
 
 }  // namespace
 
-ObstacleInputs::ObstacleInputs(const fusion::SectorFusionSettings& settings) : fusion_(settings) {}
+ObstacleInputs::ObstacleInputs(const fusion::SectorFusionSettings& settings, std::optional<ObstacleMemoryUse> memory)
+    : fusion_(settings), layout_(settings.proximity_layout), memory_use_(memory) {
+  if (memory_use_) memory_.emplace(memory_use_->memory);
+}
+
+void ObstacleInputs::AdvanceBy(double distance_m, double turn_rad) {
+  if (memory_) memory_->AdvanceBy(distance_m, turn_rad);
+}
 
 void ObstacleInputs::OnProximity(const msgs::ProximityRanges& r) {
   const double stamp_s = static_cast<double>(r.stamp_ns) * 1e-9;
   for (std::size_t i = 0; i < 4; ++i) proximity_[i] = {r.valid[i] ? r.range_m[i] : kNothing, true, stamp_s};
 }
 
-void ObstacleInputs::OnScan(const msgs::ObstacleScan& s) {
+void ObstacleInputs::OnScan(const msgs::ObstacleScan& s, std::optional<Vec2> exclude_m, double exclude_radius_m) {
   if (!HasData(s.eq8_status[1]) && !HasData(s.eq8_status[2])) return;
+  // (The sizes of range_m, status and the rates are equal: the node's CheckSample drops a scan
+  // whose are not. A sector fan wider than a half turn is not a camera's: not remembered.)
+  const double fan_rad = s.sector_width_rad * static_cast<double>(s.range_m.size());
+  if (memory_ && s.sector_width_rad > 0.0 && fan_rad <= std::numbers::pi) {
+    const double stamp_s = static_cast<double>(s.stamp_ns) * 1e-9;
+    std::vector<fusion::FineSectorView> views(s.range_m.size());
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      views[i].centre_bearing_rad = s.first_sector_start_rad + (static_cast<double>(i) + 0.5) * s.sector_width_rad;
+      views[i].half_width_rad = 0.5 * s.sector_width_rad;
+      views[i].obstacle = s.status[i] == msgs::SectorStatus::kObstacle;
+      views[i].has_data = HasData(s.status[i]);
+      views[i].range_m = s.range_m[i];
+      views[i].compensated_rate_mps = s.approach_rate_compensated_mps[i];
+    }
+    memory_->Expire(stamp_s);
+    memory_->Observe(stamp_s, memory_use_->kinect_origin_x_m, views, exclude_m, exclude_radius_m);
+  }
   perception::PerceptionResult result;
   result.stamp_s = static_cast<double>(s.stamp_ns) * 1e-9;
   for (std::size_t i = 0; i < 4; ++i) {
@@ -67,6 +91,18 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
     out.distance_m[i] = fused[i].valid ? fused[i].range_m : 0.0;  // invalid: treated as touching
   }
   out.approach_rate_mps = {fused[1].approach_rate_mps, fused[2].approach_rate_mps};
+  if (memory_) {
+    // What the Kinect saw and no longer sees counts like what a sensor sees now (obstacle_memory.h).
+    memory_->Expire(static_cast<double>(now_ns) * 1e-9);
+    for (std::size_t i = 0; i < 4; ++i) {
+      const double remembered = memory_->NearestForSensor(layout_[i], memory_use_->wedge_half_angle_rad,
+                                                          memory_use_->path_half_width_m);
+      if (fused[i].valid && remembered < out.distance_m[i]) {
+        out.distance_m[i] = remembered;
+        out.remembered[i] = true;
+      }
+    }
+  }
   // Front sectors seen by the Kinect, or too close for it and seen by their proximity sensor.
   out.kinect_fresh = fused[1].kinect_covered && fused[2].kinect_covered;
   return out;

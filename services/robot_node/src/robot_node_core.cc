@@ -160,7 +160,15 @@ RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, 
         f.kinect_max_age_s = settings.max_obstacle_age_s;
         f.proximity_layout = settings.controller.proximity;
         return f;
-      }()) {
+      }(),
+                 [&]() -> std::optional<ObstacleMemoryUse> {
+                   if (settings.obstacle_memory_lifetime_s <= 0.0) return std::nullopt;
+                   ObstacleMemoryUse use;
+                   use.memory.lifetime_s = settings.obstacle_memory_lifetime_s;
+                   use.kinect_origin_x_m = settings.kinect_origin_x_m;
+                   use.path_half_width_m = settings.body_radius_m + 0.05;
+                   return use;
+                 }()) {
   encoders_.topic = TopicId::kWheelEncoders;
   rfid_self_.topic = TopicId::kRfidFix;
   rfid_person_.topic = TopicId::kRfidFix;
@@ -383,6 +391,14 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
   };
   apply(encoders_, own_limit, [&](const msgs::WheelEncoders& m) {
     pose_filter_.PredictWheelAngles(m.right_wheel_angle_rad, m.left_wheel_angle_rad);
+    if (have_encoders_) {
+      // The obstacle memory's dead reckoning: the arc the wheels turned since the last sample (eq 3
+      // integrated), before any scan of this step is placed; nothing while the encoders are silent.
+      const dynamics::BodyParams& body = settings_.controller.body;
+      const double right_m = body.wheel_radius_m * (m.right_wheel_angle_rad - last_encoders_.right_wheel_angle_rad);
+      const double left_m = body.wheel_radius_m * (m.left_wheel_angle_rad - last_encoders_.left_wheel_angle_rad);
+      obstacles_.AdvanceBy(0.5 * (right_m + left_m), (right_m - left_m) / (2.0 * body.half_track_m));
+    }
     last_encoders_ = m;
     have_encoders_ = true;
     encoder_stamp_ns_ = m.stamp_ns;
@@ -398,7 +414,21 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
     }
   });
   apply(proximity_, own_limit, [&](const msgs::ProximityRanges& m) { obstacles_.OnProximity(m); });
-  apply(scan_, own_limit, [&](const msgs::ObstacleScan& m) { obstacles_.OnScan(m); });
+  apply(scan_, own_limit, [&](const msgs::ObstacleScan& m) {
+    // The body this robot follows stands still at times and then walks off: not an obstacle to
+    // remember (the person for a leader, the leader for a follower).
+    std::optional<Vec2> followed;
+    double followed_radius_m = 0.0;
+    const Pose2D me = pose_filter_.estimate().pose;
+    if (role_ == Role::kLeader && Fresh(person_fix_stamp_ns_, m.stamp_ns, settings_.max_person_fix_age_s)) {
+      followed = WorldToRobot(me, person_tracker_.PredictedAt(Seconds(m.stamp_ns)).position_m);
+      followed_radius_m = settings_.person_radius_m + kFollowedMarginM;
+    } else if (role_ == Role::kFollower && Fresh(leader_stamp_ns_, m.stamp_ns, settings_.max_leader_pose_age_s)) {
+      followed = WorldToRobot(me, {leader_.x_m, leader_.y_m});
+      followed_radius_m = settings_.body_radius_m + kFollowedMarginM;
+    }
+    obstacles_.OnScan(m, followed, followed_radius_m);
+  });
   apply(leader_pose_, other_limit, [&](const msgs::RobotPose& m) {
     leader_ = m;
     leader_stamp_ns_ = m.stamp_ns;

@@ -6,12 +6,16 @@
 //   - A scan becomes a perception::PerceptionResult again (its eq-8 sectors; a NaN rate is "not
 //     yet estimated"); a scan without data in its front sectors (a rejected or blank frame) does
 //     not count as Kinect data.
+//   - With the obstacle memory (libs/fusion obstacle_memory.h), its fine sectors' static points
+//     are kept, and each d_i is the nearer of the sensed and the remembered distance.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <numbers>
 #include <optional>
 
+#include "swarmcare/fusion/obstacle_memory.h"
 #include "swarmcare/fusion/sector_fusion.h"
 #include "swarmcare/msgs/messages.h"
 
@@ -20,16 +24,37 @@ namespace swarmcare::robot_node {
 struct FusedObstacles {
   std::array<double, 4> distance_m{};
   std::array<double, 2> approach_rate_mps{};  // ḋ_1, ḋ_2
+  std::array<bool, 4> remembered{};           // d_i is the obstacle memory's, nearer than sensed
   bool all_valid = false;                     // every d_i has a fresh source
   bool kinect_fresh = false;                  // the front sectors 1 and 2 have fresh Kinect data
 };
 
+// The obstacle memory (libs/fusion obstacle_memory.h) as the node uses it: off when not given.
+struct ObstacleMemoryUse {
+  fusion::ObstacleMemorySettings memory;
+  double kinect_origin_x_m = 0.1;  // the fine sectors' origin ahead of the axle centre
+  // The wedge round each eq-8 sensor beam that remembered points count in: the perception's
+  // eq-8 sector of the Kinect (perception/settings.h, proximity_sector_half_angle_rad).
+  double wedge_half_angle_rad = 15.0 * std::numbers::pi / 180.0;
+  // ... and, for the two front sensors, the robot's path on their side: the body's radius plus a
+  // margin (obstacle_memory.h, NearestForSensor).
+  double path_half_width_m = 0.25;
+};
+
 class ObstacleInputs {
  public:
-  explicit ObstacleInputs(const fusion::SectorFusionSettings& settings);
+  explicit ObstacleInputs(const fusion::SectorFusionSettings& settings,
+                          std::optional<ObstacleMemoryUse> memory = std::nullopt);
 
   void OnProximity(const msgs::ProximityRanges& ranges);
-  void OnScan(const msgs::ObstacleScan& scan);
+  // `exclude_m` (robot frame, radius exclude_radius_m): a body the memory must not remember (the
+  // person a leader follows, a follower's leader).
+  void OnScan(const msgs::ObstacleScan& scan, std::optional<Vec2> exclude_m = std::nullopt,
+              double exclude_radius_m = 0.0);
+  // The robot's own motion since the last call (wheel odometry: the arc length travelled and the
+  // turn), for the memory's dead reckoning.
+  void AdvanceBy(double distance_m, double turn_rad);
+  const fusion::ObstacleMemory* memory() const { return memory_ ? &*memory_ : nullptr; }
 
   FusedObstacles Fuse(std::int64_t now_ns, double forward_speed_mps, double yaw_rate_radps);
 
@@ -68,6 +93,9 @@ class ObstacleInputs {
   bool ScanFresh(std::int64_t now_ns, double max_age_s) const;
 
   fusion::SectorFusion fusion_;
+  ProximityLayout layout_;  // the eq-8 sensor mounts (where remembered distances are taken from)
+  std::optional<ObstacleMemoryUse> memory_use_;
+  std::optional<fusion::ObstacleMemory> memory_;
   fusion::ProximityRanges proximity_;
   std::optional<perception::PerceptionResult> kinect_;
   msgs::ObstacleScan scan_;  // for the fine sectors

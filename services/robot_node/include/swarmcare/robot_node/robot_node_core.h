@@ -185,6 +185,8 @@ class RobotNodeCore {
   control::ControlOutputs last_control_;
   std::uint64_t steps_ = 0;
   std::int64_t last_step_ns_ = -1;  // real time: for RobotStatus.missed_control_deadlines
+  // Around the body a robot follows, the obstacle memory remembers nothing (its radius plus this).
+  static constexpr double kFollowedMarginM = 0.2;
 };
 
 }  // namespace swarmcare::robot_node
