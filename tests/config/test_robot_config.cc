@@ -22,6 +22,7 @@ TEST(RobotConfig, ShippedDefaultLoadsAndConverts) {
   // No sensors listed: the paper's front-corner layout at (L, ±L).
   EXPECT_DOUBLE_EQ(p.proximity[0].x_m, p.body.half_track_m);
   EXPECT_DOUBLE_EQ(p.proximity[0].y_m, -p.body.half_track_m);
+  EXPECT_DOUBLE_EQ(c.obstacle_memory().lifetime_s(), 0.0) << "the obstacle memory is off by default";
 }
 
 TEST(RobotConfig, MissingFileIsAClearError) {

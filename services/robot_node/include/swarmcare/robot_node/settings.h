@@ -38,7 +38,7 @@ struct NodeSettings {
   double moving_obstacle_speed_mps = 0.25;
   double moving_obstacle_ego_motion_share = 0.0;
   double stop_hold_s = 0.5;
-  double obstacle_memory_lifetime_s = 2.5;  // 0: no obstacle memory
+  double obstacle_memory_lifetime_s = 0.0;  // 0: no obstacle memory (2.5: the measured setting)
   double kinect_origin_x_m = 0.1;           // the Kinect fine sectors' origin ahead of the axle
 
   double body_radius_m = 0.2;
