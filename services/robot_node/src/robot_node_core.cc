@@ -420,7 +420,9 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
     std::optional<Vec2> followed;
     double followed_radius_m = 0.0;
     const Pose2D me = pose_filter_.estimate().pose;
-    if (role_ == Role::kLeader && Fresh(person_fix_stamp_ns_, m.stamp_ns, settings_.max_person_fix_age_s)) {
+    if (!obstacles_.has_memory()) {
+      // No obstacle memory: nothing to leave out.
+    } else if (role_ == Role::kLeader && Fresh(person_fix_stamp_ns_, m.stamp_ns, settings_.max_person_fix_age_s)) {
       followed = WorldToRobot(me, person_tracker_.PredictedAt(Seconds(m.stamp_ns)).position_m);
       followed_radius_m = settings_.person_radius_m + kFollowedMarginM;
     } else if (role_ == Role::kFollower && Fresh(leader_stamp_ns_, m.stamp_ns, settings_.max_leader_pose_age_s)) {

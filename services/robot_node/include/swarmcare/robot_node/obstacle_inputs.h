@@ -54,7 +54,7 @@ class ObstacleInputs {
   // The robot's own motion since the last call (wheel odometry: the arc length travelled and the
   // turn), for the memory's dead reckoning.
   void AdvanceBy(double distance_m, double turn_rad);
-  const fusion::ObstacleMemory* memory() const { return memory_ ? &*memory_ : nullptr; }
+  bool has_memory() const { return memory_.has_value(); }
 
   FusedObstacles Fuse(std::int64_t now_ns, double forward_speed_mps, double yaw_rate_radps);
 
