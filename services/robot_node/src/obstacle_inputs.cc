@@ -23,6 +23,11 @@ bool HasData(msgs::SectorStatus s) {
   return s == msgs::SectorStatus::kObstacle || s == msgs::SectorStatus::kClear;
 }
 
+// The bearing of fine sector i's centre (robot frame).
+double SectorCentreRad(const msgs::ObstacleScan& scan, std::size_t i) {
+  return scan.first_sector_start_rad + (static_cast<double>(i) + 0.5) * scan.sector_width_rad;
+}
+
 }  // namespace
 
 ObstacleInputs::ObstacleInputs(const fusion::SectorFusionSettings& settings, std::optional<ObstacleMemoryUse> memory)
@@ -48,7 +53,7 @@ void ObstacleInputs::OnScan(const msgs::ObstacleScan& s, std::optional<Vec2> exc
     const double stamp_s = static_cast<double>(s.stamp_ns) * 1e-9;
     std::vector<fusion::FineSectorView> views(s.range_m.size());
     for (std::size_t i = 0; i < views.size(); ++i) {
-      views[i].centre_bearing_rad = s.first_sector_start_rad + (static_cast<double>(i) + 0.5) * s.sector_width_rad;
+      views[i].centre_bearing_rad = SectorCentreRad(s, i);
       views[i].half_width_rad = 0.5 * s.sector_width_rad;
       views[i].obstacle = s.status[i] == msgs::SectorStatus::kObstacle;
       views[i].has_data = HasData(s.status[i]);
@@ -150,7 +155,7 @@ template <class Fn>
 void ForEachObstacleAhead(const msgs::ObstacleScan& scan, double ahead_m, Fn fn) {
   for (std::size_t s = 0; s < scan.range_m.size(); ++s) {
     if (scan.status[s] != msgs::SectorStatus::kObstacle) continue;
-    const double angle = scan.first_sector_start_rad + (static_cast<double>(s) + 0.5) * scan.sector_width_rad;
+    const double angle = SectorCentreRad(scan, s);
     const Vec2 point{scan.range_m[s] * std::cos(angle), scan.range_m[s] * std::sin(angle)};
     if (point.x >= 0.0 && point.x <= ahead_m) fn(point);
   }
