@@ -110,8 +110,12 @@ long long MainThreadRunQueueWaitNs(pid_t pid) {
   return in ? waiting : -1;
 }
 
-// Busy and total jiffies of the whole machine (first line of /proc/stat).
-std::pair<long long, long long> MachineJiffies() {
+// Busy, total and steal jiffies of the whole machine (first line of /proc/stat; steal: time the
+// hypervisor ran something else while this VM's vCPUs wanted to run).
+struct Jiffies {
+  long long busy = 0, total = 0, steal = 0;
+};
+Jiffies MachineJiffies() {
   std::ifstream in("/proc/stat");
   std::string cpu;
   in >> cpu;
@@ -120,7 +124,7 @@ std::pair<long long, long long> MachineJiffies() {
   long long total = 0;
   for (long long x : v) total += x;
   const long long idle = v[3] + v[4];  // idle + iowait
-  return {total - idle, total};
+  return {total - idle, total, v[7]};
 }
 
 std::string LoadAverage() {
@@ -190,15 +194,15 @@ class CpuSampler {
   }
   // The machine's busy share of all cores between the samples nearest inside [from, to].
   double MachineBusyShare(Clock::time_point from, Clock::time_point to) const {
-    const std::pair<long long, long long>* first = nullptr;
-    const std::pair<long long, long long>* last = nullptr;
-    for (std::size_t i = 0; i < machine_at_.size(); ++i) {
-      if (machine_at_[i] < from || machine_at_[i] > to) continue;
-      if (!first) first = &machine_[i];
-      last = &machine_[i];
-    }
-    if (!first || last == first || last->second == first->second) return 0.0;
-    return static_cast<double>(last->first - first->first) / static_cast<double>(last->second - first->second);
+    const auto [first, last] = MachineBounds(from, to);
+    if (!first || last == first || last->total == first->total) return 0.0;
+    return static_cast<double>(last->busy - first->busy) / static_cast<double>(last->total - first->total);
+  }
+  // Steal time over [from, to] in seconds, summed over the vCPUs.
+  double MachineStealSeconds(Clock::time_point from, Clock::time_point to) const {
+    const auto [first, last] = MachineBounds(from, to);
+    if (!first || last == first) return 0.0;
+    return static_cast<double>(last->steal - first->steal) / static_cast<double>(sysconf(_SC_CLK_TCK));
   }
   std::vector<std::string> Names() const {
     std::vector<std::string> names;
@@ -228,7 +232,18 @@ class CpuSampler {
   std::thread thread_;
   std::map<std::string, pid_t> pids_;
   std::map<std::string, std::vector<CpuSample>> samples_;
-  std::vector<std::pair<long long, long long>> machine_;
+  // The samples nearest inside [from, to].
+  std::pair<const Jiffies*, const Jiffies*> MachineBounds(Clock::time_point from, Clock::time_point to) const {
+    const Jiffies* first = nullptr;
+    const Jiffies* last = nullptr;
+    for (std::size_t i = 0; i < machine_at_.size(); ++i) {
+      if (machine_at_[i] < from || machine_at_[i] > to) continue;
+      if (!first) first = &machine_[i];
+      last = &machine_[i];
+    }
+    return {first, last};
+  }
+  std::vector<Jiffies> machine_;
   std::vector<Clock::time_point> machine_at_;
 };
 
@@ -428,6 +443,11 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
     if (rt >> rt_runtime_us)
       std::printf("RT throttling: sched_rt_runtime_us %ld (of 1,000,000 per period)\n", rt_runtime_us);
   }
+  if (priorities.realtime.cpu_wakeup_latency_us)
+    std::printf("CPU wake-up latency held by the real-time children: <= %d us (PM QoS)\n",
+                *priorities.realtime.cpu_wakeup_latency_us);
+  else
+    std::printf("CPU wake-up latency: no request (idle CPUs may halt)\n");
   const auto started_utc = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char started_text[32];
   std::strftime(started_text, sizeof started_text, "%Y-%m-%d %H:%M:%S", std::gmtime(&started_utc));
@@ -567,6 +587,8 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
               "%.2f cores, other work %.2f cores\n",
               cores, 100.0 * machine, cores, machine * static_cast<double>(cores), total_cpu_s / cpu_window_s,
               machine * static_cast<double>(cores) - total_cpu_s / cpu_window_s);
+  std::printf("steal (the hypervisor ran something else while this VM wanted its vCPUs): %.2f s over the window\n",
+              sampler.MachineStealSeconds(cpu_from, cpu_to));
 
   std::ifstream summary_in(out_dir / "summary.json");
   if (summary_in) {
@@ -595,6 +617,15 @@ int Run(std::uint32_t teams, double duration_s, const std::string& kinect, std::
   std::printf("100 ms intervals with a missed deadline: %zu, of which %zu with half the robots or more missing at "
               "once, %zu with a single robot\n",
               robots_missing_in_bin.size(), shared_bins, lone_bins);
+  if (!robots_missing_in_bin.empty()) {
+    // When they were (s into the window) and how many robots missed: bursts at the start point at
+    // discovery, bursts spread over the run at the machine.
+    std::string when;
+    for (const auto& [bin, count] : robots_missing_in_bin)
+      when += (when.empty() ? "" : ", ") + std::to_string(bin / 10) + "." + std::to_string(bin % 10) + " s (" +
+              std::to_string(count) + ")";
+    std::printf("  at %s\n", when.c_str());
+  }
   std::printf("target (100 Hz, no missed deadline over the run): %s\n",
               robots == 2u * teams && total_missed == 0 && total_node_missed == 0 ? "met" : "MISSED");
   std::printf("logs and node configurations: %s\n", out_dir.c_str());
@@ -633,6 +664,11 @@ int main(int argc, char** argv) {
                  "SCHED_FIFO priority of the perception services (0: none)")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
+  int wakeup_latency_us = 0;
+  app.add_option("--cpu-wakeup-latency-us", wakeup_latency_us,
+                 "CPU wake-up latency the real-time children hold while they run (PM QoS; -1: no request)")
+      ->check(CLI::Range(-1, 1000000))
+      ->capture_default_str();
   app.add_flag("--watch-commands", priorities.watch_commands,
                "Also receive every WheelCommand and count command gaps > 15 ms from outside (a check of the "
                "nodes' own counts; ~0.2 cores more)");
@@ -648,6 +684,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(170, 179));
   app.add_option("--out", out_dir, "Folder for logs, configurations, summary.json (default: a temp folder)");
   CLI11_PARSE(app, argc, argv);
+  if (wakeup_latency_us < 0) priorities.realtime.cpu_wakeup_latency_us.reset();
+  else priorities.realtime.cpu_wakeup_latency_us = wakeup_latency_us;
   if (no_realtime_priority) priorities.realtime = launcher::RealtimePriorities::Off();
   try {
     return Run(teams, duration_s, kinect, domain, out_dir, priorities);

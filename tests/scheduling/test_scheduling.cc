@@ -20,6 +20,8 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -106,6 +108,40 @@ TEST(SchedulingOptions, AreParsedWithTheCommonOptionsAndChecked) {
   EXPECT_THROW(parse({"--nice", "20"}), CLI::ValidationError);
   EXPECT_EQ(parse({"--cpus", "0-1,3"}).cpus, "0-1,3");
   EXPECT_THROW(parse({"--cpus", "1-"}), CLI::ValidationError);
+  EXPECT_FALSE(parse({}).cpu_wakeup_latency_us.has_value());  // default: no PM QoS request
+  EXPECT_EQ(parse({"--cpu-wakeup-latency-us", "0"}).cpu_wakeup_latency_us, 0);
+  EXPECT_EQ(parse({"--cpu-wakeup-latency-us", "50"}).cpu_wakeup_latency_us, 50);
+  EXPECT_THROW(parse({"--cpu-wakeup-latency-us", "-1"}), CLI::ValidationError);
+}
+
+// The current PM QoS CPU latency target (us) the kernel applies; nothing if it cannot be read.
+std::optional<std::int32_t> CpuLatencyTarget() {
+  std::ifstream in("/dev/cpu_dma_latency", std::ios::binary);
+  std::int32_t value = 0;
+  if (!in.read(reinterpret_cast<char*>(&value), sizeof value)) return std::nullopt;
+  return value;
+}
+
+TEST(RequestCpuWakeupLatency, HoldsTheTargetWhileTheProcessRunsAndTheKernelDropsItAtExit) {
+  const std::optional<std::int32_t> before = CpuLatencyTarget();
+  if (!before) GTEST_SKIP() << "/dev/cpu_dma_latency cannot be read here (not root?)";
+  ExpectChildReport(InChild([] {
+    const services::RealtimePriorityResult r = services::RequestCpuWakeupLatency(0);
+    if (!r.applied) return "not applied: " + std::string(std::strerror(r.error));
+    const std::optional<std::int32_t> held = CpuLatencyTarget();
+    if (held != 0) return "target while held: " + (held ? std::to_string(*held) : std::string("unreadable"));
+    // A second call replaces the value (the same request, not a second one).
+    if (!services::RequestCpuWakeupLatency(0).applied) return std::string("second call failed");
+    return std::string();
+  }));
+  // The child has exited, its descriptor is closed: the target is what it was (unless another
+  // process on the machine asked for 0 meanwhile, which only ever lowers it).
+  const std::optional<std::int32_t> after = CpuLatencyTarget();
+  ASSERT_TRUE(after.has_value());
+  EXPECT_LE(*after, *before);
+  if (*before > 0) {
+    EXPECT_GT(*after, 0) << "the child's request outlived it";
+  }
 }
 
 TEST(ParseCpuList, ReadsSinglesAndRangesAndRejectsTheRest) {
@@ -279,6 +315,7 @@ TEST(LauncherPriorities, RealTimeRunGivesEachChildItsRolesPriority) {
   std::atomic<bool> checked{false};
   std::map<std::string, std::optional<int>> arguments, nice_arguments;
   std::map<std::string, std::string> cpu_arguments;
+  std::map<std::string, std::optional<int>> latency_arguments;
   std::map<std::string, std::string> policies;
   std::map<std::string, int> nice_values;
   o.on_started = [&](launcher::ProcessGroup&, const std::map<std::string, pid_t>& pids) {
@@ -288,6 +325,7 @@ TEST(LauncherPriorities, RealTimeRunGivesEachChildItsRolesPriority) {
       const std::vector<std::string> args = CommandLine(pid);
       const auto at = std::find(args.begin(), args.end(), "--cpus");
       cpu_arguments[name] = at != args.end() && at + 1 != args.end() ? *(at + 1) : "";
+      latency_arguments[name] = Argument(pid, "--cpu-wakeup-latency-us");
     }
     // With permission each child switches itself at start-up, before its DDS participant.
     const auto give_up = std::chrono::steady_clock::now() + 60s;
@@ -333,6 +371,14 @@ TEST(LauncherPriorities, RealTimeRunGivesEachChildItsRolesPriority) {
     }
   }
   EXPECT_EQ(roles_seen, 5) << "simulator, 2 robot nodes, 2 perception services";
+  // Every SCHED_FIFO child holds the zero CPU wake-up latency (the default) while it runs.
+  for (const auto& [name, latency] : latency_arguments) {
+    if (expected.count(RoleOf(name)) > 0) {
+      EXPECT_EQ(latency, 0) << name;
+    } else {
+      EXPECT_FALSE(latency.has_value()) << name;
+    }
+  }
   // The simulator on the last usable CPU, the robot nodes on the others, the rest anywhere.
   cpu_set_t allowed;
   ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
@@ -370,6 +416,7 @@ TEST(LauncherPriorities, LockstepRunAndPrioritiesOffAskForNone) {
       EXPECT_EQ(std::count(args.begin(), args.end(), "--realtime-priority"), 0) << where;
       EXPECT_EQ(std::count(args.begin(), args.end(), "--nice"), 0) << where;
       EXPECT_EQ(std::count(args.begin(), args.end(), "--cpus"), 0) << where;
+      EXPECT_EQ(std::count(args.begin(), args.end(), "--cpu-wakeup-latency-us"), 0) << where;
     }
   }
 }

@@ -108,7 +108,8 @@ void AddRunOptions(CLI::App* app, RunOptions* o) {
   app->add_flag("--no-realtime-priority", o->no_realtime_priority,
                 "Real-time mode: run every child at normal scheduling (default, where permitted: "
                 "simulator SCHED_FIFO 30 on the last CPU, robot nodes SCHED_FIFO 20 on the others, "
-                "perception and supervisors nice -10; launcher/run.h)");
+                "perception and supervisors nice -10, and the SCHED_FIFO children hold a zero CPU "
+                "wake-up latency (PM QoS); launcher/run.h)");
   app->add_flag("--time-series", o->time_series,
                 "Also write each team's time_series.csv (per sample: poses, modes, following "
                 "error, clearances, lateral deviation)");

@@ -1,12 +1,15 @@
 #include "swarmcare/services/runtime.h"
 
 #include <dirent.h>
+#include <fcntl.h>
 #include <sched.h>
 #include <spdlog/spdlog.h>
 #include <sys/resource.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -40,6 +43,11 @@ void AddCommonOptions(CLI::App* app, CommonOptions* o) {
                   "Nice value -20..19 for this process (0: unchanged); negative values need root or "
                   "CAP_SYS_NICE, else a warning and normal priority")
       ->check(CLI::Range(-20, 19));
+  app->add_option("--cpu-wakeup-latency-us", o->cpu_wakeup_latency_us,
+                  "Hold the CPUs' wake-up latency at or below this many microseconds while this "
+                  "process runs (PM QoS, /dev/cpu_dma_latency; 0: idle CPUs poll instead of "
+                  "halting); needs root, else a warning (default: no request)")
+      ->check(CLI::Range(0, 1000000));
   app->add_option("--cpus", o->cpus, "CPUs this process may run on, e.g. 1 or 0-2,4 (default: any)")
       ->check([](const std::string& list) {
         return ParseCpuList(list) ? std::string() : "not a CPU list: " + list;
@@ -122,6 +130,16 @@ RealtimePriorityResult ApplyCpuAffinity(const std::vector<int>& cpus) {
   return ForEveryThread([&](pid_t tid) { return sched_setaffinity(tid, sizeof set, &set); });
 }
 
+RealtimePriorityResult RequestCpuWakeupLatency(int microseconds) {
+  // Held open on purpose until the process exits: closing it would drop the request.
+  static int held = -1;
+  if (held < 0) held = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);
+  if (held < 0) return {false, errno, 0};
+  const std::int32_t value = microseconds;
+  if (write(held, &value, sizeof value) != static_cast<ssize_t>(sizeof value)) return {false, errno, 0};
+  return {true, 0, 0};
+}
+
 bool ApplySchedulingOptions(const CommonOptions& o) {
   bool all_applied = true;
   if (!o.cpus.empty()) {
@@ -152,6 +170,17 @@ bool ApplySchedulingOptions(const CommonOptions& o) {
     spdlog::warn("cannot set nice {}: {}{}; continuing at normal priority", o.nice,
                  std::strerror(nice.error),
                  nice.error == EPERM || nice.error == EACCES ? " (needs root or CAP_SYS_NICE)" : "");
+  }
+  if (o.cpu_wakeup_latency_us) {
+    const RealtimePriorityResult latency = RequestCpuWakeupLatency(*o.cpu_wakeup_latency_us);
+    if (latency.applied) {
+      spdlog::info("CPU wake-up latency held at <= {} us while this process runs (PM QoS)", *o.cpu_wakeup_latency_us);
+    } else {
+      all_applied = false;
+      spdlog::warn("cannot request a CPU wake-up latency of {} us (/dev/cpu_dma_latency): {}{}; idle CPUs may "
+                   "wake late", *o.cpu_wakeup_latency_us, std::strerror(latency.error),
+                   latency.error == EACCES || latency.error == EPERM ? " (needs root)" : "");
+    }
   }
   return all_applied;
 }

@@ -58,6 +58,8 @@ ProcessRunResult RunAsProcesses(const ProcessRunOptions& o, const std::function<
   auto with_priority = [&](std::vector<std::string> argv, int priority, int nice = 0,
                            const std::string& cpus = {}) {
     if (!lockstep && priority != 0) argv.insert(argv.end(), {"--realtime-priority", std::to_string(priority)});
+    if (!lockstep && priority != 0 && o.realtime_priorities.cpu_wakeup_latency_us)
+      argv.insert(argv.end(), {"--cpu-wakeup-latency-us", std::to_string(*o.realtime_priorities.cpu_wakeup_latency_us)});
     if (!lockstep && nice != 0) argv.insert(argv.end(), {"--nice", std::to_string(nice)});
     if (!lockstep && !cpus.empty()) argv.insert(argv.end(), {"--cpus", cpus});
     return argv;

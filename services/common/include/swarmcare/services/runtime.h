@@ -30,6 +30,9 @@ struct CommonOptions {
   int nice = 0;
   // --cpus: the CPUs (a list like "1" or "0-2,4") every thread may run on; empty: any.
   std::string cpus;
+  // --cpu-wakeup-latency-us: the longest wake-up latency (us) the CPUs' idle states may have while
+  // the process runs (PM QoS, RequestCpuWakeupLatency); unset: no request.
+  std::optional<int> cpu_wakeup_latency_us;
 };
 
 void AddCommonOptions(CLI::App* app, CommonOptions* options);
@@ -65,7 +68,18 @@ std::optional<std::vector<int>> ParseCpuList(const std::string& list);
 // throws; `applied` / `error` as for ApplyRealtimePriority (EINVAL: none of them usable).
 RealtimePriorityResult ApplyCpuAffinity(const std::vector<int>& cpus);
 
-// Applies options.realtime_priority, options.nice and options.cpus (those set) and logs the outcome: one info
+// Asks the kernel (PM QoS, /dev/cpu_dma_latency) to keep every CPU's wake-up latency at or below
+// `microseconds` for the rest of the process's life: the request holds while the process keeps the
+// device open, and the kernel drops it when the process exits. 0 keeps idle CPUs polling instead of
+// halting, so a timer or an arriving sample wakes a real-time thread at once; in a VM a halted vCPU
+// is woken by the hypervisor, 1-2 ms late at times (bench/scale: real-time runs missed about three
+// times as many deadlines without it). Costs: idle CPUs spin instead of sleeping. Calling it again
+// replaces the value. Never throws; `applied` / `error` as for ApplyRealtimePriority (EACCES
+// without root).
+RealtimePriorityResult RequestCpuWakeupLatency(int microseconds);
+
+// Applies options.realtime_priority, options.nice, options.cpus and options.cpu_wakeup_latency_us
+// (those set) and logs the outcome: one info
 // line each, or, without permission, one warning each and the process continues at normal
 // priority (never fails a service). Returns whether everything asked for was applied.
 bool ApplySchedulingOptions(const CommonOptions& options);

@@ -50,7 +50,13 @@ struct RealtimePriorities {
   int supervisor_nice = -10;
   bool split_cpus = true;
   int realtime_nice = -10;
-  static RealtimePriorities Off() { return {0, 0, 0, 0, 0, false, 0}; }
+  // The CPU wake-up latency (us) every SCHED_FIFO child holds while it runs (PM QoS,
+  // --cpu-wakeup-latency-us): 0 keeps idle CPUs polling, so the encoder sample or the fallback
+  // timer of a node wakes it at once instead of when the hypervisor resumes a halted vCPU
+  // (bench/scale, 12 runs of 60 s: 0-176 missed deadlines, median ~40, with it; 137-232 without).
+  // Unset: no request.
+  std::optional<int> cpu_wakeup_latency_us = 0;
+  static RealtimePriorities Off() { return {0, 0, 0, 0, 0, false, 0, std::nullopt}; }
 };
 
 struct ProcessRunOptions {
