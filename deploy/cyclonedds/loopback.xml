@@ -34,13 +34,12 @@
       <Peers>
         <Peer address="127.0.0.1"/>
       </Peers>
-      <!-- Re-announce every 30 s (Cyclone's default). Each announcement goes to every candidate
-           port (101 here), so 41 processes re-announcing every 5 s (the earlier setting) cost the
-           real-time processes enough that bench/scale missed about four times as many 100 Hz
-           deadlines (median ~120 against ~25 per 60 s run, alternating A/B). The price: a
-           participant dropped by a peer (its 500 ms lease ran out while it was starved) is found
-           again within 30 s instead of 5 s. -->
-      <SPDPInterval>30s</SPDPInterval>
+      <!-- Re-announce every 5 s (default 30 s): a participant dropped by a peer (its lease ran out
+           while the machine was overloaded) is found again within 5 s. 30 s was tried for the
+           8-team real-time run (bench/scale/README.md): fewer missed deadlines in alternating runs,
+           but on an overloaded machine the benchmark's monitor, and some nodes, went without their
+           peers' data for a whole run. -->
+      <SPDPInterval>5s</SPDPInterval>
     </Discovery>
     <!-- Real-time runs (bench/scale/README.md): the robot nodes and the simulator run at
          SCHED_FIFO, and every Cyclone thread inherits that unless named here. Discovery and
