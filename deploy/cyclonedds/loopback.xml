@@ -36,9 +36,8 @@
       </Peers>
       <!-- Re-announce every 5 s (default 30 s): a participant dropped by a peer (its lease ran out
            while the machine was overloaded) is found again within 5 s. 30 s was tried for the
-           8-team real-time run (bench/scale/README.md): fewer missed deadlines in alternating runs,
-           but on an overloaded machine the benchmark's monitor, and some nodes, went without their
-           peers' data for a whole run. -->
+           8-team real-time run: fewer missed deadlines in alternating runs, but the gain did not
+           hold up in later runs (bench/scale/README.md). -->
       <SPDPInterval>5s</SPDPInterval>
     </Discovery>
     <!-- Real-time runs (bench/scale/README.md): the robot nodes and the simulator run at

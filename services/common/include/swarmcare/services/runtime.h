@@ -72,7 +72,7 @@ RealtimePriorityResult ApplyCpuAffinity(const std::vector<int>& cpus);
 // `microseconds` for the rest of the process's life: the request holds while the process keeps the
 // device open, and the kernel drops it when the process exits. 0 keeps idle CPUs polling instead of
 // halting, so a timer or an arriving sample wakes a real-time thread at once; in a VM a halted vCPU
-// is woken by the hypervisor, 1-2 ms late at times (bench/scale: real-time runs missed about three
+// is woken by the hypervisor, 1-2 ms late at times (bench/scale: real-time runs missed about four
 // times as many deadlines without it). Costs: idle CPUs spin instead of sleeping. Calling it again
 // replaces the value. Never throws; `applied` / `error` as for ApplyRealtimePriority (EACCES
 // without root).
