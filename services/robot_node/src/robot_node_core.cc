@@ -417,17 +417,18 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
   apply(scan_, own_limit, [&](const msgs::ObstacleScan& m) {
     // The body this robot follows stands still at times and then walks off: not an obstacle to
     // remember (the person for a leader, the leader for a follower).
+    // (Without the obstacle memory there is nothing to leave out.)
     std::optional<Vec2> followed;
     double followed_radius_m = 0.0;
-    const Pose2D me = pose_filter_.estimate().pose;
-    if (!obstacles_.has_memory()) {
-      // No obstacle memory: nothing to leave out.
-    } else if (role_ == Role::kLeader && Fresh(person_fix_stamp_ns_, m.stamp_ns, settings_.max_person_fix_age_s)) {
-      followed = WorldToRobot(me, person_tracker_.PredictedAt(Seconds(m.stamp_ns)).position_m);
-      followed_radius_m = settings_.person_radius_m + kFollowedMarginM;
-    } else if (role_ == Role::kFollower && Fresh(leader_stamp_ns_, m.stamp_ns, settings_.max_leader_pose_age_s)) {
-      followed = WorldToRobot(me, {leader_.x_m, leader_.y_m});
-      followed_radius_m = settings_.body_radius_m + kFollowedMarginM;
+    if (obstacles_.has_memory()) {
+      const Pose2D me = pose_filter_.estimate().pose;
+      if (role_ == Role::kLeader && Fresh(person_fix_stamp_ns_, m.stamp_ns, settings_.max_person_fix_age_s)) {
+        followed = WorldToRobot(me, person_tracker_.PredictedAt(Seconds(m.stamp_ns)).position_m);
+        followed_radius_m = settings_.person_radius_m + kFollowedMarginM;
+      } else if (role_ == Role::kFollower && Fresh(leader_stamp_ns_, m.stamp_ns, settings_.max_leader_pose_age_s)) {
+        followed = WorldToRobot(me, {leader_.x_m, leader_.y_m});
+        followed_radius_m = settings_.body_radius_m + kFollowedMarginM;
+      }
     }
     obstacles_.OnScan(m, followed, followed_radius_m);
   });

@@ -51,10 +51,8 @@ struct RealtimePriorities {
   bool split_cpus = true;
   int realtime_nice = -10;
   // The CPU wake-up latency (us) every SCHED_FIFO child holds while it runs (PM QoS,
-  // --cpu-wakeup-latency-us): 0 keeps idle CPUs polling, so the encoder sample or the fallback
-  // timer of a node wakes it at once instead of when the hypervisor resumes a halted vCPU
-  // (bench/scale, 12 runs of 60 s: 0-176 missed deadlines, median ~40, with it; 137-232 without).
-  // Unset: no request.
+  // --cpu-wakeup-latency-us; why and what it costs: services::RequestCpuWakeupLatency, figures in
+  // bench/scale/README.md). Unset: no request.
   std::optional<int> cpu_wakeup_latency_us = 0;
   static RealtimePriorities Off() { return {0, 0, 0, 0, 0, false, 0, std::nullopt}; }
 };
