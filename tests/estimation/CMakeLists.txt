@@ -1,4 +1,4 @@
-add_executable(test_estimation test_pose_filter.cc test_target_tracker.cc)
+add_executable(test_estimation test_pose_filter.cc test_target_tracker.cc test_centred_average.cc)
 target_link_libraries(test_estimation PRIVATE swarmcare::estimation GTest::gtest_main)
 swarmcare_target_defaults(test_estimation)
 gtest_discover_tests(test_estimation DISCOVERY_TIMEOUT 60)

@@ -154,6 +154,7 @@ RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, 
         p.fix_std_dev_m = settings.pose_filter.fix_std_dev_m;
         return p;
       }()),
+      person_trail_smoother_(settings.person_trail_half_window_s),
       obstacles_([&] {
         fusion::SectorFusionSettings f;
         f.proximity_max_age_s = settings.max_obstacle_age_s;
@@ -410,7 +411,12 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
   apply(rfid_person_, own_limit, [&](const msgs::RfidFix& m) {
     if (person_tracker_.Update(Seconds(m.stamp_ns), {m.x_m, m.y_m}, m.std_dev_m)) {
       person_fix_stamp_ns_ = m.stamp_ns;
-      person_trail_.Add(person_tracker_.state().position_m);
+      if (settings_.person_trail_half_window_s > 0.0) {
+        for (const Vec2 point : person_trail_smoother_.Add(Seconds(m.stamp_ns), {m.x_m, m.y_m}))
+          person_trail_.Add(point);
+      } else {
+        person_trail_.Add(person_tracker_.state().position_m);
+      }
     }
   });
   apply(proximity_, own_limit, [&](const msgs::ProximityRanges& m) { obstacles_.OnProximity(m); });
@@ -586,8 +592,14 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
   const double speed = person.speed_mps();
   const double distance = settings_.controller.following.following_distance_m;
   // Walk where the person walked: the slot is `distance` behind the person along their trail.
-  // Until the trail is that long (start-up) keep the distance on the line of sight.
-  if (const auto on_trail = person_trail_.PointBehind(distance))
+  // The trail ends half a smoothing window behind her (CentredAverage): that stretch, taken as
+  // straight, counts towards the distance. Until the trail is long enough (start-up) keep the
+  // distance on the line of sight.
+  const auto trail_end = person_trail_.PointBehind(0.0);
+  const double not_yet_on_trail_m = trail_end && settings_.person_trail_half_window_s > 0.0
+                                        ? Norm(person.position_m - trail_end->position)
+                                        : 0.0;
+  if (const auto on_trail = person_trail_.PointBehind(std::max(distance - not_yet_on_trail_m, 0.0)))
     return control::FollowTarget{on_trail->position, on_trail->heading_rad, speed};
   const double heading = speed > 0.05 ? std::atan2(person.velocity_mps.y, person.velocity_mps.x)
                                       : me.heading_rad;

@@ -46,6 +46,7 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
   s.moving_obstacle_ego_motion_share = n.moving_obstacle_ego_motion_share();
   s.stop_hold_s = n.stop_hold_s();
   s.obstacle_memory_lifetime_s = r.obstacle_memory().lifetime_s();
+  s.person_trail_half_window_s = r.following().person_trail_half_window_s();
   s.kinect_origin_x_m = n.kinect_origin_x_m();
   s.body_radius_m = r.body().body_radius_m();
   s.proximity_max_range_m = r.proximity().range_max_m();

@@ -36,6 +36,7 @@
 
 #include "swarmcare/control/controller.h"
 #include "swarmcare/control/trail.h"
+#include "swarmcare/estimation/centred_average.h"
 #include "swarmcare/estimation/pose_filter.h"
 #include "swarmcare/formation/filing.h"
 #include "swarmcare/estimation/target_tracker.h"
@@ -130,7 +131,8 @@ class RobotNodeCore {
   control::Controller controller_;
   estimation::PoseFilter pose_filter_;
   estimation::TargetTracker person_tracker_;
-  control::Trail person_trail_;  // the person's filtered path (leader)
+  control::Trail person_trail_;  // the person's path, smoothed (leader)
+  estimation::CentredAverage person_trail_smoother_;  // accepted tag fixes → person_trail_
   control::Trail leader_trail_;  // the leader's path (column followers)
   bool started_ = false;         // every input was there at least once
   ObstacleInputs obstacles_;

@@ -39,6 +39,7 @@ struct NodeSettings {
   double moving_obstacle_ego_motion_share = 0.0;
   double stop_hold_s = 0.5;
   double obstacle_memory_lifetime_s = 0.0;  // 0: no obstacle memory (2.5: the measured setting)
+  double person_trail_half_window_s = 0.5;  // centred smoothing of the person's trail; 0: the tracker's
   double kinect_origin_x_m = 0.1;           // the Kinect fine sectors' origin ahead of the axle
 
   double body_radius_m = 0.2;

@@ -1,0 +1,41 @@
+// A moving average centred on each fix: the trail a leader walks, smoothed without lag.
+//
+// Why. The leader's slot lies following_distance (1 m, about 2 s at a walking pace) behind the
+// person along her trail. A causal filter such as the TargetTracker has to extrapolate: at a
+// corner its estimate runs on outwards before it turns (in setup a the trail bulged 0.2 m out at
+// each corner of the loop, and the leader followed the bulge). The slot, though, is 2 s in the
+// past, so the trail there can be averaged over fixes on both sides of it. A fix's trail point is
+// the mean of it and of the k fixes on each side, k as many as both sides have within
+// ±half_window_s (a symmetric window is exact on a straight walk at a steady pace); it is ready
+// half_window_s after the fix. Noise: about σ/√(2·half_window·rate + 1), i.e. 5 cm → 1.5 cm at 10 Hz and ±0.5 s; a corner
+// of radius R is cut by roughly (v·half_window)²/(6·R).
+#pragma once
+
+#include <deque>
+#include <vector>
+
+#include "swarmcare/common/types.h"
+
+namespace swarmcare::estimation {
+
+class CentredAverage {
+ public:
+  explicit CentredAverage(double half_window_s = 0.5);
+
+  // Adds a fix (stamps increasing; others are ignored) and returns the trail points that became
+  // ready, oldest first: one per earlier fix whose window has now closed.
+  std::vector<Vec2> Add(double stamp_s, Vec2 position);
+  void Clear();
+  double half_window_s() const { return half_window_s_; }
+
+ private:
+  struct Fix {
+    double stamp_s;
+    Vec2 position;
+  };
+  double half_window_s_;
+  std::deque<Fix> fixes_;     // from the oldest still needed by a window to the newest
+  std::size_t next_centre_ = 0;  // index in fixes_ of the next fix to give a trail point for
+};
+
+}  // namespace swarmcare::estimation
