@@ -27,6 +27,56 @@ TEST(CentredAverage, EachPointIsTheMeanOfItsWindowAndComesHalfAWindowLate) {
   EXPECT_DOUBLE_EQ(out[4].x, (4 + 9 + 16 + 25 + 36) / 5.0);  // fix 4: fixes 2-6
 }
 
+TEST(CentredAverage, TheWindowHoldsEveryFixWithinHalfAWindowOnEachSideAndNoMore) {
+  // 10 Hz and ±0.5 s: stamps 0.1·i put the outermost fixes at ±0.5 s give or take rounding; both
+  // count (11 fixes), and a point is ready with the fix 0.6 s after its own.
+  CentredAverage smoother(0.5);
+  std::vector<Vec2> out;
+  for (int i = 0; i <= 20; ++i) {
+    const std::vector<Vec2> ready = smoother.Add(0.1 * i, {i == 10 ? 11.0 : 0.0, static_cast<double>(i)});
+    out.insert(out.end(), ready.begin(), ready.end());
+    EXPECT_EQ(out.size(), static_cast<std::size_t>(std::max(i - 5, 0))) << "after fix " << i;
+    EXPECT_LE(smoother.buffered_fixes(), 12u) << "only what a window still needs is kept";
+  }
+  ASSERT_EQ(out.size(), 15u);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    // The spike at fix 10 is in the windows of fixes 5..14 (11 fixes each: 1.0), not beyond.
+    const bool sees_spike = i >= 5 && i <= 14;
+    EXPECT_NEAR(out[i].x, sees_spike ? 1.0 : 0.0, 1e-12) << i;
+    EXPECT_NEAR(out[i].y, static_cast<double>(i), 1e-12) << i;
+  }
+}
+
+TEST(CentredAverage, AMissingFixKeepsTheWindowSymmetricInCountAndAGapEndsIt) {
+  CentredAverage smoother(0.25);  // ±2 fixes at 10 Hz
+  std::vector<std::pair<double, Vec2>> out;
+  std::vector<double> stamps;
+  for (int i = 0; i <= 30; ++i)
+    if (i != 12 && (i < 18 || i > 24)) stamps.push_back(0.1 * i);  // fix 12 missed; 18-24 a gap
+  for (const double t : stamps)
+    for (const Vec2 p : smoother.Add(t, {t, 0.0})) out.push_back({0.0, p});
+  std::size_t idx = 0;
+  for (const double t : stamps) {
+    if (idx >= out.size()) break;
+    out[idx++].first = t;
+  }
+  for (const auto& [t, p] : out) {
+    // Fix 1.1: two before it, one after (1.2 missed): k = 1, uneven in time (the documented bias).
+    if (std::abs(t - 1.1) < 1e-9) {
+      EXPECT_NEAR(p.x, (1.0 + 1.1 + 1.3) / 3.0, 1e-9);
+    } else if (std::abs(t - 1.7) < 1e-9) {
+      EXPECT_NEAR(p.x, 1.7, 1e-9) << "nothing after it within the window";
+    } else if (std::abs(t - 2.5) < 1e-9) {
+      EXPECT_NEAR(p.x, 2.5, 1e-9) << "nothing before it within the window";
+    }
+  }
+  EXPECT_THROW(CentredAverage(-0.1), std::invalid_argument);
+  EXPECT_THROW(CentredAverage(NAN), std::invalid_argument);
+  smoother.Clear();
+  EXPECT_EQ(smoother.buffered_fixes(), 0u);
+  EXPECT_TRUE(smoother.Add(0.0, {5, 5}).empty());  // after Clear an earlier stamp starts afresh
+}
+
 TEST(CentredAverage, IsExactOnAStraightWalkAndIgnoresBadOrRepeatedFixes) {
   CentredAverage smoother(0.5);
   std::vector<Vec2> out;
@@ -35,6 +85,7 @@ TEST(CentredAverage, IsExactOnAStraightWalkAndIgnoresBadOrRepeatedFixes) {
     auto ready = smoother.Add(t, {1.0 + 0.5 * t, 2.0 - 0.2 * t});
     out.insert(out.end(), ready.begin(), ready.end());
     EXPECT_TRUE(smoother.Add(t, {99, 99}).empty());        // same stamp
+    EXPECT_TRUE(smoother.Add(t - 0.05, {99, 99}).empty()); // older stamp
     EXPECT_TRUE(smoother.Add(NAN, {1, 1}).empty());
     EXPECT_TRUE(smoother.Add(t + 0.01, {NAN, 1}).empty());  // not finite: dropped, not stored
   }

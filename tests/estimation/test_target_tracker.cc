@@ -41,6 +41,13 @@ TEST(TargetTracker, PredictsAheadAndRejectsJumpsAndOldFixes) {
   EXPECT_FALSE(tracker.Update(5.1, {8.0, 3.0}, 0.05));  // 5 m jump: outlier
   EXPECT_EQ(tracker.rejected_fixes(), 1u);
   EXPECT_FALSE(tracker.Update(4.0, {2.0, 0.0}, 0.05));  // older than the last fix
+  // The tag really is over there now: after restart_after_rejections (5) rejections in a row the
+  // track restarts at the next fix, and says so.
+  EXPECT_EQ(tracker.restarts(), 0u);
+  for (int k = 2; k <= 5; ++k) EXPECT_FALSE(tracker.Update(5.0 + 0.1 * k, {8.0, 3.0}, 0.05));
+  EXPECT_TRUE(tracker.Update(5.6, {8.0, 3.0}, 0.05));
+  EXPECT_EQ(tracker.restarts(), 1u);
+  EXPECT_NEAR(tracker.state().position_m.x, 8.0, 1e-12);
 }
 
 }  // namespace

@@ -42,6 +42,7 @@ bool TargetTracker::Update(double stamp_s, Vec2 fix, double std_dev_m) {
   const double sigma = std_dev_m > 0.0 ? std_dev_m : params_.fix_std_dev_m;
   if (state_.initialised && !(stamp_s > last_stamp_s_)) return false;
   if (!state_.initialised || consecutive_rejections_ >= params_.restart_after_rejections) {
+    if (state_.initialised) ++restarts_;
     state_ = {};
     state_.position_m = fix;
     state_.covariance = Eigen::Vector4d(sigma * sigma, sigma * sigma, 1.0, 1.0).asDiagonal();

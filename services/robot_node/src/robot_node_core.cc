@@ -412,6 +412,10 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
     if (person_tracker_.Update(Seconds(m.stamp_ns), {m.x_m, m.y_m}, m.std_dev_m)) {
       person_fix_stamp_ns_ = m.stamp_ns;
       if (settings_.person_trail_half_window_s > 0.0) {
+        if (person_tracker_.restarts() != person_track_restarts_) {  // a new track: a new average
+          person_track_restarts_ = person_tracker_.restarts();
+          person_trail_smoother_.Clear();
+        }
         for (const Vec2 point : person_trail_smoother_.Add(Seconds(m.stamp_ns), {m.x_m, m.y_m}))
           person_trail_.Add(point);
       } else {

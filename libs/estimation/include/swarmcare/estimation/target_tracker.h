@@ -42,12 +42,15 @@ class TargetTracker {
   const TargetState& state() const { return state_; }
   double last_fix_stamp_s() const { return last_stamp_s_; }
   std::uint64_t rejected_fixes() const { return rejected_; }
+  // How often the track restarted at a fix after restart_after_rejections rejections in a row.
+  std::uint64_t restarts() const { return restarts_; }
 
  private:
   TargetTrackerParams params_;
   TargetState state_;
   double last_stamp_s_ = 0.0;
   std::uint64_t rejected_ = 0;
+  std::uint64_t restarts_ = 0;
   int consecutive_rejections_ = 0;
 };
 

@@ -133,6 +133,7 @@ class RobotNodeCore {
   estimation::TargetTracker person_tracker_;
   control::Trail person_trail_;  // the person's path, smoothed (leader)
   estimation::CentredAverage person_trail_smoother_;  // accepted tag fixes → person_trail_
+  std::uint64_t person_track_restarts_ = 0;           // the tracker's, when the smoother last started
   control::Trail leader_trail_;  // the leader's path (column followers)
   bool started_ = false;         // every input was there at least once
   ObstacleInputs obstacles_;
