@@ -599,10 +599,10 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
   // The trail ends half a smoothing window behind her (CentredAverage): that stretch, taken as
   // straight, counts towards the distance. Until the trail is long enough (start-up) keep the
   // distance on the line of sight.
-  const auto trail_end = person_trail_.PointBehind(0.0);
-  const double not_yet_on_trail_m = trail_end && settings_.person_trail_half_window_s > 0.0
-                                        ? Norm(person.position_m - trail_end->position)
-                                        : 0.0;
+  double not_yet_on_trail_m = 0.0;
+  if (settings_.person_trail_half_window_s > 0.0)
+    if (const auto trail_end = person_trail_.PointBehind(0.0))
+      not_yet_on_trail_m = Norm(person.position_m - trail_end->position);
   if (const auto on_trail = person_trail_.PointBehind(std::max(distance - not_yet_on_trail_m, 0.0)))
     return control::FollowTarget{on_trail->position, on_trail->heading_rad, speed};
   const double heading = speed > 0.05 ? std::atan2(person.velocity_mps.y, person.velocity_mps.x)

@@ -2,16 +2,16 @@
 //
 // Why. The leader's slot lies following_distance (1 m, about 2 s at a walking pace) behind the
 // person along her trail. A causal filter such as the TargetTracker has to extrapolate: at a
-// corner its estimate runs on outwards before it turns (in setup a the trail bulged 0.2 m out at
-// each corner of the loop, and the leader followed the bulge). The slot, though, is 2 s in the
+// corner its estimate runs on outwards before it turns (in setup a the leader followed a bulge of
+// up to 0.22 m at the loop's first corner; 0.15 m with this average, README). The slot, though, is 2 s in the
 // past, so the trail there can be averaged over fixes on both sides of it. A fix's trail point is
 // the mean of it and of the k fixes on each side, k as many as both sides have within
 // ±half_window_s (1 µs of slack for stamps such as 0.1·i): on a straight walk at a steady pace
 // with evenly spaced fixes that is exact. A missing fix makes the window uneven in time (one
 // missed fix of 10 Hz at ±0.5 s: about 2 cm at 0.5 m/s), and beyond a gap longer than the window
 // the points are the raw fixes. A point is ready with the first fix more than half_window_s
-// after its own. Noise: about σ/√(2·half_window·rate + 1), i.e. 5 cm → 1.5 cm at 10 Hz and ±0.5 s; a corner
-// of radius R is cut by roughly (v·half_window)²/(6·R).
+// after its own. Noise: about σ/√(2·half_window·rate + 1), i.e. 5 cm → 1.5 cm at 10 Hz and
+// ±0.5 s; a corner of radius R is cut by roughly (v·half_window)²/(6·R).
 #pragma once
 
 #include <deque>
@@ -31,7 +31,6 @@ class CentredAverage {
   std::vector<Vec2> Add(double stamp_s, Vec2 position);
   // Forgets every fix (a track that restarted must not be averaged with the old one).
   void Clear();
-  double half_window_s() const { return half_window_s_; }
   std::size_t buffered_fixes() const { return fixes_.size(); }
 
  private:
