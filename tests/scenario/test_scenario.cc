@@ -252,6 +252,16 @@ TEST(Scenario, SetupDrivesTheWorldModels) {
   }
   EXPECT_EQ(first.pose().x_m, second.pose().x_m);
   EXPECT_EQ(first.pose().y_m, second.pose().y_m);
+  // The person sees her escort unless the file says otherwise.
+  EXPECT_TRUE(f.person.walk.robots.enabled);
+  EXPECT_DOUBLE_EQ(f.person.walk.robots.clearance_m, 0.45);
+  EXPECT_DOUBLE_EQ(f.person.walk.body_radius_m, f.person.radius_m);
+  LoadedScenario inattentive = BuiltIn("f");
+  inattentive.scenario.mutable_person()->set_inattentive(true);
+  inattentive.scenario.mutable_person()->set_robot_clearance_m(0.6);
+  const SimulationSetup f_inattentive = ToSimulationSetup(inattentive);
+  EXPECT_FALSE(f_inattentive.person.walk.robots.enabled);
+  EXPECT_DOUBLE_EQ(f_inattentive.person.walk.robots.clearance_m, 0.6);
 
   // Passers-by become social-force agents; sensors take the robot configuration's layout.
   const SimulationSetup h = ToSimulationSetup(BuiltIn("h"));

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "swarmcare/world/contacts.h"
@@ -553,6 +554,102 @@ TEST(RandomWalk, WaypointsReachableAndWalkCollisionFree) {
   EXPECT_EQ(a.walker().position_m().x, b.walker().position_m().x);
   EXPECT_EQ(a.walker().position_m().y, b.walker().position_m().y);
   EXPECT_NE(a.walker().position_m().x, c.walker().position_m().x);
+}
+
+// The rehabilitee keeps clear of her escort (RobotAvoidanceParams). Clearance body to body.
+double RobotClearance(const Scene& scene, const PathWalker& walker) {
+  double clearance = 1e9;
+  for (const Primitive& q : scene.primitives()) {
+    if (q.kind != BodyKind::kRobot) continue;
+    clearance = std::min(clearance, Norm(q.a - walker.position_m()) - q.radius_m -
+                                        walker.params().body_radius_m);
+  }
+  return clearance;
+}
+
+TEST(PathWalker, AttentiveWalksRoundARobotOnHerPathInattentiveWalksIntoIt) {
+  Scene scene;
+  scene.AddCylinder(BodyKind::kRobot, {3, 0.05}, 0.2, 0.4);  // standing on her straight path
+  PathWalkerParams params;
+  PathWalker attentive({{0, 0}, {6, 0}}, params);
+  double min_attentive = 1e9, max_off_path = 0.0;
+  for (int i = 0; i < 3000 && !attentive.arrived(); ++i) {
+    attentive.Step(0.01, &scene);
+    min_attentive = std::min(min_attentive, RobotClearance(scene, attentive));
+    max_off_path = std::max(max_off_path, std::abs(attentive.position_m().y));
+  }
+  EXPECT_TRUE(attentive.arrived());
+  EXPECT_GE(min_attentive, params.robots.clearance_m - 1e-3);  // the comfortable clearance, kept
+  EXPECT_GT(max_off_path, 0.8);                                 // she went round, not through
+  EXPECT_EQ(attentive.held_total_s(), 0.0);
+
+  params.robots.enabled = false;
+  PathWalker inattentive({{0, 0}, {6, 0}}, params);
+  double min_inattentive = 1e9;
+  for (int i = 0; i < 3000 && !inattentive.arrived(); ++i) {
+    inattentive.Step(0.01, &scene);
+    min_inattentive = std::min(min_inattentive, RobotClearance(scene, inattentive));
+  }
+  EXPECT_TRUE(inattentive.arrived());
+  EXPECT_LT(min_inattentive, -0.3);  // straight through the robot
+}
+
+TEST(PathWalker, FarFromRobotsAttentiveWalksExactlyAsWithoutAScene) {
+  Scene scene(PaperHomeDescription());
+  scene.AddCylinder(BodyKind::kRobot, {9, 5}, 0.2, 0.4);  // far from the path
+  PathWalkerParams params;
+  PathWalker with_scene({{1, 1}, {4, 1}, {4, 5}}, params), without({{1, 1}, {4, 1}, {4, 5}}, params);
+  for (int i = 0; i < 3000; ++i) {
+    with_scene.Step(0.01, &scene);
+    without.Step(0.01);
+    ASSERT_EQ(with_scene.position_m().x, without.position_m().x) << "step " << i;
+    ASSERT_EQ(with_scene.position_m().y, without.position_m().y) << "step " << i;
+  }
+}
+
+TEST(PathWalker, BoxedInSheKeepsClearThenSqueezesPastAfterHerPatience) {
+  // A corridor 1.1 m wide (walls at y = ±0.55) with a robot in its middle: no way round at
+  // either clearance. She keeps min_clearance_m (stepping to and fro looking for a way) until
+  // patience_s of being held up, then walks on regardless.
+  Scene scene;
+  scene.AddWall({-5, -0.55}, {15, -0.55}, 2.5);
+  scene.AddWall({-5, 0.55}, {15, 0.55}, 2.5);
+  scene.AddCylinder(BodyKind::kRobot, {3, 0}, 0.2, 0.4);
+  PathWalkerParams params;
+  params.robots.patience_s = 4.0;
+  PathWalker walker({{0, 0}, {6, 0}}, params);
+  double min_before_squeezing = 1e9, max_x_before_squeezing = 0.0;
+  bool squeezed = false;
+  int steps = 0;
+  for (; steps < 6000 && !walker.arrived(); ++steps) {
+    walker.Step(0.01, &scene);
+    squeezed = squeezed || walker.held_s() > params.robots.patience_s;
+    if (!squeezed) {
+      min_before_squeezing = std::min(min_before_squeezing, RobotClearance(scene, walker));
+      max_x_before_squeezing = std::max(max_x_before_squeezing, walker.position_m().x);
+    }
+  }
+  EXPECT_TRUE(squeezed);
+  EXPECT_GE(min_before_squeezing, params.robots.min_clearance_m - 1e-3);
+  EXPECT_LT(max_x_before_squeezing, 3.0 - 0.45 - params.robots.min_clearance_m + 1e-3);
+  EXPECT_GE(walker.held_total_s(), params.robots.patience_s);
+  EXPECT_TRUE(walker.arrived());  // squeezed past (through the robot: it would have to move)
+  EXPECT_LT(steps * 0.01, 30.0);
+}
+
+TEST(PathWalker, RejectsBadRobotAvoidanceParameters) {
+  PathWalkerParams params;
+  params.robots.look_ahead_m = 0.0;
+  EXPECT_THROW(PathWalker({{0, 0}, {1, 0}}, params), std::invalid_argument);
+  params = PathWalkerParams{};
+  params.robots.heading_step_rad = 0.0;
+  EXPECT_THROW(PathWalker({{0, 0}, {1, 0}}, params), std::invalid_argument);
+  params = PathWalkerParams{};
+  params.robots.min_clearance_m = -0.1;
+  EXPECT_THROW(PathWalker({{0, 0}, {1, 0}}, params), std::invalid_argument);
+  params = PathWalkerParams{};
+  params.body_radius_m = 0.0;
+  EXPECT_THROW(PathWalker({{0, 0}, {1, 0}}, params), std::invalid_argument);
 }
 
 struct SocialRun {

@@ -55,6 +55,10 @@ SimulationSetup ToSimulationSetup(const LoadedScenario& loaded) {
   p.walk.speed_mps = person.speed_mps();
   p.walk.max_turn_rate_radps = person.max_turn_rate_radps();
   p.walk.corner_radius_m = person.corner_radius_m();
+  p.walk.body_radius_m = person.radius_m();
+  p.walk.robots.enabled = !person.inattentive();
+  p.walk.robots.clearance_m = person.robot_clearance_m();
+  p.walk.robots.step_over_height_m = person.step_over_height_m();
   const Pose2D start = detail::PersonStartPose(s);
   p.start_m = {start.x_m, start.y_m};
   p.start_heading_rad = start.heading_rad;
@@ -224,7 +228,7 @@ PersonMotion::PersonMotion(const SimulationSetup& setup, const world::Scene& sce
     : motion_(MakeMotion(setup, scene)) {}
 
 void PersonMotion::Step(const world::Scene& scene, double dt_s) {
-  if (auto* path = std::get_if<world::PathWalker>(&motion_)) path->Step(dt_s);
+  if (auto* path = std::get_if<world::PathWalker>(&motion_)) path->Step(dt_s, &scene);
   else std::get<world::RandomWalker>(motion_).Step(scene, dt_s);
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -25,6 +26,13 @@ PathWalker::PathWalker(std::vector<Vec2> waypoints, const PathWalkerParams& para
           "PathWalker speed and turn rate must be > 0");
   Require(params.corner_radius_m >= 0.0 && params.arrival_tolerance_m > 0.0,
           "PathWalker radii must be ≥ 0 (tolerance > 0)");
+  const RobotAvoidanceParams& a = params.robots;
+  Require(params.body_radius_m > 0.0, "PathWalker body_radius_m must be > 0");
+  Require(a.clearance_m >= 0.0 && a.min_clearance_m >= 0.0 && a.look_ahead_m > 0.0 && a.brake_time_s > 0.0 &&
+              a.patience_s >= 0.0 && a.squeeze_s > 0.0 && a.wall_margin_m >= 0.0,
+          "PathWalker robot avoidance: clearance, margin, patience ≥ 0; look-ahead, brake time > 0");
+  Require(a.heading_step_rad > 0.0 && a.max_detour_rad >= 0.0 && a.max_detour_rad <= std::numbers::pi,
+          "PathWalker robot avoidance: heading step > 0, max detour in [0, π]");
   pose_.x_m = waypoints_[0].x;
   pose_.y_m = waypoints_[0].y;
   target_ = waypoints_.size() > 1 ? 1 : 0;
@@ -44,7 +52,86 @@ void PathWalker::AppendWaypoint(Vec2 waypoint_m) {
 
 Vec2 PathWalker::velocity_mps() const { return speed_mps_ * Unit(pose_.heading_rad); }
 
-void PathWalker::Step(double dt_s) {
+void PathWalker::FindRobotsWithinReach(const Scene& scene) {
+  const RobotAvoidanceParams& a = params_.robots;
+  near_robots_.clear();
+  for (const Primitive& q : scene.primitives()) {
+    if (q.kind != BodyKind::kRobot || q.shape != ShapeType::kCircle) continue;
+    const double keep = q.radius_m + params_.body_radius_m + a.clearance_m;
+    if (Norm(q.a - position_m()) <= keep + a.look_ahead_m) near_robots_.push_back(&q);
+  }
+}
+
+bool PathWalker::WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clearance_m) const {
+  const RobotAvoidanceParams& a = params_.robots;
+  for (const Primitive* r : near_robots_) {
+    const double keep = r->radius_m + params_.body_radius_m + clearance_m;
+    if (Norm(from - r->a) < keep) {
+      if (Dot(to - from, from - r->a) < 0.0) return false;  // already too close: only away
+    } else if (PointSegmentDistance(r->a, from, to) < keep) {
+      return false;
+    }
+  }
+  const double body_keep = params_.body_radius_m + a.wall_margin_m;
+  for (const Primitive& q : scene.primitives()) {
+    if (q.shape == ShapeType::kCircle) continue;
+    if (q.kind != BodyKind::kWall && q.z_max_m <= a.step_over_height_m) continue;
+    // Only what the way itself approaches: a body she is already closer to than the margin
+    // (corner rounding past a table) does not block every direction.
+    if (SegmentPrimitiveDistance(from, to, q) < std::min(body_keep, SignedDistance(from, q))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+PathWalker::Steering PathWalker::SteerClearOfRobots(const Scene& scene, double goal_rad,
+                                                    double look_m) const {
+  const RobotAvoidanceParams& a = params_.robots;
+  const Vec2 p = position_m();
+  auto is_free = [&](double heading, double clearance) {
+    return WayIsClear(scene, p, p + look_m * Unit(heading), clearance);
+  };
+  const int steps = static_cast<int>(std::floor(a.max_detour_rad / a.heading_step_rad));
+  for (const double clearance : {a.clearance_m, std::min(a.min_clearance_m, a.clearance_m)}) {
+    if (is_free(goal_rad, clearance)) return {goal_rad, false, clearance};
+    for (int k = 1; k <= steps; ++k) {
+      const double left = WrapAngle(goal_rad + k * a.heading_step_rad);
+      const double right = WrapAngle(goal_rad - k * a.heading_step_rad);
+      const bool left_free = is_free(left, clearance), right_free = is_free(right, clearance);
+      if (left_free && right_free) {  // the side she is already turned towards
+        const bool left_nearer = std::abs(WrapAngle(left - pose_.heading_rad)) <=
+                                 std::abs(WrapAngle(right - pose_.heading_rad));
+        return {left_nearer ? left : right, false, clearance};
+      }
+      if (left_free) return {left, false, clearance};
+      if (right_free) return {right, false, clearance};
+    }
+  }
+  return {goal_rad, true, std::min(a.min_clearance_m, a.clearance_m)};
+}
+
+double PathWalker::SpeedCapNearRobots(double heading_rad, double clearance_m) const {
+  const RobotAvoidanceParams& a = params_.robots;
+  const Vec2 p = position_m(), u = Unit(heading_rad);
+  double cap = std::numeric_limits<double>::infinity();
+  for (const Primitive* r : near_robots_) {
+    const double keep = r->radius_m + params_.body_radius_m + clearance_m;
+    if (Norm(p - r->a) < keep) {
+      if (Dot(u, p - r->a) < 0.0) return 0.0;
+      continue;
+    }
+    const double t = RayCircle(p, u, r->a, keep);
+    if (t != kNoHit) cap = std::min(cap, t / a.brake_time_s);
+  }
+  return cap;
+}
+
+namespace {
+constexpr double kProgressStepM = 0.05;
+}  // namespace
+
+void PathWalker::Step(double dt_s, const Scene* scene) {
   if (arrived_ || !(dt_s > 0.0)) {
     speed_mps_ = 0.0;
     return;
@@ -68,12 +155,59 @@ void PathWalker::Step(double dt_s) {
     if (distance > params_.corner_radius_m) break;
     target_ = (target_ + 1) % n;
   }
-  const double error = distance > 0.0 ? WrapAngle(std::atan2(to.y, to.x) - pose_.heading_rad) : 0.0;
+  const bool attentive = scene != nullptr && params_.robots.enabled;
+  // Progress towards the waypoint, in milestones of kProgressStepM (a crawl does not count).
+  bool progressed = false;
+  if (target_ != progress_target_ || distance < best_distance_m_ - kProgressStepM) {
+    progress_target_ = target_;
+    best_distance_m_ = distance;
+    progressed = true;
+  }
+  if (attentive) {
+    FindRobotsWithinReach(*scene);
+  } else {
+    near_robots_.clear();
+  }
+  const double goal = distance > 0.0 ? std::atan2(to.y, to.x) : pose_.heading_rad;
+  double heading_wanted = goal;
+  double speed_cap = std::numeric_limits<double>::infinity();
+  const bool squeezing = attentive && held_s_ > params_.robots.patience_s;
+  Steering steer{goal, false, params_.robots.clearance_m};
+  if (attentive && !near_robots_.empty()) {
+    const double look = std::clamp(distance, 0.2, params_.robots.look_ahead_m);
+    steer = SteerClearOfRobots(*scene, goal, look);
+    if (!squeezing) {
+      heading_wanted = steer.heading_rad;
+      if (steer.blocked) speed_cap = 0.0;
+    }
+  }
+  const double error = distance > 0.0 ? WrapAngle(heading_wanted - pose_.heading_rad) : 0.0;
   const double max_turn = params_.max_turn_rate_radps * dt_s;
   const double turn = std::clamp(error, -max_turn, max_turn);
   pose_.heading_rad = WrapAngle(pose_.heading_rad + turn);
   double speed = params_.speed_mps * std::max(0.0, std::cos(error - turn));
   if (last) speed = std::min(speed, distance / dt_s);
+  const double free_speed = speed;
+  if (attentive && !squeezing && !near_robots_.empty()) {
+    speed_cap = std::min(speed_cap, SpeedCapNearRobots(pose_.heading_rad, steer.clearance_m));
+  }
+  speed = std::min(speed, speed_cap);
+  if (attentive) {
+    // Held up: no free way, slowed by a robot ahead, or crawling while turned aside. The spell
+    // ends with progress towards the waypoint only, so stepping to and fro round robots that stay
+    // in her way adds up to patience_s; then she squeezes past for squeeze_s and looks again.
+    const bool held_by_robots = steer.blocked || speed < free_speed ||
+                                (speed < 0.1 * params_.speed_mps && steer.heading_rad != goal);
+    if (squeezing) {
+      held_s_ += dt_s;
+      if (held_s_ > params_.robots.patience_s + params_.robots.squeeze_s) held_s_ = 0.0;
+    } else if (progressed) {
+      held_s_ = 0.0;
+    } else if (!near_robots_.empty() && held_by_robots) {
+      held_s_ += dt_s;
+      held_total_s_ += dt_s;
+    }
+  }
   pose_.x_m += speed * dt_s * std::cos(pose_.heading_rad);
   pose_.y_m += speed * dt_s * std::sin(pose_.heading_rad);
   speed_mps_ = speed;
@@ -155,7 +289,7 @@ void RandomWalker::Step(const Scene& scene, double dt_s) {
   while (walker_.target_index() + 2 >= walker_.waypoints().size()) {
     walker_.AppendWaypoint(planner_.Next(scene, walker_.waypoints().back()));
   }
-  walker_.Step(dt_s);
+  walker_.Step(dt_s, &scene);
 }
 
 // ---- Social force --------------------------------------------------------------------------------

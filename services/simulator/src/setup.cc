@@ -158,6 +158,7 @@ SimulationSetup BuildSetupA(std::uint32_t team_count, const std::string& robot_c
     PathMotion path;
     for (Vec2 p : loop) path.waypoints_m.push_back(p + offset);
     path.walk.speed_mps = 0.5;
+    path.walk.body_radius_m = world::kPaperPersonRadiusM;
     path.walk.loop = true;
     team.person = path;
     team.robots = {RobotSetup{1, {1.5 + offset.x, 1.0, 0.0}, config},

@@ -127,7 +127,7 @@ void SimulatedWorld::StepPlants(double dt_s) {
 void SimulatedWorld::StepPeople(double dt_s) {
   for (Person& person : persons_) {
     if (person.path) {
-      person.path->Step(dt_s);
+      person.path->Step(dt_s, &scene_);
     } else {
       person.random_walk->Step(scene_, dt_s);
     }

@@ -19,12 +19,49 @@ namespace swarmcare::world {
 // max(0, cos(remaining heading error)) so it slows into sharp corners instead of orbiting the
 // waypoint, and switches to the next waypoint corner_radius_m before reaching it (corner rounding).
 // On the last waypoint (unless loop) it stops within arrival_tolerance_m without overshooting.
+//
+// An attentive walker (RobotAvoidanceParams::enabled, the default) keeps out of the robots' way, as
+// the passers-by do through the social force (paper-setups.md: people steer around robots). When a
+// robot is within look_ahead_m + clearance_m of her, each step
+// - she heads for the direction nearest her waypoint's, searched in steps of heading_step_rad up
+//   to ±max_detour_rad (of two equally near, the one needing less turning), along which for
+//   look_ahead_m (at most the way to her waypoint) she stays clearance_m clear of every robot's
+//   body where it is now (from a robot she is already closer to: she does not approach it), and
+//   clear of walls and of bodies she cannot step over (z_max > step_over_height_m) by
+//   wall_margin_m;
+// - if no direction keeps clearance_m she searches again with min_clearance_m (she passes
+//   closer rather than stand boxed in between two robots and a wall);
+// - her speed is capped at (way left before she is that clearance from a robot ahead) /
+//   brake_time_s, so she slows into the gap instead of entering it;
+// - if no direction is free she stands, turning towards her waypoint; held up by the robots (no
+//   direction free, slowed or turned aside by them, with no progress of 5 cm towards her
+//   waypoint) for patience_s, she walks on regardless (squeezes past) for squeeze_s, then looks
+//   again: the robots must make room.
+// The robots are taken where they stand; a robot driving at her closes the gap itself (the robot
+// node's Figure-6 stop is what answers that). An inattentive walker (enabled = false, or Step
+// without a scene) ignores robots: the stress case in which the person walks into her escort.
+struct RobotAvoidanceParams {
+  bool enabled = true;
+  double clearance_m = 0.45;      // body to body; Hall's "intimate" distance, above the 0.3 m target
+  double min_clearance_m = 0.35;  // what she accepts when nothing keeps clearance_m
+  double look_ahead_m = 1.0;
+  double max_detour_rad = 100.0 * std::numbers::pi / 180.0;
+  double heading_step_rad = 5.0 * std::numbers::pi / 180.0;
+  double brake_time_s = 0.5;
+  double patience_s = 30.0;  // at 5 s squeezing past was most of her contacts (README)
+  double squeeze_s = 2.0;
+  double step_over_height_m = 0.3;
+  double wall_margin_m = 0.15;  // as RandomWalkParams::margin_m: the robots follow her way
+};
+
 struct PathWalkerParams {
   double speed_mps = 0.5;              // rehabilitation pace (paper-setups.md)
   double max_turn_rate_radps = 1.5;
   double corner_radius_m = 0.15;
   double arrival_tolerance_m = 0.01;
   bool loop = false;                   // after the last waypoint go back to the first
+  double body_radius_m = 0.25;         // the walker's own disc (for keeping clear of robots)
+  RobotAvoidanceParams robots;
 };
 
 class PathWalker {
@@ -33,7 +70,9 @@ class PathWalker {
   // are no waypoints or a parameter is out of range (speed, turn rate ≤ 0, radii < 0).
   PathWalker(std::vector<Vec2> waypoints, const PathWalkerParams& params);
 
-  void Step(double dt_s);
+  // One step of dt_s. With a scene and params.robots.enabled the walker keeps clear of the robots
+  // in it (see RobotAvoidanceParams); without a scene it ignores them.
+  void Step(double dt_s, const Scene* scene = nullptr);
   void AppendWaypoint(Vec2 waypoint_m);
 
   const Pose2D& pose() const { return pose_; }
@@ -44,14 +83,40 @@ class PathWalker {
   std::size_t target_index() const { return target_; }
   const std::vector<Vec2>& waypoints() const { return waypoints_; }
   const PathWalkerParams& params() const { return params_; }
+  // Time held up by robots (no free direction, or slowed or turned aside by them), in
+  // all and in the current spell, which only progress towards her waypoint ends; squeezing past
+  // after patience_s does not count in the total.
+  double held_total_s() const { return held_total_s_; }
+  double held_s() const { return held_s_; }
 
  private:
+  struct Steering {
+    double heading_rad = 0.0;
+    bool blocked = false;
+    double clearance_m = 0.0;  // the clearance the heading keeps (clearance_m or min_clearance_m)
+  };
+  // near_robots_ := the robots within look_ahead_m + clearance_m.
+  void FindRobotsWithinReach(const Scene& scene);
+  // The straight way from → to keeps clearance_m from the robots within reach (from one she is
+  // already closer to: does not approach it) and does not approach a wall or a body she cannot
+  // step over closer than wall_margin_m.
+  bool WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clearance_m) const;
+  // The heading to walk (RobotAvoidanceParams).
+  Steering SteerClearOfRobots(const Scene& scene, double goal_rad, double look_m) const;
+  // The speed cap along `heading_rad` that keeps `clearance_m` from the robots within reach.
+  double SpeedCapNearRobots(double heading_rad, double clearance_m) const;
+
   std::vector<Vec2> waypoints_;
   PathWalkerParams params_;
   Pose2D pose_;
   double speed_mps_ = 0.0;
   std::size_t target_ = 0;
   bool arrived_ = false;
+  double held_s_ = 0.0;
+  double held_total_s_ = 0.0;
+  std::size_t progress_target_ = static_cast<std::size_t>(-1);
+  double best_distance_m_ = 0.0;  // nearest she has come to the target waypoint
+  std::vector<const Primitive*> near_robots_;  // scratch, reused
 };
 
 // ---- Random walk -------------------------------------------------------------------------------
@@ -84,7 +149,6 @@ class RandomWalkPlanner {
   Vec2 Next(const Scene& scene, Vec2 from);
   // `count` successive waypoints after `start` (start itself not included).
   std::vector<Vec2> Waypoints(const Scene& scene, Vec2 start, int count);
-
   bool IsPositionClear(const Scene& scene, Vec2 position_m) const;
   bool IsSegmentClear(const Scene& scene, Vec2 from_m, Vec2 to_m) const;
   const RandomWalkParams& params() const { return params_; }
