@@ -259,9 +259,13 @@ TEST(Scenario, SetupDrivesTheWorldModels) {
   LoadedScenario inattentive = BuiltIn("f");
   inattentive.scenario.mutable_person()->set_inattentive(true);
   inattentive.scenario.mutable_person()->set_robot_clearance_m(0.6);
+  inattentive.scenario.mutable_person()->set_radius_m(0.3);
+  inattentive.scenario.mutable_person()->set_step_over_height_m(0.2);
   const SimulationSetup f_inattentive = ToSimulationSetup(inattentive);
   EXPECT_FALSE(f_inattentive.person.walk.robots.enabled);
   EXPECT_DOUBLE_EQ(f_inattentive.person.walk.robots.clearance_m, 0.6);
+  EXPECT_DOUBLE_EQ(f_inattentive.person.walk.body_radius_m, 0.3);
+  EXPECT_DOUBLE_EQ(f_inattentive.person.walk.robots.step_over_height_m, 0.2);
 
   // Passers-by become social-force agents; sensors take the robot configuration's layout.
   const SimulationSetup h = ToSimulationSetup(BuiltIn("h"));

@@ -592,6 +592,14 @@ TEST(PathWalker, AttentiveWalksRoundARobotOnHerPathInattentiveWalksIntoIt) {
   }
   EXPECT_TRUE(inattentive.arrived());
   EXPECT_LT(min_inattentive, -0.3);  // straight through the robot
+  // ... exactly as a walker stepped without a scene (the walk before robot avoidance existed).
+  PathWalker blind({{0, 0}, {6, 0}}, params), no_scene({{0, 0}, {6, 0}}, params);
+  for (int i = 0; i < 1500; ++i) {
+    blind.Step(0.01, &scene);
+    no_scene.Step(0.01);
+    ASSERT_EQ(blind.position_m().x, no_scene.position_m().x) << "step " << i;
+    ASSERT_EQ(blind.pose().heading_rad, no_scene.pose().heading_rad) << "step " << i;
+  }
 }
 
 TEST(PathWalker, FarFromRobotsAttentiveWalksExactlyAsWithoutAScene) {
@@ -609,8 +617,8 @@ TEST(PathWalker, FarFromRobotsAttentiveWalksExactlyAsWithoutAScene) {
 
 TEST(PathWalker, BoxedInSheKeepsClearThenSqueezesPastAfterHerPatience) {
   // A corridor 1.1 m wide (walls at y = ±0.55) with a robot in its middle: no way round at
-  // either clearance. She keeps min_clearance_m (stepping to and fro looking for a way) until
-  // patience_s of being held up, then walks on regardless.
+  // either clearance. She walks up to min_clearance_m from it and stands there until patience_s
+  // of being held up, then walks on regardless.
   Scene scene;
   scene.AddWall({-5, -0.55}, {15, -0.55}, 2.5);
   scene.AddWall({-5, 0.55}, {15, 0.55}, 2.5);
@@ -632,6 +640,7 @@ TEST(PathWalker, BoxedInSheKeepsClearThenSqueezesPastAfterHerPatience) {
   EXPECT_TRUE(squeezed);
   EXPECT_GE(min_before_squeezing, params.robots.min_clearance_m - 1e-3);
   EXPECT_LT(max_x_before_squeezing, 3.0 - 0.45 - params.robots.min_clearance_m + 1e-3);
+  EXPECT_GT(max_x_before_squeezing, 3.0 - 0.45 - params.robots.min_clearance_m - 0.05);
   EXPECT_GE(walker.held_total_s(), params.robots.patience_s);
   EXPECT_TRUE(walker.arrived());  // squeezed past (through the robot: it would have to move)
   EXPECT_LT(steps * 0.01, 30.0);

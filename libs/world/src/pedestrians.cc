@@ -15,6 +15,8 @@ void Require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("swarmcare::world pedestrians: " + what);
 }
 Vec2 Unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
+constexpr double kMinLookM = 0.2;       // the shortest way ahead a walker checks for robots
+constexpr double kProgressStepM = 0.05;  // progress towards a waypoint, in these milestones
 }  // namespace
 
 // ---- PathWalker ----------------------------------------------------------------------------------
@@ -31,8 +33,9 @@ PathWalker::PathWalker(std::vector<Vec2> waypoints, const PathWalkerParams& para
   Require(a.clearance_m >= 0.0 && a.min_clearance_m >= 0.0 && a.look_ahead_m > 0.0 && a.brake_time_s > 0.0 &&
               a.patience_s >= 0.0 && a.squeeze_s > 0.0 && a.wall_margin_m >= 0.0,
           "PathWalker robot avoidance: clearance, margin, patience ≥ 0; look-ahead, brake time > 0");
-  Require(a.heading_step_rad > 0.0 && a.max_detour_rad >= 0.0 && a.max_detour_rad <= std::numbers::pi,
-          "PathWalker robot avoidance: heading step > 0, max detour in [0, π]");
+  Require(a.look_ahead_m >= kMinLookM, "PathWalker robot avoidance: look-ahead ≥ 0.2 m");
+  Require(a.heading_step_rad >= 1e-3 && a.max_detour_rad >= 0.0 && a.max_detour_rad <= std::numbers::pi,
+          "PathWalker robot avoidance: heading step ≥ 1 mrad, max detour in [0, π]");
   pose_.x_m = waypoints_[0].x;
   pose_.y_m = waypoints_[0].y;
   target_ = waypoints_.size() > 1 ? 1 : 0;
@@ -62,7 +65,8 @@ void PathWalker::FindRobotsWithinReach(const Scene& scene) {
   }
 }
 
-bool PathWalker::WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clearance_m) const {
+bool PathWalker::WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clearance_m,
+                            bool check_static) const {
   const RobotAvoidanceParams& a = params_.robots;
   for (const Primitive* r : near_robots_) {
     const double keep = r->radius_m + params_.body_radius_m + clearance_m;
@@ -72,6 +76,7 @@ bool PathWalker::WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clear
       return false;
     }
   }
+  if (!check_static) return true;
   const double body_keep = params_.body_radius_m + a.wall_margin_m;
   for (const Primitive& q : scene.primitives()) {
     if (q.shape == ShapeType::kCircle) continue;
@@ -89,8 +94,10 @@ PathWalker::Steering PathWalker::SteerClearOfRobots(const Scene& scene, double g
                                                     double look_m) const {
   const RobotAvoidanceParams& a = params_.robots;
   const Vec2 p = position_m();
+  // Her planned way is clear of walls and tables by construction: only the robots can block it.
+  // A way aside must keep clear of those too.
   auto is_free = [&](double heading, double clearance) {
-    return WayIsClear(scene, p, p + look_m * Unit(heading), clearance);
+    return WayIsClear(scene, p, p + look_m * Unit(heading), clearance, heading != goal_rad);
   };
   const int steps = static_cast<int>(std::floor(a.max_detour_rad / a.heading_step_rad));
   for (const double clearance : {a.clearance_m, std::min(a.min_clearance_m, a.clearance_m)}) {
@@ -126,10 +133,6 @@ double PathWalker::SpeedCapNearRobots(double heading_rad, double clearance_m) co
   }
   return cap;
 }
-
-namespace {
-constexpr double kProgressStepM = 0.05;
-}  // namespace
 
 void PathWalker::Step(double dt_s, const Scene* scene) {
   if (arrived_ || !(dt_s > 0.0)) {
@@ -174,12 +177,9 @@ void PathWalker::Step(double dt_s, const Scene* scene) {
   const bool squeezing = attentive && held_s_ > params_.robots.patience_s;
   Steering steer{goal, false, params_.robots.clearance_m};
   if (attentive && !near_robots_.empty()) {
-    const double look = std::clamp(distance, 0.2, params_.robots.look_ahead_m);
+    const double look = std::clamp(distance, kMinLookM, params_.robots.look_ahead_m);
     steer = SteerClearOfRobots(*scene, goal, look);
-    if (!squeezing) {
-      heading_wanted = steer.heading_rad;
-      if (steer.blocked) speed_cap = 0.0;
-    }
+    if (!squeezing) heading_wanted = steer.heading_rad;  // blocked: the goal, capped below
   }
   const double error = distance > 0.0 ? WrapAngle(heading_wanted - pose_.heading_rad) : 0.0;
   const double max_turn = params_.max_turn_rate_radps * dt_s;

@@ -25,30 +25,33 @@ namespace swarmcare::world {
 // robot is within look_ahead_m + clearance_m of her, each step
 // - she heads for the direction nearest her waypoint's, searched in steps of heading_step_rad up
 //   to ±max_detour_rad (of two equally near, the one needing less turning), along which for
-//   look_ahead_m (at most the way to her waypoint) she stays clearance_m clear of every robot's
-//   body where it is now (from a robot she is already closer to: she does not approach it), and
-//   clear of walls and of bodies she cannot step over (z_max > step_over_height_m) by
-//   wall_margin_m;
+//   look_ahead_m (less on the last metres to her waypoint, at least 0.2 m) she stays clearance_m
+//   clear of every robot's body where it is now (from a robot she is already closer to: she does
+//   not approach it); a direction other than her waypoint's must also keep wall_margin_m from
+//   walls and from bodies she cannot step over (z_max > step_over_height_m); her planned way is
+//   clear of those by construction;
 // - if no direction keeps clearance_m she searches again with min_clearance_m (she passes
 //   closer rather than stand boxed in between two robots and a wall);
 // - her speed is capped at (way left before she is that clearance from a robot ahead) /
 //   brake_time_s, so she slows into the gap instead of entering it;
-// - if no direction is free she stands, turning towards her waypoint; held up by the robots (no
-//   direction free, slowed or turned aside by them, with no progress of 5 cm towards her
-//   waypoint) for patience_s, she walks on regardless (squeezes past) for squeeze_s, then looks
-//   again: the robots must make room.
-// The robots are taken where they stand; a robot driving at her closes the gap itself (the robot
-// node's Figure-6 stop is what answers that). An inattentive walker (enabled = false, or Step
-// without a scene) ignores robots: the stress case in which the person walks into her escort.
+// - if no direction is free she keeps to her waypoint's, walking up to min_clearance_m from the
+//   robot in her way and standing there; held up by the robots (no direction free, slowed by one
+//   ahead, or crawling below a tenth of her speed while turned aside, with no progress of 5 cm
+//   towards her waypoint) for patience_s, she walks on regardless (squeezes past) for squeeze_s,
+//   then looks again: the robots must make room.
+// Only robots count: passers-by steer round her themselves (SocialForceModel). The robots are
+// taken where they stand; a robot driving at her closes the gap itself (the robot node's
+// Figure-6 stop is what answers that). An inattentive walker (enabled = false, or Step without a
+// scene) ignores robots: the stress case in which the person walks into her escort.
 struct RobotAvoidanceParams {
   bool enabled = true;
-  double clearance_m = 0.45;      // body to body; Hall's "intimate" distance, above the 0.3 m target
+  double clearance_m = 0.45;      // body to body: out of Hall's intimate zone (≤ 0.45 m)
   double min_clearance_m = 0.35;  // what she accepts when nothing keeps clearance_m
   double look_ahead_m = 1.0;
   double max_detour_rad = 100.0 * std::numbers::pi / 180.0;
   double heading_step_rad = 5.0 * std::numbers::pi / 180.0;
   double brake_time_s = 0.5;
-  double patience_s = 30.0;  // at 5 s squeezing past was most of her contacts (README)
+  double patience_s = 30.0;  // 5 s: squeezing past made most of her contacts (README)
   double squeeze_s = 2.0;
   double step_over_height_m = 0.3;
   double wall_margin_m = 0.15;  // as RandomWalkParams::margin_m: the robots follow her way
@@ -83,9 +86,9 @@ class PathWalker {
   std::size_t target_index() const { return target_; }
   const std::vector<Vec2>& waypoints() const { return waypoints_; }
   const PathWalkerParams& params() const { return params_; }
-  // Time held up by robots (no free direction, or slowed or turned aside by them), in
-  // all and in the current spell, which only progress towards her waypoint ends; squeezing past
-  // after patience_s does not count in the total.
+  // Time held up by robots (see RobotAvoidanceParams), in all and in the current spell, which
+  // progress towards her waypoint ends, or the end of a squeeze (squeeze time does not count in
+  // the total).
   double held_total_s() const { return held_total_s_; }
   double held_s() const { return held_s_; }
 
@@ -98,9 +101,10 @@ class PathWalker {
   // near_robots_ := the robots within look_ahead_m + clearance_m.
   void FindRobotsWithinReach(const Scene& scene);
   // The straight way from → to keeps clearance_m from the robots within reach (from one she is
-  // already closer to: does not approach it) and does not approach a wall or a body she cannot
-  // step over closer than wall_margin_m.
-  bool WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clearance_m) const;
+  // already closer to: does not approach it) and, with check_static, does not approach a wall or
+  // a body she cannot step over closer than wall_margin_m.
+  bool WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clearance_m,
+                  bool check_static) const;
   // The heading to walk (RobotAvoidanceParams).
   Steering SteerClearOfRobots(const Scene& scene, double goal_rad, double look_m) const;
   // The speed cap along `heading_rad` that keeps `clearance_m` from the robots within reach.
@@ -116,7 +120,7 @@ class PathWalker {
   double held_total_s_ = 0.0;
   std::size_t progress_target_ = static_cast<std::size_t>(-1);
   double best_distance_m_ = 0.0;  // nearest she has come to the target waypoint
-  std::vector<const Primitive*> near_robots_;  // scratch, reused
+  std::vector<const Primitive*> near_robots_;  // scratch of Step (valid only inside it)
 };
 
 // ---- Random walk -------------------------------------------------------------------------------
@@ -160,7 +164,8 @@ class RandomWalkPlanner {
   Vec2 pending_;
 };
 
-// A person on an endless random walk: a PathWalker kept two waypoints ahead by a planner.
+// A person on an endless random walk: a PathWalker kept two waypoints ahead by a planner (an
+// attentive one: Step passes the scene on).
 class RandomWalker {
  public:
   RandomWalker(const Scene& scene, Vec2 start_m, const PathWalkerParams& walk,
