@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -617,13 +618,14 @@ TEST(PathWalker, FarFromRobotsAttentiveWalksExactlyAsWithoutAScene) {
 
 TEST(PathWalker, BoxedInSheKeepsClearThenSqueezesPastAfterHerPatience) {
   // A corridor 1.1 m wide (walls at y = ±0.55) with a robot in its middle: no way round at
-  // either clearance. She walks up to min_clearance_m from it and stands there until patience_s
-  // of being held up, then walks on regardless.
+  // either clearance. She stands (short of the robot) until patience_s of being held up, then
+  // walks on regardless. (By default her patience never ends.)
   Scene scene;
   scene.AddWall({-5, -0.55}, {15, -0.55}, 2.5);
   scene.AddWall({-5, 0.55}, {15, 0.55}, 2.5);
   scene.AddCylinder(BodyKind::kRobot, {3, 0}, 0.2, 0.4);
   PathWalkerParams params;
+  EXPECT_EQ(params.robots.patience_s, std::numeric_limits<double>::infinity());
   params.robots.patience_s = 4.0;
   PathWalker walker({{0, 0}, {6, 0}}, params);
   double min_before_squeezing = 1e9, max_x_before_squeezing = 0.0;
@@ -639,8 +641,9 @@ TEST(PathWalker, BoxedInSheKeepsClearThenSqueezesPastAfterHerPatience) {
   }
   EXPECT_TRUE(squeezed);
   EXPECT_GE(min_before_squeezing, params.robots.min_clearance_m - 1e-3);
+  // She stopped where no direction was free any more: 1 m of look-ahead short of min clearance.
   EXPECT_LT(max_x_before_squeezing, 3.0 - 0.45 - params.robots.min_clearance_m + 1e-3);
-  EXPECT_GT(max_x_before_squeezing, 3.0 - 0.45 - params.robots.min_clearance_m - 0.05);
+  EXPECT_GT(max_x_before_squeezing, 3.0 - 0.45 - params.robots.min_clearance_m - 1.1);
   EXPECT_GE(walker.held_total_s(), params.robots.patience_s);
   EXPECT_TRUE(walker.arrived());  // squeezed past (through the robot: it would have to move)
   EXPECT_LT(steps * 0.01, 30.0);

@@ -179,7 +179,10 @@ void PathWalker::Step(double dt_s, const Scene* scene) {
   if (attentive && !near_robots_.empty()) {
     const double look = std::clamp(distance, kMinLookM, params_.robots.look_ahead_m);
     steer = SteerClearOfRobots(*scene, goal, look);
-    if (!squeezing) heading_wanted = steer.heading_rad;  // blocked: the goal, capped below
+    if (!squeezing) {
+      heading_wanted = steer.heading_rad;
+      if (steer.blocked) speed_cap = 0.0;  // she stands where she is
+    }
   }
   const double error = distance > 0.0 ? WrapAngle(heading_wanted - pose_.heading_rad) : 0.0;
   const double max_turn = params_.max_turn_rate_radps * dt_s;

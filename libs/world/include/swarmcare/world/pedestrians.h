@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -34,11 +35,12 @@ namespace swarmcare::world {
 //   closer rather than stand boxed in between two robots and a wall);
 // - her speed is capped at (way left before she is that clearance from a robot ahead) /
 //   brake_time_s, so she slows into the gap instead of entering it;
-// - if no direction is free she keeps to her waypoint's, walking up to min_clearance_m from the
-//   robot in her way and standing there; held up by the robots (no direction free, slowed by one
-//   ahead, or crawling below a tenth of her speed while turned aside, with no progress of 5 cm
-//   towards her waypoint) for patience_s, she walks on regardless (squeezes past) for squeeze_s,
-//   then looks again: the robots must make room.
+// - if no direction is free she stands where she is (a person does not walk up to a robot that
+//   blocks her way), turning towards her waypoint, until one is: the robots must make room. With
+//   a finite patience_s, held up by the robots (no direction free, slowed by one ahead, or
+//   crawling below a tenth of her speed while turned aside, with no progress of 5 cm towards her
+//   waypoint) for that long, she walks on regardless (squeezes past) for squeeze_s, then looks
+//   again.
 // Only robots count: passers-by steer round her themselves (SocialForceModel). The robots are
 // taken where they stand; a robot driving at her closes the gap itself (the robot node's
 // Figure-6 stop is what answers that). An inattentive walker (enabled = false, or Step without a
@@ -51,7 +53,9 @@ struct RobotAvoidanceParams {
   double max_detour_rad = 100.0 * std::numbers::pi / 180.0;
   double heading_step_rad = 5.0 * std::numbers::pi / 180.0;
   double brake_time_s = 0.5;
-  double patience_s = 30.0;  // 5 s: squeezing past made most of her contacts (README)
+  // Never, by default: at 5 s squeezing past made most of her contacts (README, "The
+  // rehabilitee and her escort"), and a contact with her should be the robots' doing.
+  double patience_s = std::numeric_limits<double>::infinity();
   double squeeze_s = 2.0;
   double step_over_height_m = 0.3;
   double wall_margin_m = 0.15;  // as RandomWalkParams::margin_m: the robots follow her way
