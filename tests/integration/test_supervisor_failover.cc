@@ -568,7 +568,10 @@ TEST(SupervisorFailover, RobotsWaitForTheSupervisorAndARestartedRobotRejoins) {
   const auto statuses = h.monitor.statuses();
   const auto arrivals = h.monitor.assignments();
   ASSERT_FALSE(arrivals.empty());
-  const Clock::time_point first_assignment = arrivals.front().at;
+  // A robot may receive the first assignment (and report following) a little before this
+  // monitor does: the two are separate readers. Statuses up to 0.5 s before the monitor's first
+  // assignment are surely from before the supervisor's (it starts 5 s after launch).
+  const Clock::time_point first_assignment = arrivals.front().at - 500ms;
   // (Before the simulator's first encoder sample the reason is a stale pose, after it no role.)
   int waiting = 0;
   for (const auto& s : statuses)
