@@ -57,6 +57,18 @@ TEST(Metrics, FollowingErrorMeanIsTimeWeightedAndMaxIsTheLargest) {
   EXPECT_NEAR(ComputeMetrics(partial, Empty()).robots[0].mean_following_error_m, 0.5, 1e-12);
 }
 
+TEST(Metrics, RehabiliteeStandstillIsTheTotalAndTheLongestSpell) {
+  // 40 samples at 0.05 s: she walks, stands for samples 5-14 (0.5 s), walks, stands for 20-34
+  // (0.75 s), walks. A speed at the stop threshold counts as standing.
+  const Recording rec = Make(40, 1, 0, [](int k, double, Sample& s) {
+    const bool standing = (k >= 5 && k < 15) || (k >= 20 && k < 35);
+    s.person_velocity_mps = standing ? Vec2{0.02, 0.0} : Vec2{0.0, 0.5};
+  });
+  const RunMetrics m = ComputeMetrics(rec, Empty());
+  EXPECT_NEAR(m.person_standstill_s, 25 * kDt, 1e-12);
+  EXPECT_NEAR(m.person_longest_standstill_s, 15 * kDt, 1e-12);
+}
+
 TEST(Metrics, ClearancesToWallsTableLegsPeopleAndRobots) {
   // Sketch (metres): wall y = 0; robot 0 at (1, 1) r 0.2; person at (3, 1) r 0.25; passer-by at
   // (1, 2) r 0.25; robot 1 at (1, 1.5). A dining table (1.2 × 0.6, top 0.70–0.75) is centred on
@@ -372,6 +384,7 @@ TEST(Batch, SummaryCountsRatesAndRanksTheWorstSeeds) {
   EXPECT_DOUBLE_EQ(s.collision_free_rate, 0.75);
   EXPECT_EQ(s.passed_runs, 2);
   EXPECT_EQ(s.runs_with_passer_by_contacts, 1);
+  EXPECT_EQ(s.runs_with_long_person_standstill, 0);
   EXPECT_DOUBLE_EQ(s.min_clearance_to_person_m.min, 0.2);
   EXPECT_DOUBLE_EQ(s.min_clearance_to_person_m.p50, 0.45);
   ASSERT_EQ(s.worst_seeds.size(), 3u);
@@ -385,6 +398,12 @@ TEST(Batch, SummaryCountsRatesAndRanksTheWorstSeeds) {
   EXPECT_EQ(again.worst_seeds[2].seed, s.worst_seeds[2].seed);
   EXPECT_DOUBLE_EQ(again.ripple_rms_m.mean, s.ripple_rms_m.mean);
   EXPECT_THROW(Summarize(std::vector<std::uint64_t>{1}, runs), std::invalid_argument);
+  // A run in which she stood still longer than kLongStandstillS is counted.
+  std::vector<RunMetrics> boxed_in = runs;
+  boxed_in[2].person_longest_standstill_s = kLongStandstillS + 2.0;
+  const BatchSummary b = Summarize(seeds, boxed_in, 3);
+  EXPECT_EQ(b.runs_with_long_person_standstill, 1);
+  EXPECT_DOUBLE_EQ(b.person_longest_standstill_s.max, kLongStandstillS + 2.0);
 }
 
 }  // namespace

@@ -169,6 +169,8 @@ TEST(Report, JsonRoundTrips) {
   contact.cause = metrics::CollisionCause::kPasserByWalkedIntoStoppedRobot;
   run.metrics.collisions.push_back(contact);
   run.metrics.protective_stops.push_back({0, 1, 4.0, true, 0.35, 1.2, true});
+  run.metrics.person_standstill_s = 7.5;
+  run.metrics.person_longest_standstill_s = 4.25;
   const nlohmann::json json = ToJson(run.metrics);
   const metrics::RunMetrics back = RunMetricsFromJson(nlohmann::json::parse(json.dump()));
   EXPECT_EQ(ToJson(back), json);
@@ -178,6 +180,7 @@ TEST(Report, JsonRoundTrips) {
   EXPECT_DOUBLE_EQ(back.robots[1].mean_following_error_m, run.metrics.robots[1].mean_following_error_m);
   EXPECT_EQ(back.collisions[0].cause, metrics::CollisionCause::kPasserByWalkedIntoStoppedRobot);
   EXPECT_DOUBLE_EQ(back.protective_stops.back().reaction_time_s, 0.35);
+  EXPECT_DOUBLE_EQ(back.person_longest_standstill_s, 4.25);
   EXPECT_EQ(back.criteria.size(), run.metrics.criteria.size());
   // No passers-by: the clearance to them is +inf, written as null and read back as +inf.
   SyntheticRun alone = Synthetic("a", 5.0);

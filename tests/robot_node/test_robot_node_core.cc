@@ -215,6 +215,57 @@ TEST(RobotNode, StopsWhileAPasserByApproachesInsideTheAllowedDistance) {
   EXPECT_GT(sim.Speed(), 0.2);
 }
 
+// The rehabilitee stands 0.25 m in front of the stopped leader (inside the allowed 0.35 m): she
+// waits for it, it for her. After make_room_after_s it turns away on the spot and drives off,
+// never closing in on her, then follows again from outside the allowed distance.
+double GapToStandingPerson(const Simulator& sim, Vec2 person) {
+  return std::hypot(person.x - sim.plant.x_m, person.y - sim.plant.y_m) - 0.2 - 0.25;
+}
+
+TEST(RobotNode, LeaderMakesRoomForTheRehabiliteeStandingInItsWay) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  const Vec2 person{0.7, 1.0};
+  sim.person = [&](std::int64_t) { return person; };
+  RobotNodeCore node(bus, s);
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 100));
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kPersonTooClose);
+  const double start_gap = GapToStandingPerson(sim, person);
+  ASSERT_LT(start_gap, s.allowed_person_distance_m);
+  double min_gap = start_gap;
+  int first_move_tick = -1;
+  for (std::uint64_t k = 101; k <= 1500; ++k) {
+    ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, k, k));
+    min_gap = std::min(min_gap, GapToStandingPerson(sim, person));
+    if (first_move_tick < 0 && node.status().make_room_manoeuvres > 0) first_move_tick = static_cast<int>(k);
+  }
+  EXPECT_EQ(node.status().make_room_manoeuvres, 1u);
+  // It waited make_room_after_s (from its first stopped step) before moving.
+  EXPECT_NEAR(first_move_tick * 0.01, s.make_room_after_s, 0.1);
+  EXPECT_GE(min_gap, start_gap - 0.01);  // turning on the spot and driving away: never closer
+  // Then it followed again: at its following distance (1 m on the line of sight), outside the
+  // allowed distance, no longer stopped.
+  const double gap = GapToStandingPerson(sim, person);
+  EXPECT_GT(gap, s.allowed_person_distance_m + 0.1);
+  EXPECT_NEAR(gap + 0.45, s.controller.following.following_distance_m, 0.15);
+  EXPECT_NE(node.status().mode, msgs::RobotMode::kStopped);
+}
+
+TEST(RobotNode, WithoutMakingRoomTheLeaderStaysStoppedForTheStandingRehabilitee) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings();
+  s.make_room_after_s = 0.0;
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  const Vec2 person{0.7, 1.0};
+  sim.person = [&](std::int64_t) { return person; };
+  RobotNodeCore node(bus, s);
+  ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 1500));
+  EXPECT_EQ(node.status().make_room_manoeuvres, 0u);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kPersonTooClose);
+  EXPECT_NEAR(sim.plant.x_m, 0.0, 0.01);
+}
+
 TEST(RobotNode, GarbageIsDroppedAndCountedWhileTheRobotKeepsWorking) {
   transport::InProcessBus bus;
   const NodeSettings s = Settings();

@@ -649,6 +649,38 @@ TEST(PathWalker, BoxedInSheKeepsClearThenSqueezesPastAfterHerPatience) {
   EXPECT_LT(steps * 0.01, 30.0);
 }
 
+TEST(PathWalker, InsideHerMinimumClearanceSheEdgesPastAStoppedRobot) {
+  // A robot stopped 0.31 m from her (inside min_clearance_m: she may only move away from it) on
+  // the left of her way, a wall 0.75 m to her right: every metre-long way aside comes within the
+  // wall margin. Half a metre at the edge clearance (0.30 m, the escort's target) gets her past.
+  Scene scene;
+  scene.AddWall({-5, -0.75}, {15, -0.75}, 2.5);
+  scene.AddCylinder(BodyKind::kRobot, {0.38, 0.658}, 0.2, 0.4);
+  PathWalkerParams params;
+  PathWalker walker({{0, 0}, {3, 0}}, params);
+  const double start = RobotClearance(scene, walker);
+  ASSERT_GT(start, params.robots.edge_clearance_m);
+  ASSERT_LT(start, params.robots.min_clearance_m);
+  double min_clearance = start, min_wall_clearance = 1e9;
+  for (int i = 0; i < 2000 && !walker.arrived(); ++i) {
+    walker.Step(0.01, &scene);
+    min_clearance = std::min(min_clearance, RobotClearance(scene, walker));
+    min_wall_clearance = std::min(min_wall_clearance, walker.position_m().y + 0.75 - params.body_radius_m);
+  }
+  EXPECT_TRUE(walker.arrived());
+  EXPECT_GE(min_clearance, params.robots.edge_clearance_m - 1e-3);
+  EXPECT_GT(min_wall_clearance, 0.05);
+
+  // Without the edge tier (its clearance and look-ahead those of the tier before) she stands and
+  // waits for the robot.
+  params.robots.edge_clearance_m = params.robots.min_clearance_m;
+  params.robots.edge_look_ahead_m = params.robots.look_ahead_m;
+  PathWalker waiting({{0, 0}, {3, 0}}, params);
+  for (int i = 0; i < 2000; ++i) waiting.Step(0.01, &scene);
+  EXPECT_FALSE(waiting.arrived());
+  EXPECT_LT(Norm(waiting.position_m()), 0.05);
+}
+
 TEST(PathWalker, RejectsBadRobotAvoidanceParameters) {
   PathWalkerParams params;
   params.robots.look_ahead_m = 0.0;
@@ -661,6 +693,12 @@ TEST(PathWalker, RejectsBadRobotAvoidanceParameters) {
   EXPECT_THROW(PathWalker({{0, 0}, {1, 0}}, params), std::invalid_argument);
   params = PathWalkerParams{};
   params.body_radius_m = 0.0;
+  EXPECT_THROW(PathWalker({{0, 0}, {1, 0}}, params), std::invalid_argument);
+  params = PathWalkerParams{};
+  params.robots.edge_look_ahead_m = 0.1;
+  EXPECT_THROW(PathWalker({{0, 0}, {1, 0}}, params), std::invalid_argument);
+  params = PathWalkerParams{};
+  params.robots.edge_clearance_m = -0.01;
   EXPECT_THROW(PathWalker({{0, 0}, {1, 0}}, params), std::invalid_argument);
 }
 

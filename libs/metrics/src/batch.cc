@@ -35,7 +35,7 @@ BatchSummary Summarize(std::span<const std::uint64_t> seeds, std::span<const Run
     throw std::invalid_argument("Summarize: need one seed per run and at least one run");
   BatchSummary s;
   s.runs = static_cast<int>(runs.size());
-  std::vector<double> mean_error, max_error, person, people, ripple;
+  std::vector<double> mean_error, max_error, person, people, ripple, standstill;
   struct Ranked {
     int collisions;
     bool failed;
@@ -55,6 +55,8 @@ BatchSummary Summarize(std::span<const std::uint64_t> seeds, std::span<const Run
     person.push_back(run.MinClearanceToPerson());
     people.push_back(run.MinClearanceToPeople());
     ripple.push_back(run.WorstRipple());
+    standstill.push_back(run.person_longest_standstill_s);
+    if (run.person_longest_standstill_s > kLongStandstillS) ++s.runs_with_long_person_standstill;
     s.worst_protective_stop_reaction_s = std::max(s.worst_protective_stop_reaction_s, run.WorstProtectiveStopReaction());
     std::string reason;
     if (collisions > 0) reason = std::to_string(collisions) + " robot-caused collision(s)";
@@ -69,6 +71,7 @@ BatchSummary Summarize(std::span<const std::uint64_t> seeds, std::span<const Run
   s.min_clearance_to_person_m = Distribute(person);
   s.min_clearance_to_people_m = Distribute(people);
   s.ripple_rms_m = Distribute(ripple);
+  s.person_longest_standstill_s = Distribute(standstill);
   std::sort(ranked.begin(), ranked.end(), [](const Ranked& a, const Ranked& b) {
     return std::make_tuple(-a.collisions, !a.failed, a.clearance, a.seed) <
            std::make_tuple(-b.collisions, !b.failed, b.clearance, b.seed);

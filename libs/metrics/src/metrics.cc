@@ -427,6 +427,18 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
   }
   out.team.formation_health = total_time > 0.0 ? healthy_time / total_time : 0.0;
 
+  // The rehabilitee's standstill.
+  double spell_s = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (Norm(samples[k].person_velocity_mps) <= options.stop_speed_mps) {
+      spell_s += weight[k];
+      out.person_standstill_s += weight[k];
+      out.person_longest_standstill_s = std::max(out.person_longest_standstill_s, spell_s);
+    } else {
+      spell_s = 0.0;
+    }
+  }
+
   for (int r = 0; r < robot_count; ++r) {
     const std::size_t ri = static_cast<std::size_t>(r);
     RobotMetrics& m = out.robots[ri];

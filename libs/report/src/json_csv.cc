@@ -101,6 +101,8 @@ json ToJson(const metrics::RunMetrics& run) {
           {"team", {{"formation_health", run.team.formation_health}, {"unhealthy_intervals", intervals}}},
           {"collisions", collisions},
           {"protective_stops", stops},
+          {"person_standstill_s", run.person_standstill_s},
+          {"person_longest_standstill_s", run.person_longest_standstill_s},
           {"criteria", criteria}};
 }
 
@@ -138,6 +140,8 @@ metrics::RunMetrics RunMetricsFromJson(const json& j) {
     e.left = s.at("left").get<bool>();
     run.protective_stops.push_back(e);
   }
+  run.person_standstill_s = j.at("person_standstill_s").get<double>();
+  run.person_longest_standstill_s = j.at("person_longest_standstill_s").get<double>();
   for (const json& c : j.at("criteria"))
     run.criteria.push_back({c.at("name").get<std::string>(), c.at("limit").get<double>(),
                             NumberOf(c.at("measured")), c.at("passed").get<bool>()});
@@ -164,6 +168,8 @@ json ToJson(const metrics::BatchSummary& s) {
           {"min_clearance_to_person_m", dist(s.min_clearance_to_person_m)},
           {"min_clearance_to_people_m", dist(s.min_clearance_to_people_m)},
           {"ripple_rms_m", dist(s.ripple_rms_m)},
+          {"person_longest_standstill_s", dist(s.person_longest_standstill_s)},
+          {"runs_with_person_standstill_over_10_s", s.runs_with_long_person_standstill},
           {"worst_protective_stop_reaction_s", s.worst_protective_stop_reaction_s},
           {"worst_seeds", worst}};
 }

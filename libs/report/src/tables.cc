@@ -69,6 +69,8 @@ std::string FormatRunTable(const metrics::RunMetrics& run) {
          std::to_string(run.collisions.size()) + " contact event(s), " +
          std::to_string(run.protective_stops.size()) + " protective-stop event(s), worst reaction " +
          Fixed(run.WorstProtectiveStopReaction(), 2) + " s\n";
+  out += "rehabilitee stood still: " + Fixed(run.person_standstill_s, 1) + " s in all, longest " +
+         Fixed(run.person_longest_standstill_s, 1) + " s\n";
   for (const metrics::CriterionResult& c : run.criteria)
     out += "  " + std::string(c.passed ? "ok   " : "FAIL ") + c.name + ": measured " + Fixed(c.measured) +
            ", limit " + Fixed(c.limit) + "\n";
@@ -103,7 +105,10 @@ std::string FormatBatchSummary(const std::string& family, const metrics::BatchSu
                {row("mean_following_error_m", s.worst_mean_following_error_m),
                 row("max_following_error_m", s.max_following_error_m),
                 row("min_clearance_person_m", s.min_clearance_to_person_m),
-                row("min_clearance_people_m", s.min_clearance_to_people_m), row("ripple_rms_m", s.ripple_rms_m)});
+                row("min_clearance_people_m", s.min_clearance_to_people_m), row("ripple_rms_m", s.ripple_rms_m),
+                row("person_longest_standstill_s", s.person_longest_standstill_s)});
+  out += "runs in which the rehabilitee stood still for more than " + Fixed(metrics::kLongStandstillS, 0) +
+         " s on end: " + std::to_string(s.runs_with_long_person_standstill) + "/" + std::to_string(s.runs) + "\n";
   out += "worst protective-stop reaction: " + Fixed(s.worst_protective_stop_reaction_s, 2) + " s\n";
   out += "worst seeds:";
   for (const metrics::WorstSeed& w : s.worst_seeds)

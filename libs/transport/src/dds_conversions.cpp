@@ -319,6 +319,7 @@ void ToDds(const msgs::RobotStatus& in, swarmcare_RobotStatus& out, WriteScratch
   out.dropped.out_of_order = in.dropped.out_of_order;
   out.control_cycles = in.control_cycles;
   out.missed_control_deadlines = in.missed_control_deadlines;
+  out.make_room_manoeuvres = in.make_room_manoeuvres;
   out.role_supervisor_id = in.role_supervisor_id;
   out.leader_robot_id = in.leader_robot_id;
   out.slot_offset_x_m = in.slot_offset_x_m;
@@ -346,6 +347,7 @@ void FromDds(const swarmcare_RobotStatus& in, msgs::RobotStatus& out) {
   out.dropped.out_of_order = in.dropped.out_of_order;
   out.control_cycles = in.control_cycles;
   out.missed_control_deadlines = in.missed_control_deadlines;
+  out.make_room_manoeuvres = in.make_room_manoeuvres;
   out.role_supervisor_id = in.role_supervisor_id;
   out.leader_robot_id = in.leader_robot_id;
   out.slot_offset_x_m = in.slot_offset_x_m;

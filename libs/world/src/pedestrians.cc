@@ -33,7 +33,9 @@ PathWalker::PathWalker(std::vector<Vec2> waypoints, const PathWalkerParams& para
   Require(a.clearance_m >= 0.0 && a.min_clearance_m >= 0.0 && a.look_ahead_m > 0.0 && a.brake_time_s > 0.0 &&
               a.patience_s >= 0.0 && a.squeeze_s > 0.0 && a.wall_margin_m >= 0.0,
           "PathWalker robot avoidance: clearance, margin, patience ≥ 0; look-ahead, brake time > 0");
-  Require(a.look_ahead_m >= kMinLookM, "PathWalker robot avoidance: look-ahead ≥ 0.2 m");
+  Require(a.look_ahead_m >= kMinLookM && a.edge_look_ahead_m >= kMinLookM,
+          "PathWalker robot avoidance: look-aheads ≥ 0.2 m");
+  Require(a.edge_clearance_m >= 0.0, "PathWalker robot avoidance: edge clearance ≥ 0");
   Require(a.heading_step_rad >= 1e-3 && a.max_detour_rad >= 0.0 && a.max_detour_rad <= std::numbers::pi,
           "PathWalker robot avoidance: heading step ≥ 1 mrad, max detour in [0, π]");
   pose_.x_m = waypoints_[0].x;
@@ -96,11 +98,18 @@ PathWalker::Steering PathWalker::SteerClearOfRobots(const Scene& scene, double g
   const Vec2 p = position_m();
   // Her planned way is clear of walls and tables by construction: only the robots can block it.
   // A way aside must keep clear of those too.
-  auto is_free = [&](double heading, double clearance) {
-    return WayIsClear(scene, p, p + look_m * Unit(heading), clearance, heading != goal_rad);
-  };
   const int steps = static_cast<int>(std::floor(a.max_detour_rad / a.heading_step_rad));
-  for (const double clearance : {a.clearance_m, std::min(a.min_clearance_m, a.clearance_m)}) {
+  struct Tier {
+    double clearance_m, look_m;
+  };
+  const double min_clearance = std::min(a.min_clearance_m, a.clearance_m);
+  const Tier tiers[] = {{a.clearance_m, look_m},
+                        {min_clearance, look_m},
+                        {std::min(a.edge_clearance_m, min_clearance), std::min(look_m, a.edge_look_ahead_m)}};
+  for (const auto& [clearance, look] : tiers) {
+    auto is_free = [&](double heading, double c) {
+      return WayIsClear(scene, p, p + look * Unit(heading), c, heading != goal_rad);
+    };
     if (is_free(goal_rad, clearance)) return {goal_rad, false, clearance};
     for (int k = 1; k <= steps; ++k) {
       const double left = WrapAngle(goal_rad + k * a.heading_step_rad);
@@ -115,7 +124,7 @@ PathWalker::Steering PathWalker::SteerClearOfRobots(const Scene& scene, double g
       if (right_free) return {right, false, clearance};
     }
   }
-  return {goal_rad, true, std::min(a.min_clearance_m, a.clearance_m)};
+  return {goal_rad, true, tiers[2].clearance_m};
 }
 
 double PathWalker::SpeedCapNearRobots(double heading_rad, double clearance_m) const {

@@ -611,20 +611,71 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
       control::SlotOnLineOfSight(person.position_m, {me.x_m, me.y_m}, distance), heading, speed};
 }
 
-bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const {
-  if (role_ == Role::kLeader &&
-      Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s)) {
-    const Pose2D me = pose_filter_.estimate().pose;
-    const Vec2 person = person_tracker_.PredictedAt(Seconds(now_ns)).position_m;
-    const double gap = Norm(person - Vec2{me.x_m, me.y_m}) - settings_.body_radius_m -
-                       settings_.person_radius_m;
-    if (gap < settings_.allowed_person_distance_m) return true;
+std::optional<double> RobotNodeCore::RehabiliteeGap(std::int64_t now_ns) const {
+  if (role_ != Role::kLeader || !Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s))
+    return std::nullopt;
+  const Pose2D me = pose_filter_.estimate().pose;
+  const Vec2 person = person_tracker_.PredictedAt(Seconds(now_ns)).position_m;
+  return Norm(person - Vec2{me.x_m, me.y_m}) - settings_.body_radius_m - settings_.person_radius_m;
+}
+
+std::optional<control::FollowTarget> RobotNodeCore::MakeRoom(std::int64_t now_ns, bool stopped_for_her) {
+  const std::optional<double> gap = RehabiliteeGap(now_ns);
+  if (settings_.make_room_after_s <= 0.0 || !gap) {
+    making_room_.reset();
+    stopped_for_her_since_ns_ = -1;
+    return std::nullopt;
   }
+  const estimation::TargetState person = person_tracker_.PredictedAt(Seconds(now_ns));
+  const Pose2D me = pose_filter_.estimate().pose;
+  constexpr double kStandingM = 0.15;  // she waits (a walking person passes by herself)
+  constexpr double kArrivedM = 0.1;
+  if (making_room_) {
+    // Done once she has room (the allowed distance and a body's width more), the robot is there,
+    // or it takes too long (an obstacle ahead holds it).
+    const bool room = *gap >= settings_.allowed_person_distance_m + 2.0 * settings_.person_radius_m;
+    const bool there = Norm(making_room_->goal_m - Vec2{me.x_m, me.y_m}) < kArrivedM;
+    if (room || there || now_ns >= making_room_->until_ns) {
+      making_room_.reset();
+      stopped_for_her_since_ns_ = -1;
+      return std::nullopt;
+    }
+    return control::FollowTarget{making_room_->goal_m, making_room_->heading_rad, 0.0};
+  }
+  // She stands: stays within kStandingM of where the wait began (her tracked speed is too noisy
+  // at a standstill, ±0.15 m/s, to tell).
+  if (!stopped_for_her ||
+      (stopped_for_her_since_ns_ >= 0 && Norm(person.position_m - waiting_person_m_) > kStandingM)) {
+    stopped_for_her_since_ns_ = -1;
+    return std::nullopt;
+  }
+  if (stopped_for_her_since_ns_ < 0) {
+    stopped_for_her_since_ns_ = now_ns;
+    waiting_person_m_ = person.position_m;
+  }
+  if (Seconds(now_ns - stopped_for_her_since_ns_) < settings_.make_room_after_s) return std::nullopt;
+  Vec2 away = Vec2{me.x_m, me.y_m} - person.position_m;
+  const double norm = Norm(away);
+  away = norm > 1e-6 ? (1.0 / norm) * away : Vec2{std::cos(me.heading_rad), std::sin(me.heading_rad)};
+  making_room_ = RoomMaking{Vec2{me.x_m, me.y_m} + settings_.make_room_distance_m * away,
+                            std::atan2(away.y, away.x),
+                            now_ns + static_cast<std::int64_t>(settings_.make_room_timeout_s * 1e9)};
+  ++status_.make_room_manoeuvres;
+  return control::FollowTarget{making_room_->goal_m, making_room_->heading_rad, 0.0};
+}
+
+bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const {
+  if (!making_room_)
+    if (const std::optional<double> gap = RehabiliteeGap(now_ns); gap && *gap < settings_.allowed_person_distance_m)
+      return true;
   ObstacleInputs::MovingObstacleTest test;
   test.distance_m = settings_.allowed_person_distance_m;
   test.body_radius_m = settings_.body_radius_m;
   test.speed_mps = settings_.moving_obstacle_speed_mps;
-  test.ego_motion_share = settings_.moving_obstacle_ego_motion_share;
+  // Turning on the spot to make room, the robot sweeps its view past the rehabilitee standing
+  // next to it: her nearest point slides along the sectors and reads as approaching.
+  test.ego_motion_share = making_room_ ? std::max(settings_.moving_obstacle_ego_motion_share, 1.0)
+                                       : settings_.moving_obstacle_ego_motion_share;
   test.yaw_rate_radps = own.turn_rate_radps;
   return obstacles_.MovingObstacleWithin(now_ns, settings_.max_obstacle_age_s, test);
 }
@@ -667,6 +718,16 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   if (reason == msgs::StopReason::kNone) target = Target(now_ns, obstacles.distance_m, &reason);
   bool person_close = false;
   if (reason == msgs::StopReason::kNone) {
+    // Standing (nearly) inside the allowed distance of her: the case for making room. (Her tag's
+    // noise moves the gap by centimetres and the stop flickers: the hysteresis keeps the count.)
+    const std::optional<double> gap = RehabiliteeGap(now_ns);
+    constexpr double kGapHysteresisM = 0.1;
+    const bool stopped_for_her = gap && *gap < settings_.allowed_person_distance_m + kGapHysteresisM &&
+                                 std::abs(own.speed_mps) < 0.05;
+    if (const std::optional<control::FollowTarget> room = MakeRoom(now_ns, stopped_for_her)) {
+      target = room;
+      last_person_close_ns_ = std::numeric_limits<std::int64_t>::min();
+    }
     if (PersonTooClose(now_ns, own)) last_person_close_ns_ = now_ns;
     person_close = last_person_close_ns_ != std::numeric_limits<std::int64_t>::min() &&
                    Seconds(now_ns - last_person_close_ns_) < settings_.stop_hold_s;

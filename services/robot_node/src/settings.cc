@@ -45,6 +45,9 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
   s.moving_obstacle_speed_mps = n.moving_obstacle_speed_mps();
   s.moving_obstacle_ego_motion_share = n.moving_obstacle_ego_motion_share();
   s.stop_hold_s = n.stop_hold_s();
+  s.make_room_after_s = n.make_room_after_s();
+  s.make_room_distance_m = n.make_room_distance_m();
+  s.make_room_timeout_s = n.make_room_timeout_s();
   s.obstacle_memory_lifetime_s = r.obstacle_memory().lifetime_s();
   s.person_trail_half_window_s = r.following().person_trail_half_window_s();
   s.kinect_origin_x_m = n.kinect_origin_x_m();

@@ -34,6 +34,9 @@ struct WorstSeed {
   double min_clearance_to_people_m = 0.0;
 };
 
+// A standstill of the rehabilitee this long counts as her being boxed in (she walks on otherwise).
+inline constexpr double kLongStandstillS = 10.0;
+
 struct BatchSummary {
   int runs = 0;
   int collision_free_runs = 0;  // no robot-caused collision
@@ -46,6 +49,8 @@ struct BatchSummary {
   Distribution min_clearance_to_person_m;
   Distribution min_clearance_to_people_m;
   Distribution ripple_rms_m;
+  Distribution person_longest_standstill_s;
+  int runs_with_long_person_standstill = 0;  // a spell longer than kLongStandstillS
   double worst_protective_stop_reaction_s = 0.0;
   // Failed or collided runs first (most robot-caused collisions, then failures, then the
   // smallest clearance to people), ties by seed; at most `worst_count` entries.

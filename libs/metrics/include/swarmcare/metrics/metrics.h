@@ -16,6 +16,9 @@
 // - protective stop (Figure 6): an event starts when a passer-by comes inside
 //   passer_by_allowed_distance_m of a robot (surface distance); the reaction time runs until the
 //   robot's |speed| ≤ stop_speed_mps. Each event is reported.
+// - rehabilitee standstill: samples in which her speed ≤ stop_speed_mps; the total and the longest
+//   contiguous spell (time-weighted). In the families she walks on for the whole run, so a long
+//   spell is her being boxed in by her escort (an attentive walker waits for the robots).
 // - formation health: a sample is healthy if every robot has a slot and is within
 //   formation_threshold_m of it; the health is the time-weighted fraction of healthy samples.
 // - time weights: each sample counts for the time to the next one (the last for the one before).
@@ -139,6 +142,8 @@ struct RunMetrics {
   TeamMetrics team;
   std::vector<CollisionEvent> collisions;  // in order of start time
   std::vector<ProtectiveStopEvent> protective_stops;
+  double person_standstill_s = 0.0;          // the rehabilitee stood still, in all
+  double person_longest_standstill_s = 0.0;  // the longest spell of it
   std::vector<CriterionResult> criteria;   // filled by Evaluate
   bool passed = true;                      // all criteria hold (true with none)
   TimeSeries series;                       // not part of the JSON report

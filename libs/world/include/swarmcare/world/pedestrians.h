@@ -32,7 +32,10 @@ namespace swarmcare::world {
 //   walls and from bodies she cannot step over (z_max > step_over_height_m); her planned way is
 //   clear of those by construction;
 // - if no direction keeps clearance_m she searches again with min_clearance_m (she passes
-//   closer rather than stand boxed in between two robots and a wall);
+//   closer rather than stand boxed in between two robots and a wall), and then with
+//   edge_clearance_m over edge_look_ahead_m: she edges past a robot stopped next to her (the
+//   Figure-6 stop leaves it ~0.3 m from her, inside min_clearance_m, where she could only move
+//   away from it) by half a metre at a time, never closer than the escort's 0.3 m target;
 // - her speed is capped at (way left before she is that clearance from a robot ahead) /
 //   brake_time_s, so she slows into the gap instead of entering it;
 // - if no direction is free she stands where she is (a person does not walk up to a robot that
@@ -49,6 +52,8 @@ struct RobotAvoidanceParams {
   bool enabled = true;
   double clearance_m = 0.45;      // body to body: out of Hall's intimate zone (≤ 0.45 m)
   double min_clearance_m = 0.35;  // what she accepts when nothing keeps clearance_m
+  double edge_clearance_m = 0.30;   // the last tier: boxed in, she edges past at this
+  double edge_look_ahead_m = 0.5;   // ... looking this far (at least 0.2 m)
   double look_ahead_m = 1.0;
   double max_detour_rad = 100.0 * std::numbers::pi / 180.0;
   double heading_step_rad = 5.0 * std::numbers::pi / 180.0;

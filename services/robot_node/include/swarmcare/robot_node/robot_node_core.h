@@ -112,7 +112,16 @@ class RobotNodeCore {
   // `obstacle_distance_m`: the fused d_i (eq 8), for squeezing a side slot in narrow passages.
   std::optional<control::FollowTarget> Target(std::int64_t now_ns, const std::array<double, 4>& obstacle_distance_m,
                                               msgs::StopReason* stale_reason);
+  // Figure 6: the rehabilitee (leader, from her tag) or a moving obstacle (perception) inside the
+  // allowed distance. While the leader makes room (below) only moving obstacles count.
   bool PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const;
+  // The leader's gap to the rehabilitee (body edge to body edge), if her fix is fresh.
+  std::optional<double> RehabiliteeGap(std::int64_t now_ns) const;
+  // Making room: a leader stopped by the rehabilitee standing inside the allowed distance is in
+  // her way (she waits for it, it waits for her). After make_room_after_s it turns away from her on
+  // the spot and drives make_room_distance_m away (forward, where its sensors look), then follows
+  // again. Returns the target of that manoeuvre while it lasts.
+  std::optional<control::FollowTarget> MakeRoom(std::int64_t now_ns, bool stopped_for_her);
   // The follower's slot now: its formation slot, or on its way into / out of the column while
   // the team files through a narrow passage (advances the filing progress).
   Vec2 FilingOffset(std::int64_t now_ns);
@@ -162,6 +171,14 @@ class RobotNodeCore {
   std::int64_t leader_stamp_ns_ = -1;
   std::int64_t person_fix_stamp_ns_ = -1;
   std::int64_t last_person_close_ns_ = std::numeric_limits<std::int64_t>::min();
+  std::int64_t stopped_for_her_since_ns_ = -1;  // making room: stopped by her standing inside
+  Vec2 waiting_person_m_;                        // where she stood when that began
+  struct RoomMaking {
+    Vec2 goal_m;
+    double heading_rad = 0.0;
+    std::int64_t until_ns = 0;
+  };
+  std::optional<RoomMaking> making_room_;
 
   // The role acted on: from the settings, or from the supervisor's assignment.
   Role role_ = Role::kLeader;

@@ -38,6 +38,10 @@ struct NodeSettings {
   double moving_obstacle_speed_mps = 0.25;
   double moving_obstacle_ego_motion_share = 0.0;
   double stop_hold_s = 0.5;
+  // Leader making room for the rehabilitee (RobotNodeCore::MakeRoom); 0 s: never.
+  double make_room_after_s = 1.5;
+  double make_room_distance_m = 0.5;
+  double make_room_timeout_s = 6.0;
   double obstacle_memory_lifetime_s = 0.0;  // 0: no obstacle memory (2.5: the measured setting)
   double person_trail_half_window_s = 0.5;  // centred smoothing of the person's trail; 0: the tracker's
   double kinect_origin_x_m = 0.1;           // the Kinect fine sectors' origin ahead of the axle
