@@ -345,6 +345,36 @@ TEST(RobotNode, FollowerTakesItsSlotBehindTheLeader) {
   EXPECT_NEAR(sim.plant.y_m, 1.0, 0.05);
 }
 
+TEST(RobotNode, AFollowerStopsForTheRehabiliteeInItsWayToo) {
+  // The leader drives off along y = 1; the rehabilitee stands on that line 1.3 m ahead of the
+  // follower. The follower reads her tag as the leader does and stops at the allowed distance
+  // (braking a few centimetres past it), never touching her.
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings(Role::kFollower);
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  const Vec2 person{1.75, 1.0};
+  sim.person = [&](std::int64_t) { return person; };
+  RobotNodeCore node(bus, s);
+  auto leader = bus.CreateWriter<msgs::RobotPose>(Partition::Team(3), Simulator::Lockstep());
+  double min_gap = GapToStandingPerson(sim, person);
+  bool stopped_for_her = false;
+  for (std::uint64_t k = 1; k <= 1000; ++k) {
+    const double t = static_cast<double>(k - 1) * 0.01;
+    msgs::RobotPose p{3, 1, TickTimeNs(k - 1), k - 1, 2.5 + 0.5 * t, 1.0, 0.0, 0.5, 0.0, {}};
+    if (k >= 2) leader->Write(p);
+    sim.PublishTick(k);
+    if (k >= 2) {
+      ASSERT_TRUE(node.InputsReady(k)) << k;
+    }
+    node.Step(TickTimeNs(k), k);
+    sim.TakeCommand(k);
+    min_gap = std::min(min_gap, GapToStandingPerson(sim, person));
+    stopped_for_her = stopped_for_her || node.status().stop_reason == msgs::StopReason::kPersonTooClose;
+  }
+  EXPECT_TRUE(stopped_for_her);
+  EXPECT_GT(min_gap, s.allowed_person_distance_m - 0.08);
+}
+
 TEST(RobotNode, RealTimeStepIsDueOnlyForItsOwnEncoders) {
   // Encoders are robot-scoped: a teammate's, in its own partition, never reach this node. A sample
   // with another robot's key in this robot's partition (a misconfigured driver) wakes the
@@ -560,6 +590,8 @@ TEST(SupervisedNode, AWedgeFollowerFilesThroughAPassageTheLeaderScoutedAndSpread
   s.supervised = true;
   s.role = Role::kUnassigned;
   Simulator sim(bus, s, {0.8, 0.7, 0.0});
+  // The rehabilitee walks 1 m ahead of the leader (not on it: every robot keeps off her).
+  sim.person = [](std::int64_t t) { return Vec2{3.0 + 0.5 * static_cast<double>(t) * 1e-9, 1.0}; };
   RobotNodeCore node(bus, s);
   auto roles = bus.CreateWriter<msgs::RoleAssignment>(Partition::Team(3), Simulator::Lockstep());
   auto leader = bus.CreateWriter<msgs::RobotPose>(Partition::Team(3), Simulator::Lockstep());

@@ -487,7 +487,8 @@ transport::ReaderBase* RobotNodeCore::MissingInput(std::uint64_t tick) {
   if (IsDue(LockstepInput::kProximity, tick) && proximity_.last_tick < tick) return proximity_reader_.get();
   if (IsDue(LockstepInput::kRfid, tick)) {
     if (rfid_self_.last_tick < tick) return rfid_reader_.get();
-    if (role_ == Role::kLeader && rfid_person_.last_tick < tick) return rfid_reader_.get();
+    // Every robot reads her tag (the Figure-6 stop keeps each of them off her).
+    if (rfid_person_.last_tick < tick) return rfid_reader_.get();
   }
   if (settings_.require_kinect && IsDue(LockstepInput::kDepthFrame, tick) && scan_.last_tick < tick)
     return scan_reader_.get();
@@ -612,7 +613,7 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
 }
 
 std::optional<double> RobotNodeCore::RehabiliteeGap(std::int64_t now_ns) const {
-  if (role_ != Role::kLeader || !Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s))
+  if (role_ == Role::kUnassigned || !Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s))
     return std::nullopt;
   const Pose2D me = pose_filter_.estimate().pose;
   const Vec2 person = person_tracker_.PredictedAt(Seconds(now_ns)).position_m;

@@ -216,7 +216,7 @@ struct RobotStatus {
   DroppedInputCounters dropped;
   std::uint64_t control_cycles = 0;
   std::uint64_t missed_control_deadlines = 0;
-  std::uint64_t make_room_manoeuvres = 0;  // leader: drove aside for the rehabilitee in its way
+  std::uint64_t make_room_manoeuvres = 0;  // drove aside for the rehabilitee in its way
   std::uint32_t role_supervisor_id = 0;  // 0: role from configuration
   std::uint32_t leader_robot_id = 0;     // followers
   double slot_offset_x_m = 0.0;          // followers, leader's frame

@@ -112,12 +112,13 @@ class RobotNodeCore {
   // `obstacle_distance_m`: the fused d_i (eq 8), for squeezing a side slot in narrow passages.
   std::optional<control::FollowTarget> Target(std::int64_t now_ns, const std::array<double, 4>& obstacle_distance_m,
                                               msgs::StopReason* stale_reason);
-  // Figure 6: the rehabilitee (leader, from her tag) or a moving obstacle (perception) inside the
-  // allowed distance. While the leader makes room (below) only moving obstacles count.
+  // Figure 6: the rehabilitee (from her tag, which every robot reads) or a moving obstacle
+  // (perception) inside the allowed distance. While the robot makes room (below) only moving
+  // obstacles count.
   bool PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const;
-  // The leader's gap to the rehabilitee (body edge to body edge), if her fix is fresh.
+  // The gap to the rehabilitee (body edge to body edge), if her fix is fresh and it has a role.
   std::optional<double> RehabiliteeGap(std::int64_t now_ns) const;
-  // Making room: a leader stopped by the rehabilitee standing inside the allowed distance is in
+  // Making room: a robot stopped by the rehabilitee standing inside the allowed distance is in
   // her way (she waits for it, it waits for her). After make_room_after_s it turns away from her on
   // the spot and drives make_room_distance_m away (forward, where its sensors look), then follows
   // again. Returns the target of that manoeuvre while it lasts.

@@ -38,7 +38,7 @@ struct NodeSettings {
   double moving_obstacle_speed_mps = 0.25;
   double moving_obstacle_ego_motion_share = 0.0;
   double stop_hold_s = 0.5;
-  // Leader making room for the rehabilitee (RobotNodeCore::MakeRoom); 0 s: never.
+  // Making room for the rehabilitee (RobotNodeCore::MakeRoom); 0 s: never.
   double make_room_after_s = 1.5;
   double make_room_distance_m = 0.5;
   double make_room_timeout_s = 6.0;
