@@ -346,9 +346,8 @@ TEST(RobotNode, FollowerTakesItsSlotBehindTheLeader) {
 }
 
 TEST(RobotNode, AFollowerStopsForTheRehabiliteeInItsWayToo) {
-  // The leader drives off along y = 1; the rehabilitee stands on that line 1.3 m ahead of the
-  // follower. The follower reads her tag as the leader does and stops at the allowed distance
-  // (braking a few centimetres past it), never touching her.
+  // The leader drives off along y = 1; the rehabilitee stands on that line 1.75 m ahead of the
+  // follower. The follower reads her tag as the leader does and stops for her.
   transport::InProcessBus bus;
   const NodeSettings s = Settings(Role::kFollower);
   Simulator sim(bus, s, {0.0, 1.0, 0.0});
@@ -372,7 +371,8 @@ TEST(RobotNode, AFollowerStopsForTheRehabiliteeInItsWayToo) {
     stopped_for_her = stopped_for_her || node.status().stop_reason == msgs::StopReason::kPersonTooClose;
   }
   EXPECT_TRUE(stopped_for_her);
-  EXPECT_GT(min_gap, s.allowed_person_distance_m - 0.08);
+  // It stops at the allowed distance and brakes a little past it (0.334 m here).
+  EXPECT_GT(min_gap, s.allowed_person_distance_m - 0.03);
 }
 
 TEST(RobotNode, RealTimeStepIsDueOnlyForItsOwnEncoders) {
