@@ -322,24 +322,27 @@ TEST(RobotNode, LockstepWaitsForEveryDueInput) {
   EXPECT_TRUE(node.InputsReady(1));
 }
 
+// Tick k of a follower (robot 2) behind leader robot 1, which drives straight along y = 1 at
+// 0.5 m/s from x = leader_start_x_m; the leader's pose of tick k-1 is what counts.
+void FollowerTick(Simulator& sim, RobotNodeCore& node, transport::Writer<msgs::RobotPose>& leader,
+                  std::uint64_t k, double leader_start_x_m) {
+  const double t = static_cast<double>(k - 1) * 0.01;
+  if (k >= 2) leader.Write({3, 1, TickTimeNs(k - 1), k - 1, leader_start_x_m + 0.5 * t, 1.0, 0.0, 0.5, 0.0, {}});
+  sim.PublishTick(k);
+  if (k >= 2) {
+    ASSERT_TRUE(node.InputsReady(k)) << k;
+  }
+  node.Step(TickTimeNs(k), k);
+  sim.TakeCommand(k);
+}
+
 TEST(RobotNode, FollowerTakesItsSlotBehindTheLeader) {
   transport::InProcessBus bus;
   const NodeSettings s = Settings(Role::kFollower);
   Simulator sim(bus, s, {0.0, 1.0, 0.0});
   RobotNodeCore node(bus, s);
   auto leader = bus.CreateWriter<msgs::RobotPose>(Partition::Team(3), Simulator::Lockstep());
-  for (std::uint64_t k = 1; k <= 3000; ++k) {
-    // The leader drives straight at 0.5 m/s from x = 2; its pose of tick k-1 is what counts.
-    const double t = static_cast<double>(k - 1) * 0.01;
-    msgs::RobotPose p{3, 1, TickTimeNs(k - 1), k - 1, 2.0 + 0.5 * t, 1.0, 0.0, 0.5, 0.0, {}};
-    if (k >= 2) leader->Write(p);
-    sim.PublishTick(k);
-    if (k >= 2) {
-      ASSERT_TRUE(node.InputsReady(k)) << k;
-    }
-    node.Step(TickTimeNs(k), k);
-    sim.TakeCommand(k);
-  }
+  for (std::uint64_t k = 1; k <= 3000; ++k) ASSERT_NO_FATAL_FAILURE(FollowerTick(sim, node, *leader, k, 2.0));
   const double leader_x = 2.0 + 0.5 * 29.98;
   EXPECT_NEAR(sim.plant.x_m, leader_x - 1.0, 0.1);
   EXPECT_NEAR(sim.plant.y_m, 1.0, 0.05);
@@ -358,15 +361,7 @@ TEST(RobotNode, AFollowerStopsForTheRehabiliteeInItsWayToo) {
   double min_gap = GapToStandingPerson(sim, person);
   bool stopped_for_her = false;
   for (std::uint64_t k = 1; k <= 1000; ++k) {
-    const double t = static_cast<double>(k - 1) * 0.01;
-    msgs::RobotPose p{3, 1, TickTimeNs(k - 1), k - 1, 2.5 + 0.5 * t, 1.0, 0.0, 0.5, 0.0, {}};
-    if (k >= 2) leader->Write(p);
-    sim.PublishTick(k);
-    if (k >= 2) {
-      ASSERT_TRUE(node.InputsReady(k)) << k;
-    }
-    node.Step(TickTimeNs(k), k);
-    sim.TakeCommand(k);
+    ASSERT_NO_FATAL_FAILURE(FollowerTick(sim, node, *leader, k, 2.5));
     min_gap = std::min(min_gap, GapToStandingPerson(sim, person));
     stopped_for_her = stopped_for_her || node.status().stop_reason == msgs::StopReason::kPersonTooClose;
   }

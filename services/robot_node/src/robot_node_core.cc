@@ -620,8 +620,8 @@ std::optional<double> RobotNodeCore::RehabiliteeGap(std::int64_t now_ns) const {
   return Norm(person - Vec2{me.x_m, me.y_m}) - settings_.body_radius_m - settings_.person_radius_m;
 }
 
-std::optional<control::FollowTarget> RobotNodeCore::MakeRoom(std::int64_t now_ns, bool stopped_for_her) {
-  const std::optional<double> gap = RehabiliteeGap(now_ns);
+std::optional<control::FollowTarget> RobotNodeCore::MakeRoom(std::int64_t now_ns, std::optional<double> gap,
+                                                             bool stopped_for_her) {
   if (settings_.make_room_after_s <= 0.0 || !gap) {
     making_room_.reset();
     stopped_for_her_since_ns_ = -1;
@@ -725,7 +725,7 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
     constexpr double kGapHysteresisM = 0.1;
     const bool stopped_for_her = gap && *gap < settings_.allowed_person_distance_m + kGapHysteresisM &&
                                  std::abs(own.speed_mps) < 0.05;
-    if (const std::optional<control::FollowTarget> room = MakeRoom(now_ns, stopped_for_her)) {
+    if (const std::optional<control::FollowTarget> room = MakeRoom(now_ns, gap, stopped_for_her)) {
       target = room;
       last_person_close_ns_ = std::numeric_limits<std::int64_t>::min();
     }

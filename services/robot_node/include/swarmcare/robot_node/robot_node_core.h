@@ -121,8 +121,9 @@ class RobotNodeCore {
   // Making room: a robot stopped by the rehabilitee standing inside the allowed distance is in
   // her way (she waits for it, it waits for her). After make_room_after_s it turns away from her on
   // the spot and drives make_room_distance_m away (forward, where its sensors look), then follows
-  // again. Returns the target of that manoeuvre while it lasts.
-  std::optional<control::FollowTarget> MakeRoom(std::int64_t now_ns, bool stopped_for_her);
+  // again. `gap`: RehabiliteeGap(now_ns). Returns the target of that manoeuvre while it lasts.
+  std::optional<control::FollowTarget> MakeRoom(std::int64_t now_ns, std::optional<double> gap,
+                                                bool stopped_for_her);
   // The follower's slot now: its formation slot, or on its way into / out of the column while
   // the team files through a narrow passage (advances the filing progress).
   Vec2 FilingOffset(std::int64_t now_ns);
