@@ -60,6 +60,17 @@ struct Loop {
     in.pose = pose();
     in.measured_wheel_rates = {plant.wheel_rate_right_radps, plant.wheel_rate_left_radps};
     in.obstacle_distance_m = Ranges();
+    if (with_approach_rates) {
+      // ḋ1, ḋ2 by backward difference over one control period (what the obstacle fusion does
+      // with the front readings); an echo appearing or vanishing counts as no approach.
+      for (int i = 0; i < 2; ++i) {
+        const double now = in.obstacle_distance_m[static_cast<std::size_t>(i + 1)];
+        const double before = previous_ranges[static_cast<std::size_t>(i + 1)];
+        in.approach_rate_mps[static_cast<std::size_t>(i)] =
+            std::isfinite(now) && std::isfinite(before) ? (now - before) / params.control_period_s : 0.0;
+      }
+      previous_ranges = in.obstacle_distance_m;
+    }
     in.target = target;
     const ControlOutputs out = controller.Step(in, ControlMode::kFollow);
     for (int i = 0; i < 10; ++i) plant = dynamics::StepPlant(plant, out.voltages, params.body, 0.001);
@@ -77,6 +88,8 @@ struct Loop {
   world::ProximitySensors sensors;
   dynamics::PlantState plant;
   double min_clearance_m = kFar;
+  bool with_approach_rates = false;  // F2 (eq 8) from the ranges; off: ḋ = 0
+  std::array<double, 4> previous_ranges{kFar, kFar, kFar, kFar};
 };
 
 // A wide low box (0.3 m high, the person could step over it) straight across the way:
@@ -342,6 +355,70 @@ TEST(LocalMinimumEscape, GivesUpAfterMaxDetourAndWaitsForTheSlotToMove) {
   in.target.slot = {5.0, 1.1};  // moved 1.1 m > retry_slot_motion_m
   for (int k = 0; k < 100; ++k) escape.Step(in);
   EXPECT_EQ(escape.status().detours_started, 2);
+}
+
+// Driving along the boundary into a concave corner, F1 (eq 8) balances the detour's F_u just
+// outside wall_distance_m (0.42 against 0.4 m with the default gains): no progress for
+// blocked_time_s counts as the corner, and the robot turns away as at a nearer one.
+TEST(LocalMinimumEscape, TurnsAwayWhenHeldShortOfACornerAlongTheBoundary) {
+  ControllerParams p = Params(EscapeMethod::kBoundaryFollowing);
+  LocalMinimumEscape escape(p);
+  EscapeInputs in;
+  in.printed.slot_distance_m = 2.0;
+  in.obstacle_distance_m = {kFar, 0.36, 0.36, kFar};
+  for (int k = 0; k < 50; ++k) escape.Step(in);  // blocked 0.5 s: detour, turning left
+  ASSERT_EQ(escape.status().phase, EscapePhase::kTurnAway);
+  ASSERT_EQ(escape.status().side, +1);
+  in.printed.slot_bearing_rad = -1.0;  // turned: the slot on the boundary's side, not in view
+  in.obstacle_distance_m = {0.4, kFar, kFar, kFar};
+  escape.Step(in);
+  ASSERT_EQ(escape.status().phase, EscapePhase::kFollow);
+  in.obstacle_distance_m = {0.4, 0.45, 0.45, kFar};  // the corner ahead, outside wall_distance_m
+  in.reference_speed_mps = 0.3;                     // driving: still following
+  for (int k = 0; k < 100; ++k) escape.Step(in);
+  EXPECT_EQ(escape.status().phase, EscapePhase::kFollow);
+  in.reference_speed_mps = 0.04;  // held by F1 below blocked_speed_mps
+  for (int k = 0; k < 49; ++k) {
+    escape.Step(in);
+    ASSERT_EQ(escape.status().phase, EscapePhase::kFollow) << "step " << k;
+  }
+  EXPECT_DOUBLE_EQ(escape.Step(in).tau_u_nm, 6.0 * 0.8);  // turning left in place, as at the start
+  EXPECT_EQ(escape.status().phase, EscapePhase::kTurnAway);
+  EXPECT_EQ(escape.status().detours_started, 1);  // the same detour
+}
+
+// A pocket open to the west and south: a wall across the way to the slot, joined at its north end
+// by a wall running west. Boundary following turns left at the first wall, drives north along it
+// into the corner and must turn there too, then runs west along the north wall, round its end
+// and back east over it to the slot. With F2 from the ranges' approach rates, F1 + F2 hold the
+// robot outside wall_distance_m of the north wall: without the stall rule it stood there until
+// max_detour_s and gave up (setup g, seed 1: the leader in the corner of a wall and a low table).
+//
+//        y
+//        ^   -----------+         north wall y = 1, x ∈ [−1.5, 1.2]
+//        |              |
+//   robot o-->          |   x slot (3, 0)
+//        |              |         wall x = 1.2, y ∈ [−1, 1]
+//                       +
+TEST(LocalMinimumEscape, BoundaryFollowingGetsOutOfAConcaveCorner) {
+  world::Scene scene;
+  scene.AddWall({1.2, -1.0}, {1.2, 1.0}, 2.5);
+  scene.AddWall({-1.5, 1.0}, {1.2, 1.0}, 2.5);
+  Loop loop(Params(EscapeMethod::kBoundaryFollowing), &scene, {0.0, 0.0, 0.0});
+  loop.with_approach_rates = true;
+  double reached_s = -1.0, max_y_m = 0.0;
+  for (int k = 0; k < 6000 && reached_s < 0.0; ++k) {  // at most 60 s
+    loop.Step({kSlotBehindTheBox, 0.0, 0.0});
+    max_y_m = std::max(max_y_m, loop.plant.y_m);
+    if (DistanceToSlot(loop) < 0.3) reached_s = k * 0.01;
+  }
+  ASSERT_GT(reached_s, 0.0) << "stuck at (" << loop.plant.x_m << ", " << loop.plant.y_m << "), detours "
+                            << loop.controller.escape().detours_started << ", given up "
+                            << loop.controller.escape().detours_given_up;
+  EXPECT_EQ(loop.controller.escape().detours_given_up, 0);
+  EXPECT_GT(loop.min_clearance_m, 0.05);
+  std::printf("pocket: slot reached after %.2f s, min clearance %.3f m, farthest north %.2f m\n", reached_s,
+              loop.min_clearance_m, max_y_m);
 }
 
 }  // namespace

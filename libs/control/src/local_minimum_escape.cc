@@ -35,6 +35,7 @@ void LocalMinimumEscape::Reset() {
   since_last_detour_s_ = 0.0;
   last_side_ = 0;
   waiting_for_slot_motion_ = false;
+  follow_stalled_s_ = 0.0;
 }
 
 void LocalMinimumEscape::ReturnToDirect() {
@@ -49,6 +50,7 @@ void LocalMinimumEscape::Leave() {
   status_.side = 0;
   status_.detour_s = 0.0;
   status_.blocked_s = 0.0;
+  follow_stalled_s_ = 0.0;
 }
 
 bool LocalMinimumEscape::Blocked(const EscapeInputs& in) const {
@@ -87,11 +89,21 @@ FollowingInputs LocalMinimumEscape::BoundaryFollowing(const EscapeInputs& in) {
   // Hysteresis: turn away in place until the front is clear of the braking band (front_clear_m);
   // along the boundary only an obstacle nearer than the boundary distance itself (a concave
   // corner) starts another turn, farther ones are left to τ1 and F1 (eq 8).
+  // A concave corner can also hold the robot short of wall_distance_m: F1 (eq 8) balances the
+  // detour's F_u where β1·(s1 + s2) = C_v·detour_speed, about 0.42 m with the default gains, so
+  // driving along the boundary without progress for blocked_time_s, with something ahead inside
+  // the braking band, counts as a corner too.
   const double front_m = FrontRange(in.obstacle_distance_m);
+  if (status_.phase == EscapePhase::kFollow)
+    follow_stalled_s_ = in.reference_speed_mps < params_.blocked_speed_mps && front_m < params_.front_clear_m
+                            ? follow_stalled_s_ + dt_s_
+                            : 0.0;
+  const bool stalled = follow_stalled_s_ + 0.5 * dt_s_ >= params_.blocked_time_s;
   const bool turn_away = status_.phase == EscapePhase::kTurnAway
                              ? front_m < params_.front_clear_m
-                             : front_m < params_.wall_distance_m;
+                             : front_m < params_.wall_distance_m || stalled;
   if (turn_away) {
+    follow_stalled_s_ = 0.0;
     status_.phase = EscapePhase::kTurnAway;
     steering_rad = sigma * params_.turn_away_rad;
   } else {

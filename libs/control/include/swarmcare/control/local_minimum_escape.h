@@ -25,7 +25,10 @@
 //             F1, F2 (eq 8), the reference model and its saturation (eq 7) and the wheel PI are
 //             unchanged, so the virtual forces keep the body off the obstacle exactly as before:
 //               turn away   at the start, until min(d1, d2) ≥ front_clear_m, and again when
-//                           min(d1, d2) < wall_distance_m (a concave corner ahead):
+//                           min(d1, d2) < wall_distance_m or the robot has been slower than
+//                           blocked_speed_mps along the boundary for blocked_time_s with
+//                           min(d1, d2) < front_clear_m (a concave corner ahead: F1 and F2 can
+//                           hold it just outside wall_distance_m):
 //                           e = σ·turn_away_rad, v = 0 (turn in place)
 //               follow      else e = −σ·clamp(k_wall·(d_side − wall_distance_m), ±max_correction)
 //                           with d_side = +∞ (no echo, a convex corner) giving −σ·max_correction:
@@ -123,6 +126,7 @@ class LocalMinimumEscape {
   int last_side_ = 0;
   bool waiting_for_slot_motion_ = false;
   Vec2 slot_at_give_up_;
+  double follow_stalled_s_ = 0.0;  // along the boundary below blocked_speed_mps (a corner)
 };
 
 }  // namespace swarmcare::control
