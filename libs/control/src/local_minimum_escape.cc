@@ -86,13 +86,11 @@ FollowingInputs LocalMinimumEscape::BoundaryFollowing(const EscapeInputs& in) {
   const double sigma = status_.side;
   const double side_range = Range(in.obstacle_distance_m[sigma > 0 ? 0 : 3]);
   double steering_rad = 0.0, speed_mps = 0.0;
-  // Hysteresis: turn away in place until the front is clear of the braking band (front_clear_m);
-  // along the boundary only an obstacle nearer than the boundary distance itself (a concave
-  // corner) starts another turn, farther ones are left to τ1 and F1 (eq 8).
-  // A concave corner can also hold the robot short of wall_distance_m: F1 (eq 8) balances the
-  // detour's F_u where β1·(s1 + s2) = C_v·detour_speed, about 0.42 m with the default gains, so
-  // driving along the boundary without progress for blocked_time_s, with something ahead inside
-  // the braking band, counts as a corner too.
+  // Hysteresis: turn away in place until the front is clear of the braking band (front_clear_m).
+  // Along the boundary a concave corner starts another turn: an obstacle nearer than the boundary
+  // distance itself, or no progress for blocked_time_s with something inside the braking band
+  // (F1, eq 8, balances the detour's F_u where β1·(s1 + s2) = C_v·detour_speed, about 0.42 m with
+  // the default gains, just short of wall_distance_m). Farther obstacles are left to τ1 and F1.
   const double front_m = FrontRange(in.obstacle_distance_m);
   if (status_.phase == EscapePhase::kFollow)
     follow_stalled_s_ = in.reference_speed_mps < params_.blocked_speed_mps && front_m < params_.front_clear_m
