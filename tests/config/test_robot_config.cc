@@ -24,6 +24,7 @@ TEST(RobotConfig, ShippedDefaultLoadsAndConverts) {
   EXPECT_DOUBLE_EQ(p.proximity[0].y_m, -p.body.half_track_m);
   EXPECT_DOUBLE_EQ(c.obstacle_memory().lifetime_s(), 0.0) << "the obstacle memory is off by default";
   EXPECT_DOUBLE_EQ(c.following().person_trail_half_window_s(), 0.5);
+  EXPECT_DOUBLE_EQ(p.following.side_yield, 1.0);
 }
 
 TEST(RobotConfig, MissingFileIsAClearError) {

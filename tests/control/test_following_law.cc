@@ -64,6 +64,21 @@ TEST(FollowingLaw, Slots) {
 namespace swarmcare::control {
 namespace {
 
+TEST(FollowingLaw, ThePullYieldsToTheSideSensorOnTheSideItTurnsTowards) {
+  // s(d_0) = 0.5 on the right, s(d_3) = 0.25 on the left (eq 8 order: d_0 right side, d_3 left side).
+  const std::array<double, 4> s{0.5, 1.0, 1.0, 0.25};
+  EXPECT_DOUBLE_EQ(YieldToSideObstacle(-4.0, s, 1.0), -2.0);  // right turn: the right side's s
+  EXPECT_DOUBLE_EQ(YieldToSideObstacle(4.0, s, 1.0), 3.0);    // left turn: the left side's s
+  EXPECT_DOUBLE_EQ(YieldToSideObstacle(-4.0, s, 0.5), -3.0);  // half the yield
+  EXPECT_DOUBLE_EQ(YieldToSideObstacle(-4.0, s, 0.0), -4.0);  // 0: E11 as printed
+  // The front sensors (d_1, d_2) brake through F1 and do not enter; nothing at the side, no yield.
+  EXPECT_DOUBLE_EQ(YieldToSideObstacle(-4.0, {0.0, 1.0, 1.0, 1.0}, 1.0), -4.0);
+  EXPECT_DOUBLE_EQ(YieldToSideObstacle(4.0, {1.0, 1.0, 1.0, 0.0}, 1.0), 4.0);
+  // At d ≤ d̄ (s = 1) nothing of the turn towards that side is left; the turn away is untouched.
+  EXPECT_DOUBLE_EQ(YieldToSideObstacle(-4.0, {1.0, 0.0, 0.0, 0.0}, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(YieldToSideObstacle(4.0, {1.0, 0.0, 0.0, 0.0}, 1.0), 4.0);
+}
+
 TEST(Trail, PointBehindFollowsThePathAroundACorner) {
   Trail trail;
   for (int i = 0; i <= 100; ++i) trail.Add({0.02 * i, 0.0});  // 2 m east

@@ -1,11 +1,13 @@
 // The local-minimum escape (local_minimum_escape.h) in closed loop: controller at 100 Hz, plant
 // (eq 1-4) RK4 at 1 kHz, the four proximity rangers ray-cast noiselessly against a world::Scene
-// (the paper's front-corner layout, 0.04-0.8 m, mounted 0.1 m high).
+// (the paper's front-corner layout, 0.04-0.8 m, mounted 0.1 m high). The same loop checks the
+// following law's yield to the side sensors (following_law.h, YieldToSideObstacle).
 #include "swarmcare/control/local_minimum_escape.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -419,6 +421,48 @@ TEST(LocalMinimumEscape, BoundaryFollowingGetsOutOfAConcaveCorner) {
   EXPECT_GT(loop.min_clearance_m, 0.05);
   std::printf("pocket: slot reached after %.2f s, min clearance %.3f m, farthest north %.2f m\n", reached_s,
               loop.min_clearance_m, max_y_m);
+}
+
+// Passing a low table with the slot moved round its far corner (setup f, seed 278 of the family:
+// the leader swung round a low table's corner towards its slot at 0.6 m/s, its right side sensor
+// closing from 0.41 to 0.07 m while the front pair saw nothing within d_max, and stood pinned to
+// the table for the rest of the run). The robot drives along the table's near side; once past
+// x = 0.4 its slot is at (1.0, -1.5), round the corner (1, -0.35):
+//
+//   robot o------------->                 y = 0
+//          +-----------------+            y = -0.35 .. -1.05, x in [-1, 1], 0.45 m high
+//          |      table      |
+//          +-----------------+
+//                            x slot
+double PassTheTableCorner(double side_yield) {
+  world::Scene scene;
+  world::BoxSpec table;
+  table.centre_m = {0.0, -0.7};
+  table.length_m = 2.0;
+  table.width_m = 0.7;
+  table.z_max_m = 0.45;
+  scene.AddBox(table);
+  ControllerParams p = Params(EscapeMethod::kBoundaryFollowing);
+  p.following.side_yield = side_yield;
+  Loop loop(p, &scene, {-1.5, 0.0, 0.0});
+  loop.with_approach_rates = true;
+  bool round_the_corner = false;
+  for (int k = 0; k < 1500; ++k) {  // 15 s
+    round_the_corner = round_the_corner || loop.plant.x_m > 0.4;
+    const FollowTarget ahead{{loop.plant.x_m + 1.0, 0.0}, 0.0, 0.6};
+    const FollowTarget beyond{{1.0, -1.5}, 0.0, 0.0};
+    loop.Step(round_the_corner ? beyond : ahead);
+  }
+  return loop.min_clearance_m;
+}
+
+TEST(SideYield, ARobotSwingingRoundATableCornerDoesNotTurnIntoIt) {
+  const double printed = PassTheTableCorner(0.0);
+  const double yielding = PassTheTableCorner(1.0);
+  std::printf("table corner: min clearance %.3f m with E11 as printed, %.3f m with the yield\n", printed,
+              yielding);
+  EXPECT_LT(printed, 0.0);    // the case: the pull (up to k_θ·π) beat τ1 + τ2 (at most α1 + α2) and it hit the table
+  EXPECT_GT(yielding, 0.08);  // the yield: the turn fades as the side sensor closes in
 }
 
 }  // namespace

@@ -94,7 +94,7 @@ control::ControllerParams ToControllerParams(const RobotConfig& c) {
                  r.alpha2_nm(),         r.beta1_n(),      r.beta2_ns_per_m()};
   const auto& f = c.following();
   p.following = {f.k_rho_per_s(), f.k_theta_nm_per_rad(), f.following_distance_m(),
-                 f.heading_blend_radius_m()};
+                 f.heading_blend_radius_m(), f.side_yield()};
   p.pi = {c.pi().kp_nms_per_rad(), c.pi().ki_nm_per_rad()};
   p.limits = {c.limits().max_speed_mps(), c.limits().max_turn_rate_radps(),
               c.limits().max_voltage_v()};

@@ -46,6 +46,10 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
                                              params_.reference, params_.limits);
       out.following = escape_.Step({in.pose, in.target, out.following, in.obstacle_distance_m,
                                     reference_.speed_mps});
+      // The detour law steers along the obstacle on purpose; only the direct pull yields.
+      if (!escape_.status().detouring())
+        out.following.tau_u_nm = YieldToSideObstacle(out.following.tau_u_nm, out.shape_values,
+                                                     params_.following.side_yield);
     } else {
       escape_.ReturnToDirect();  // hold: no slot to detour towards
     }

@@ -26,6 +26,11 @@ FollowingInputs ComputeFollowingInputs(const Pose2D& robot, const FollowTarget& 
   return out;
 }
 
+double YieldToSideObstacle(double tau_u_nm, const std::array<double, 4>& shape_values, double side_yield) {
+  const double s = tau_u_nm < 0.0 ? shape_values[0] : shape_values[3];  // d_0 right, d_3 left (eq 8)
+  return tau_u_nm * std::clamp(1.0 - side_yield * s, 0.0, 1.0);
+}
+
 Vec2 SlotBehind(const Pose2D& target, double distance_m) {
   return {target.x_m - distance_m * std::cos(target.heading_rad),
           target.y_m - distance_m * std::sin(target.heading_rad)};

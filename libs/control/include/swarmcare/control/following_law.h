@@ -13,6 +13,8 @@
 // signed along-track error ρ·cos e_θ in place of (ρ − ρ_ref), so that the slot is the equilibrium.
 #pragma once
 
+#include <array>
+
 #include "swarmcare/common/types.h"
 #include "swarmcare/control/params.h"
 
@@ -36,6 +38,17 @@ FollowingInputs ComputeFollowingInputs(const Pose2D& robot, const FollowTarget& 
                                        const FollowingParams& following,
                                        const ReferenceModelParams& reference,
                                        const MotionLimits& limits);
+
+// The pull towards the slot yields to what the side sensor on the side it turns towards sees
+// (this project's addition to E11): τ_u·(1 − side_yield·s), s the shape value (eq 9–10) of d_0
+// (right) for a right turn, of d_3 (left) for a left turn. Why: τ_u = k_θ·e reaches k_θ·π ≈ 19 N·m
+// for a slot behind the robot, while that side sensor's own torque τ1 + τ2 (eq 8) is at most
+// α1 + α2 = 5 N·m. A robot whose slot lies beyond a table it is passing turned into the table's side
+// and drove on into it, as the front sensors (F1, the only braking) never saw it. With the yield
+// the turn towards that side fades out as the side sensor closes in, to nothing at d ≤ d̄, and
+// the robot keeps driving along the obstacle until the way to the slot opens. The stability
+// analysis (section 3.3) leaves τ_u out, so it holds as before.
+double YieldToSideObstacle(double tau_u_nm, const std::array<double, 4>& shape_values, double side_yield);
 
 // A slot `distance_m` behind a target along its heading (a column follower's default slot).
 Vec2 SlotBehind(const Pose2D& target, double distance_m);

@@ -33,6 +33,9 @@ struct FollowingParams {
   double k_theta_nm_per_rad = 6.0;
   double following_distance_m = 1.0;
   double heading_blend_radius_m = 0.15;
+  // How far the pull towards the slot yields to the side sensor on the side it turns towards
+  // (YieldToSideObstacle, following_law.h); 0: E11 as printed in ERRATA.md.
+  double side_yield = 1.0;
 };
 
 struct MotionLimits {
