@@ -56,14 +56,6 @@ TEST(FollowingLaw, Slots) {
   EXPECT_NEAR(wedge.y, 0.0, 1e-12);
 }
 
-}  // namespace
-}  // namespace swarmcare::control
-
-#include "swarmcare/control/trail.h"
-
-namespace swarmcare::control {
-namespace {
-
 TEST(FollowingLaw, ThePullYieldsToTheSideSensorOnTheSideItTurnsTowards) {
   // s(d_0) = 0.5 on the right, s(d_3) = 0.25 on the left (eq 8 order: d_0 right side, d_3 left side).
   const std::array<double, 4> s{0.5, 1.0, 1.0, 0.25};
@@ -78,6 +70,14 @@ TEST(FollowingLaw, ThePullYieldsToTheSideSensorOnTheSideItTurnsTowards) {
   EXPECT_DOUBLE_EQ(YieldToSideObstacle(-4.0, {1.0, 0.0, 0.0, 0.0}, 1.0), 0.0);
   EXPECT_DOUBLE_EQ(YieldToSideObstacle(4.0, {1.0, 0.0, 0.0, 0.0}, 1.0), 4.0);
 }
+
+}  // namespace
+}  // namespace swarmcare::control
+
+#include "swarmcare/control/trail.h"
+
+namespace swarmcare::control {
+namespace {
 
 TEST(Trail, PointBehindFollowsThePathAroundACorner) {
   Trail trail;
