@@ -56,6 +56,22 @@ TEST(FollowingLaw, Slots) {
   EXPECT_NEAR(wedge.y, 0.0, 1e-12);
 }
 
+TEST(FollowingLaw, ASlotNearerThanTheMinimumDistanceIsPushedOutAlongItsDirection) {
+  const Vec2 her{1.0, 1.0}, robot{-2.0, 1.0};
+  // Far enough: unchanged.
+  const Vec2 far = SlotOutside({1.0, 2.0}, her, robot, 0.9);
+  EXPECT_EQ(far.x, 1.0);
+  EXPECT_EQ(far.y, 2.0);
+  // Her trail turned back: the slot 0.72 m from her (0.4 east, 0.6 south) goes out to 0.9 m.
+  const Vec2 pushed = SlotOutside({1.4, 0.4}, her, robot, 0.9);
+  EXPECT_NEAR(Norm(pushed - her), 0.9, 1e-12);
+  EXPECT_NEAR((pushed.x - her.x) / (pushed.y - her.y), 0.4 / -0.6, 1e-12);  // same direction
+  // On top of her (within 5 cm): on the line of sight to the robot.
+  const Vec2 sight = SlotOutside({1.02, 1.0}, her, robot, 0.9);
+  EXPECT_NEAR(sight.x, 0.1, 1e-12);
+  EXPECT_NEAR(sight.y, 1.0, 1e-12);
+}
+
 TEST(FollowingLaw, ThePullYieldsToTheSideSensorOnTheSideItTurnsTowards) {
   // s(d_0) = 0.5 on the right, s(d_3) = 0.25 on the left (eq 8 order: d_0 right side, d_3 left side).
   const std::array<double, 4> s{0.5, 1.0, 1.0, 0.25};

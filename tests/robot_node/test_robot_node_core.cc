@@ -5,11 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 
+#include "swarmcare/config/robot_config.h"
+#include "swarmcare/config/text_config.h"
 #include "swarmcare/dynamics/plant.h"
 #include "swarmcare/formation/slots.h"
 #include "swarmcare/services/lockstep.h"
@@ -368,6 +371,93 @@ TEST(RobotNode, AFollowerStopsForTheRehabiliteeInItsWayToo) {
   EXPECT_TRUE(stopped_for_her);
   // It stops at the allowed distance and brakes a little past it (0.334 m here).
   EXPECT_GT(min_gap, s.allowed_person_distance_m - 0.03);
+}
+
+// The follower drives along y = 1 behind its leader while the rehabilitee walks towards it on
+// that line at 0.5 m/s and stands still at x = 2.2. Returns the follower's speed at the first
+// tick she is inside the allowed distance (ground truth), and the smallest gap.
+struct MeetingHeadOn {
+  double speed_when_inside_mps = NAN;
+  double min_gap_m = INFINITY;
+};
+MeetingHeadOn FollowerMeetsTheRehabiliteeHeadOn(double person_lookahead_s) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings(Role::kFollower);
+  s.person_lookahead_s = person_lookahead_s;
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  sim.person = [](std::int64_t t) { return Vec2{std::max(4.0 - 0.5 * static_cast<double>(t) * 1e-9, 2.2), 1.0}; };
+  RobotNodeCore node(bus, s);
+  auto leader = bus.CreateWriter<msgs::RobotPose>(Partition::Team(3), Simulator::Lockstep());
+  MeetingHeadOn out;
+  for (std::uint64_t k = 1; k <= 600; ++k) {
+    FollowerTick(sim, node, *leader, k, 2.0);
+    if (::testing::Test::HasFatalFailure()) return out;
+    const double gap = GapToStandingPerson(sim, sim.person(TickTimeNs(k)));
+    out.min_gap_m = std::min(out.min_gap_m, gap);
+    if (std::isnan(out.speed_when_inside_mps) && gap < s.allowed_person_distance_m) out.speed_when_inside_mps = sim.Speed();
+  }
+  return out;
+}
+
+TEST(RobotNode, TheStopForTheRehabiliteeLooksAheadWhenSheWalksTowardsTheRobot) {
+  // Closing at ~1 m/s, the gap now alone stops the robot too late: it is still driving at her
+  // when she is inside the allowed distance. Looking 0.3 s ahead it has stopped by then.
+  const MeetingHeadOn now_only = FollowerMeetsTheRehabiliteeHeadOn(0.0);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  const MeetingHeadOn ahead = FollowerMeetsTheRehabiliteeHeadOn(NodeSettings{}.person_lookahead_s);
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  ASSERT_FALSE(std::isnan(now_only.speed_when_inside_mps));
+  ASSERT_FALSE(std::isnan(ahead.speed_when_inside_mps));
+  EXPECT_GT(now_only.speed_when_inside_mps, 0.2) << "min gap " << now_only.min_gap_m;
+  EXPECT_LT(std::abs(ahead.speed_when_inside_mps), 0.05) << "min gap " << ahead.min_gap_m;
+  EXPECT_GT(ahead.min_gap_m, now_only.min_gap_m + 0.03);
+}
+
+// The leader stops for the rehabilitee standing 0.25 m ahead of it and starts making room after
+// make_room_after_s; at 2.0 s, while it turns away, she steps 0.15 m towards it at 0.5 m/s.
+// Returns whether it stopped for her during the manoeuvre.
+bool StopsForHerWhileMakingRoom(double person_lookahead_s) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings();
+  s.person_lookahead_s = person_lookahead_s;
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  sim.person = [](std::int64_t t_ns) {
+    const double t = static_cast<double>(t_ns) * 1e-9;
+    return Vec2{0.7 - std::clamp(0.5 * (t - 2.0), 0.0, 0.15), 1.0};
+  };
+  RobotNodeCore node(bus, s);
+  bool stopped_while_making_room = false;
+  for (std::uint64_t k = 1; k <= 300; ++k) {
+    RunTicks(sim, node, k, k);
+    if (::testing::Test::HasFatalFailure()) return false;
+    if (k > 160 && node.status().make_room_manoeuvres == 1 &&
+        node.status().stop_reason == msgs::StopReason::kPersonTooClose)
+      stopped_while_making_room = true;
+  }
+  EXPECT_EQ(node.status().make_room_manoeuvres, 1u);
+  return stopped_while_making_room;
+}
+
+TEST(RobotNode, MakingRoomTheRobotStillStopsWhenSheStepsTowardsIt) {
+  EXPECT_TRUE(StopsForHerWhileMakingRoom(NodeSettings{}.person_lookahead_s));
+  // The gap now only (the paper's rule): she never counts while it makes room.
+  EXPECT_FALSE(StopsForHerWhileMakingRoom(0.0));
+}
+
+TEST(RobotNode, ThePersonLookAheadIsConfiguredAndCheckedAtStartUp) {
+  config::RobotNodeConfig node;
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER", "node.pbtxt", &node);
+  const config::RobotConfig robot = config::LoadRobotConfig(config::DefaultRobotConfigPath());
+  // The schema's default is the settings' default.
+  EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").person_lookahead_s, NodeSettings{}.person_lookahead_s);
+  node.set_person_lookahead_s(0.0);  // the paper's Figure 6: the gap now only
+  EXPECT_TRUE(config::CheckFieldRules(node, "node.pbtxt").empty());
+  EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").person_lookahead_s, 0.0);
+  config::RobotNodeConfig broken;
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER person_lookahead_s: 2.5", "broken.pbtxt", &broken);
+  const std::vector<std::string> problems = config::CheckFieldRules(broken, "broken.pbtxt");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("person_lookahead_s"), std::string::npos) << problems[0];
 }
 
 TEST(RobotNode, RealTimeStepIsDueOnlyForItsOwnEncoders) {

@@ -43,6 +43,14 @@ Vec2 SlotOnLineOfSight(Vec2 target, Vec2 robot, double distance_m) {
   return target + (distance_m / n) * towards_robot;
 }
 
+Vec2 SlotOutside(Vec2 slot, Vec2 target, Vec2 robot, double min_distance_m) {
+  const Vec2 from_target = slot - target;
+  const double n = Norm(from_target);
+  if (n >= min_distance_m) return slot;
+  if (n < 0.05) return SlotOnLineOfSight(target, robot, min_distance_m);
+  return target + (min_distance_m / n) * from_target;
+}
+
 Vec2 SlotAtOffset(const Pose2D& target, Vec2 offset) { return RobotToWorld(target, offset); }
 
 }  // namespace swarmcare::control

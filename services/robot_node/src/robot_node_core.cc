@@ -20,6 +20,8 @@ constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::max();
 // forger; accepting it would make every later genuine sample "out of order" until the node's
 // clock caught up with it. 20 ms covers clock jitter between processes of one host.
 constexpr double kMaxFutureS = 0.02;
+// The leader's slot stays this far outside the allowed distance of her (RobotNodeCore::Target).
+constexpr double kSlotMarginFromHerM = 0.1;
 // Per encoder sample the wheels may turn at most this much more than kMaxWheelRateRadps allows
 // over the elapsed time (a jump in the cumulative angle would teleport the pose estimate).
 constexpr double kWheelAngleSlackRad = 0.1;
@@ -604,8 +606,16 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
   if (settings_.person_trail_half_window_s > 0.0)
     if (const auto trail_end = person_trail_.PointBehind(0.0))
       not_yet_on_trail_m = Norm(person.position_m - trail_end->position);
-  if (const auto on_trail = person_trail_.PointBehind(std::max(distance - not_yet_on_trail_m, 0.0)))
-    return control::FollowTarget{on_trail->position, on_trail->heading_rad, speed};
+  if (const auto on_trail = person_trail_.PointBehind(std::max(distance - not_yet_on_trail_m, 0.0))) {
+    // Not inside her allowed distance (control::SlotOutside: a curled trail), and a margin more:
+    // the robot would drive at her until the Figure-6 stop, which its pose and her tag's noise
+    // (~0.1 m on the gap) fire late.
+    const double min_centre_m = settings_.allowed_person_distance_m + kSlotMarginFromHerM +
+                                settings_.body_radius_m + settings_.person_radius_m;
+    return control::FollowTarget{
+        control::SlotOutside(on_trail->position, person.position_m, {me.x_m, me.y_m}, min_centre_m),
+        on_trail->heading_rad, speed};
+  }
   const double heading = speed > 0.05 ? std::atan2(person.velocity_mps.y, person.velocity_mps.x)
                                       : me.heading_rad;
   return control::FollowTarget{
@@ -616,8 +626,27 @@ std::optional<double> RobotNodeCore::RehabiliteeGap(std::int64_t now_ns) const {
   if (role_ == Role::kUnassigned || !Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s))
     return std::nullopt;
   const Pose2D me = pose_filter_.estimate().pose;
-  const Vec2 person = person_tracker_.PredictedAt(Seconds(now_ns)).position_m;
-  return Norm(person - Vec2{me.x_m, me.y_m}) - settings_.body_radius_m - settings_.person_radius_m;
+  return GapToRehabilitee({me.x_m, me.y_m}, person_tracker_.PredictedAt(Seconds(now_ns)).position_m);
+}
+
+double RobotNodeCore::GapToRehabilitee(Vec2 robot_m, Vec2 person_m) const {
+  return Norm(person_m - robot_m) - settings_.body_radius_m - settings_.person_radius_m;
+}
+
+RobotNodeCore::GapAhead RobotNodeCore::RehabiliteeGapAhead(std::int64_t now_ns, double gap_now_m,
+                                                           const dynamics::BodyVelocity& own) const {
+  if (settings_.person_lookahead_s <= 0.0) return {gap_now_m, gap_now_m};
+  // Both move on as they move now: the robot straight ahead at its wheel speed (a turn only
+  // bends the path a little over 0.3 s), she along her track.
+  const double ahead_s = settings_.person_lookahead_s;
+  const Pose2D me = pose_filter_.estimate().pose;
+  const Vec2 me_then = Vec2{me.x_m, me.y_m} +
+                       (own.speed_mps * ahead_s) * Vec2{std::cos(me.heading_rad), std::sin(me.heading_rad)};
+  GapAhead out{GapToRehabilitee(me_then, person_tracker_.PredictedAt(Seconds(now_ns)).position_m),
+               GapToRehabilitee(me_then, person_tracker_.PredictedAt(Seconds(now_ns) + ahead_s).position_m)};
+  if (!std::isfinite(out.robot_moves_m)) out.robot_moves_m = gap_now_m;
+  if (!std::isfinite(out.both_move_m)) out.both_move_m = gap_now_m;
+  return out;
 }
 
 std::optional<control::FollowTarget> RobotNodeCore::MakeRoom(std::int64_t now_ns, std::optional<double> gap,
@@ -666,9 +695,23 @@ std::optional<control::FollowTarget> RobotNodeCore::MakeRoom(std::int64_t now_ns
 }
 
 bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const {
-  if (!making_room_)
-    if (const std::optional<double> gap = RehabiliteeGap(now_ns); gap && *gap < settings_.allowed_person_distance_m)
-      return true;
+  if (const std::optional<double> gap = RehabiliteeGap(now_ns)) {
+    const GapAhead ahead = RehabiliteeGapAhead(now_ns, *gap, own);
+    if (!making_room_) {
+      if (std::min(*gap, ahead.both_move_m) < settings_.allowed_person_distance_m) return true;
+    } else if (ahead.both_move_m < settings_.allowed_person_distance_m) {
+      // Making room starts inside the allowed distance of her, so only closing in counts: the
+      // robot's own motion towards her (an obstacle behind it turned it her way: g_family seed 65
+      // crept to 0.16 m of her so), or she set off towards where it is going (0.15 m in 0.3 s at
+      // 0.5 m/s). Her track's speed noise while she stands, σ ≈ 0.1 m/s per axis with 5 cm fixes
+      // at 10 Hz, moves the predicted gap by 3 cm (1σ) at the default look-ahead, so kSheClosesM
+      // (1.7σ) holds the manoeuvre for stop_hold_s now and then; it goes on after. Turning on the
+      // spot the robot has no forward speed (the following law): kRobotClosesM (6.7 mm/s at 0.3 s)
+      // is above the wheel-speed noise.
+      constexpr double kRobotClosesM = 0.002, kSheClosesM = 0.05;
+      if (ahead.robot_moves_m < *gap - kRobotClosesM || ahead.both_move_m < *gap - kSheClosesM) return true;
+    }
+  }
   ObstacleInputs::MovingObstacleTest test;
   test.distance_m = settings_.allowed_person_distance_m;
   test.body_radius_m = settings_.body_radius_m;

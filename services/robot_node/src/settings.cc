@@ -42,6 +42,7 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
   s.max_person_fix_age_s = n.max_person_fix_age_s();
   s.require_kinect = n.require_kinect();
   s.allowed_person_distance_m = n.allowed_person_distance_m();
+  s.person_lookahead_s = n.person_lookahead_s();
   s.moving_obstacle_speed_mps = n.moving_obstacle_speed_mps();
   s.moving_obstacle_ego_motion_share = n.moving_obstacle_ego_motion_share();
   s.stop_hold_s = n.stop_hold_s();

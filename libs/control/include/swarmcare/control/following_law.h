@@ -57,6 +57,13 @@ Vec2 SlotBehind(const Pose2D& target, double distance_m);
 // needing the target's heading (the leader's slot near a person who may stand still or turn).
 Vec2 SlotOnLineOfSight(Vec2 target, Vec2 robot, double distance_m);
 
+// `slot`, or, when it lies nearer than `min_distance_m` to the target, the point at that distance
+// from the target in the slot's direction (on the line of sight to the robot when the slot is
+// within 5 cm of the target). The leader's slot on the person's trail: a trail that curls (she
+// turned back, or walked a tight loop) puts the point one following distance along it much nearer
+// to her, even inside the allowed distance.
+Vec2 SlotOutside(Vec2 slot, Vec2 target, Vec2 robot, double min_distance_m);
+
 // A slot at `offset` in the target's frame (x forward, y left): formation slots.
 Vec2 SlotAtOffset(const Pose2D& target, Vec2 offset);
 

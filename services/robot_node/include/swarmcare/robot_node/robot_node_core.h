@@ -113,11 +113,21 @@ class RobotNodeCore {
   std::optional<control::FollowTarget> Target(std::int64_t now_ns, const std::array<double, 4>& obstacle_distance_m,
                                               msgs::StopReason* stale_reason);
   // Figure 6: the rehabilitee (from her tag, which every robot reads) or a moving obstacle
-  // (perception) inside the allowed distance. While the robot makes room (below) only moving
-  // obstacles count.
+  // (perception) inside the allowed distance, now or person_lookahead_s ahead. While the robot
+  // makes room (below) she counts only when the gap closes: the robot driving towards her, or
+  // she walking towards it.
   bool PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const;
   // The gap to the rehabilitee (body edge to body edge), if her fix is fresh and it has a role.
   std::optional<double> RehabiliteeGap(std::int64_t now_ns) const;
+  double GapToRehabilitee(Vec2 robot_m, Vec2 person_m) const;  // body edge to body edge
+  // That gap person_lookahead_s ahead (`gap_now_m` when the look-ahead is off), the robot moving on
+  // as now and she standing, and both moving on as now: the stop starts before the gap closes
+  // (the robot needs ~0.15 s to stop; she may walk towards it).
+  struct GapAhead {
+    double robot_moves_m;
+    double both_move_m;
+  };
+  GapAhead RehabiliteeGapAhead(std::int64_t now_ns, double gap_now_m, const dynamics::BodyVelocity& own) const;
   // Making room: a robot stopped by the rehabilitee standing inside the allowed distance is in
   // her way (she waits for it, it waits for her). After make_room_after_s it turns away from her on
   // the spot and drives make_room_distance_m away (forward, where its sensors look), then follows

@@ -34,6 +34,7 @@ struct NodeSettings {
   bool require_kinect = true;
 
   double allowed_person_distance_m = 0.35;  // from the body edge
+  double person_lookahead_s = 0.3;          // the gap predicted this far ahead counts too; 0: now only
   double person_radius_m = 0.25;
   double moving_obstacle_speed_mps = 0.25;
   double moving_obstacle_ego_motion_share = 0.0;
