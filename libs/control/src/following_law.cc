@@ -47,8 +47,10 @@ Vec2 SlotOutside(Vec2 slot, Vec2 target, Vec2 robot, double min_distance_m) {
   const Vec2 from_target = slot - target;
   const double n = Norm(from_target);
   if (n >= min_distance_m) return slot;
-  if (n < 0.05) return SlotOnLineOfSight(target, robot, min_distance_m);
-  return target + (min_distance_m / n) * from_target;
+  const Vec2 towards_robot = robot - target;
+  const Vec2 direction = n > 0.05 ? (1.0 / n) * from_target
+                                  : (1.0 / std::max(Norm(towards_robot), 1e-6)) * towards_robot;
+  return target + min_distance_m * direction;
 }
 
 Vec2 SlotAtOffset(const Pose2D& target, Vec2 offset) { return RobotToWorld(target, offset); }

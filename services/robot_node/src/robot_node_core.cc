@@ -626,11 +626,8 @@ std::optional<double> RobotNodeCore::RehabiliteeGap(std::int64_t now_ns) const {
   if (role_ == Role::kUnassigned || !Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s))
     return std::nullopt;
   const Pose2D me = pose_filter_.estimate().pose;
-  return GapToRehabilitee({me.x_m, me.y_m}, person_tracker_.PredictedAt(Seconds(now_ns)).position_m);
-}
-
-double RobotNodeCore::GapToRehabilitee(Vec2 robot_m, Vec2 person_m) const {
-  return Norm(person_m - robot_m) - settings_.body_radius_m - settings_.person_radius_m;
+  const Vec2 person = person_tracker_.PredictedAt(Seconds(now_ns)).position_m;
+  return Norm(person - Vec2{me.x_m, me.y_m}) - settings_.body_radius_m - settings_.person_radius_m;
 }
 
 RobotNodeCore::GapAhead RobotNodeCore::RehabiliteeGapAhead(std::int64_t now_ns, double gap_now_m,
@@ -640,10 +637,10 @@ RobotNodeCore::GapAhead RobotNodeCore::RehabiliteeGapAhead(std::int64_t now_ns, 
   // bends the path a little over 0.3 s), she along her track.
   const double ahead_s = settings_.person_lookahead_s;
   const Pose2D me = pose_filter_.estimate().pose;
-  const Vec2 me_then = Vec2{me.x_m, me.y_m} +
-                       (own.speed_mps * ahead_s) * Vec2{std::cos(me.heading_rad), std::sin(me.heading_rad)};
-  GapAhead out{GapToRehabilitee(me_then, person_tracker_.PredictedAt(Seconds(now_ns)).position_m),
-               GapToRehabilitee(me_then, person_tracker_.PredictedAt(Seconds(now_ns) + ahead_s).position_m)};
+  const Vec2 me_then = RobotToWorld(me, {own.speed_mps * ahead_s, 0.0});
+  const double radii = settings_.body_radius_m + settings_.person_radius_m;
+  GapAhead out{Norm(person_tracker_.PredictedAt(Seconds(now_ns)).position_m - me_then) - radii,
+               Norm(person_tracker_.PredictedAt(Seconds(now_ns) + ahead_s).position_m - me_then) - radii};
   if (!std::isfinite(out.robot_moves_m)) out.robot_moves_m = gap_now_m;
   if (!std::isfinite(out.both_move_m)) out.both_move_m = gap_now_m;
   return out;

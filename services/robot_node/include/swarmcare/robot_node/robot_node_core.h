@@ -119,7 +119,6 @@ class RobotNodeCore {
   bool PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const;
   // The gap to the rehabilitee (body edge to body edge), if her fix is fresh and it has a role.
   std::optional<double> RehabiliteeGap(std::int64_t now_ns) const;
-  double GapToRehabilitee(Vec2 robot_m, Vec2 person_m) const;  // body edge to body edge
   // That gap person_lookahead_s ahead (`gap_now_m` when the look-ahead is off), the robot moving on
   // as now and she standing, and both moving on as now: the stop starts before the gap closes
   // (the robot needs ~0.15 s to stop; she may walk towards it).
