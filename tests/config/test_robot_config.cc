@@ -25,6 +25,14 @@ TEST(RobotConfig, ShippedDefaultLoadsAndConverts) {
   EXPECT_DOUBLE_EQ(c.obstacle_memory().lifetime_s(), 0.0) << "the obstacle memory is off by default";
   EXPECT_DOUBLE_EQ(c.following().person_trail_half_window_s(), 0.5);
   EXPECT_DOUBLE_EQ(p.following.side_yield, 1.0);
+  // The swept-path limit: on, with the schema's defaults and the body's radius.
+  const RobotConfig schema_defaults;
+  EXPECT_DOUBLE_EQ(p.swept_path.deceleration_mps2, 1.0);
+  EXPECT_DOUBLE_EQ(p.swept_path.deceleration_mps2, schema_defaults.swept_path_limit().deceleration_mps2());
+  EXPECT_DOUBLE_EQ(p.swept_path.memory_s, schema_defaults.swept_path_limit().memory_s());
+  EXPECT_DOUBLE_EQ(p.swept_path.remember_within_m, schema_defaults.swept_path_limit().remember_within_m());
+  EXPECT_DOUBLE_EQ(p.swept_path.body_radius_m, c.body().body_radius_m());
+  EXPECT_DOUBLE_EQ(p.swept_path.control_period_s, p.control_period_s);
 }
 
 TEST(RobotConfig, MissingFileIsAClearError) {

@@ -434,6 +434,9 @@ TEST(LocalMinimumEscape, BoundaryFollowingGetsOutOfAConcaveCorner) {
 //          |      table      |
 //          +-----------------+
 //                            x slot
+// The swept-path limit (swept_path.h) is off here, to show the yield alone: with it on, the printed
+// pull stays off the table too (min clearance 0.058 m), the limit braking for the side sensor's
+// reading in the path.
 double PassTheTableCorner(double side_yield) {
   world::Scene scene;
   world::BoxSpec table;
@@ -444,6 +447,7 @@ double PassTheTableCorner(double side_yield) {
   scene.AddBox(table);
   ControllerParams p = Params(EscapeMethod::kBoundaryFollowing);
   p.following.side_yield = side_yield;
+  p.swept_path.deceleration_mps2 = 0.0;
   Loop loop(p, &scene, {-1.5, 0.0, 0.0});
   loop.with_approach_rates = true;
   bool round_the_corner = false;

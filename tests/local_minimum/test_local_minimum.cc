@@ -26,6 +26,7 @@
 #include "swarmcare/testing/csv_table.h"
 #include "swarmcare/launcher/run.h"
 #include "swarmcare/metrics/metrics.h"
+#include "swarmcare/msgs/messages.h"
 #include "swarmcare/scenario/scenario.h"
 #include "swarmcare/scenario/simulation_setup.h"
 #include "swarmcare/simulator/from_scenario.h"
@@ -145,6 +146,31 @@ TEST(LocalMinimumSetups, SetupDWithTheEscapeGetsRoundTheTableAndRejoins) {
               "the person %.3f m\n", o.tail_following_error_m[0], o.tail_following_error_m[1],
               m.robots[0].mean_following_error_m, m.robots[1].mean_following_error_m,
               m.MinClearanceToPerson());
+}
+
+// Setup d, the first 20 s: the leader stalls before the table (10.6 s), turns away from it on the
+// spot and goes round. Turning on the spot it sweeps no new ground, but the nearest point of the
+// table's face slides along its Kinect sectors and read as something moving in on it: until
+// 2026-12-14 the Figure-6 stop (RobotNodeCore::PersonTooClose) held it three times, 2.3 s in all,
+// and the detour began 2 s later. Nobody comes near in d, so no robot may stop at all, and by
+// 14.5 s the leader is on its way along the table's face (y < 2.6; with the stops it was still
+// turning at y = 3.02).
+TEST(LocalMinimumSetups, SetupDTurningAwayFromTheTableIsNoReasonToStop) {
+  const Outcome o = RunSetup("d", Law::kEscape, 20.0);
+  const auto stopped = static_cast<std::size_t>(msgs::RobotMode::kStopped);
+  for (std::size_t r = 0; r < o.metrics.robots.size(); ++r)
+    EXPECT_EQ(o.metrics.robots[r].time_in_mode_s[stopped], 0.0) << "robot " << r;
+  std::istringstream rows(o.robots_csv);
+  const testing::CsvTable csv = testing::CsvTable::Parse(rows);
+  const int id = csv.Col("robot_id"), t = csv.Col("time_s"), y = csv.Col("y_m");
+  double leader_min_y_by_14_5s = INFINITY;
+  for (const std::vector<double>& row : csv.rows)
+    if (row[id] == 1.0 && row[t] <= 14.5) leader_min_y_by_14_5s = std::min(leader_min_y_by_14_5s, row[y]);
+  EXPECT_LT(leader_min_y_by_14_5s, 2.6);
+  EXPECT_EQ(o.metrics.collisions.size(), 0u);
+  std::printf("d, escape, 20 s: leader's lowest y by 14.5 s %.3f m, mean following error %.3f / %.3f m\n",
+              leader_min_y_by_14_5s, o.metrics.robots[0].mean_following_error_m,
+              o.metrics.robots[1].mean_following_error_m);
 }
 
 // The law as printed stalls in front of the table (10.4 s) and stays: by 14 s the leader still

@@ -1,5 +1,6 @@
 #include "swarmcare/control/controller.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swarmcare::control {
@@ -8,12 +9,18 @@ Controller::Controller(const ControllerParams& params)
     : params_(params),
       shape_(params.shape),
       pi_(params.pi, params.body.motor_gain_nm_per_v, params.limits.max_voltage_v),
-      escape_(params) {}
+      escape_(params),
+      swept_path_([&] {
+        SweptPathParams swept = params.swept_path;
+        swept.control_period_s = params.control_period_s;
+        return swept;
+      }(), params.proximity) {}
 
 void Controller::Reset() {
   pi_.Reset();
   reference_ = {};
   escape_.Reset();
+  swept_path_.Reset();
 }
 
 ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
@@ -34,6 +41,11 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
     return {};  // zero volts
   }
   ControlOutputs out;
+  // Wheel odometry over the last period, for the swept-path limiter's memory.
+  const dynamics::BodyVelocity own = dynamics::BodyVelocityFromWheels(
+      in.measured_wheel_rates.right_radps, in.measured_wheel_rates.left_radps, params_.body);
+  const double swept_limit_mps = swept_path_.Step(in.obstacle_distance_m, own.speed_mps * params_.control_period_s,
+                                                  own.turn_rate_radps * params_.control_period_s);
   for (int i = 0; i < 4; ++i) out.shape_values[i] = shape_.Value(in.obstacle_distance_m[i]);
   out.virtual_forces = ComputeVirtualForces(out.shape_values, in.approach_rate_mps,
                                             reference_.speed_mps, params_.reference);
@@ -59,6 +71,9 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
     reference_ = StepReferenceModel(reference_, torque, force, params_.body.inertia_kgm2,
                                     params_.body.mass_kg, params_.reference, params_.limits,
                                     params_.control_period_s);
+    // The safety layer under eq 7: never faster than the robot can stop in before what it senses
+    // (or sensed within memory_s) in its path (swept_path.h).
+    reference_.speed_mps = std::min(reference_.speed_mps, swept_limit_mps);
   }
   out.escape = escape_.status();  // protective stop: kept as it was (frozen)
   out.reference = reference_;

@@ -430,19 +430,11 @@ void RobotNodeCore::ApplyUpTo(std::uint64_t own_limit, std::uint64_t other_limit
     // The body this robot follows stands still at times and then walks off: not an obstacle to
     // remember (the person for a leader, the leader for a follower).
     // (Without the obstacle memory there is nothing to leave out.)
-    std::optional<Vec2> followed;
-    double followed_radius_m = 0.0;
-    if (obstacles_.has_memory()) {
-      const Pose2D me = pose_filter_.estimate().pose;
-      if (role_ == Role::kLeader && Fresh(person_fix_stamp_ns_, m.stamp_ns, settings_.max_person_fix_age_s)) {
-        followed = WorldToRobot(me, person_tracker_.PredictedAt(Seconds(m.stamp_ns)).position_m);
-        followed_radius_m = settings_.person_radius_m + kFollowedMarginM;
-      } else if (role_ == Role::kFollower && Fresh(leader_stamp_ns_, m.stamp_ns, settings_.max_leader_pose_age_s)) {
-        followed = WorldToRobot(me, {leader_.x_m, leader_.y_m});
-        followed_radius_m = settings_.body_radius_m + kFollowedMarginM;
-      }
-    }
-    obstacles_.OnScan(m, followed, followed_radius_m);
+    std::optional<FollowedBody> followed;
+    if (obstacles_.has_memory()) followed = FollowedBodyAt(m.stamp_ns);
+    const Pose2D me = pose_filter_.estimate().pose;
+    obstacles_.OnScan(m, followed ? std::optional<Vec2>(WorldToRobot(me, followed->centre_m)) : std::nullopt,
+                      followed ? followed->radius_m : 0.0);
   });
   apply(leader_pose_, other_limit, [&](const msgs::RobotPose& m) {
     leader_ = m;
@@ -622,6 +614,15 @@ std::optional<control::FollowTarget> RobotNodeCore::Target(std::int64_t now_ns,
       control::SlotOnLineOfSight(person.position_m, {me.x_m, me.y_m}, distance), heading, speed};
 }
 
+std::optional<RobotNodeCore::FollowedBody> RobotNodeCore::FollowedBodyAt(std::int64_t at_ns) const {
+  if (role_ == Role::kLeader && Fresh(person_fix_stamp_ns_, at_ns, settings_.max_person_fix_age_s))
+    return FollowedBody{person_tracker_.PredictedAt(Seconds(at_ns)).position_m,
+                        settings_.person_radius_m + kFollowedMarginM};
+  if (role_ == Role::kFollower && Fresh(leader_stamp_ns_, at_ns, settings_.max_leader_pose_age_s))
+    return FollowedBody{{leader_.x_m, leader_.y_m}, settings_.body_radius_m + kFollowedMarginM};
+  return std::nullopt;
+}
+
 std::optional<double> RobotNodeCore::RehabiliteeGap(std::int64_t now_ns) const {
   if (role_ == Role::kUnassigned || !Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s))
     return std::nullopt;
@@ -709,6 +710,12 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelo
       if (ahead.robot_moves_m < *gap - kRobotClosesM || ahead.both_move_m < *gap - kSheClosesM) return true;
     }
   }
+  // Turning away on the spot in a local-minimum detour, the robot's disc sweeps no new ground, so
+  // nothing can be run into; yet the nearest point of the obstacle it turns away from slides along
+  // the sectors and reads as approaching (setup d: 1.5 s of stops, three of them, while the leader
+  // turned from the low table). The moving-obstacle test waits until the robot drives again.
+  if (last_control_.escape.phase == control::EscapePhase::kTurnAway && std::abs(own.speed_mps) < kOnTheSpotMps)
+    return false;
   ObstacleInputs::MovingObstacleTest test;
   test.distance_m = settings_.allowed_person_distance_m;
   test.body_radius_m = settings_.body_radius_m;

@@ -21,6 +21,7 @@
 #include "swarmcare/control/params.h"
 #include "swarmcare/control/reference_model.h"
 #include "swarmcare/control/shape_function.h"
+#include "swarmcare/control/swept_path.h"
 #include "swarmcare/control/virtual_forces.h"
 #include "swarmcare/control/wheel_pi.h"
 
@@ -67,6 +68,7 @@ class Controller {
   WheelPi pi_;
   ReferenceState reference_;
   LocalMinimumEscape escape_;
+  SweptPathLimiter swept_path_;
 };
 
 }  // namespace swarmcare::control

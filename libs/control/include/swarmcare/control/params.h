@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "swarmcare/common/types.h"
+#include "swarmcare/control/swept_path.h"
 #include "swarmcare/dynamics/pi_closed_loop.h"
 #include "swarmcare/dynamics/plant.h"
 
@@ -84,6 +85,7 @@ struct ControllerParams {
   ProximityLayout proximity = PaperProximityLayout(0.15);
   double control_period_s = 0.01;
   EscapeParams escape;
+  SweptPathParams swept_path;  // swept_path.h; deceleration_mps2 = 0: off
 };
 
 }  // namespace swarmcare::control

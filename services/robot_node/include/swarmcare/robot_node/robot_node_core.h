@@ -117,6 +117,14 @@ class RobotNodeCore {
   // makes room (below) she counts only when the gap closes: the robot driving towards her, or
   // she walking towards it.
   bool PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const;
+  // The body this robot follows (the person for a leader, the leader for a follower), world frame,
+  // with a margin round it: it stands still at times and walks off, not an obstacle to remember
+  // or to steer round. None without a role or a fresh fix of it.
+  struct FollowedBody {
+    Vec2 centre_m;
+    double radius_m;
+  };
+  std::optional<FollowedBody> FollowedBodyAt(std::int64_t at_ns) const;
   // The gap to the rehabilitee (body edge to body edge), if her fix is fresh and it has a role.
   std::optional<double> RehabiliteeGap(std::int64_t now_ns) const;
   // That gap person_lookahead_s ahead (`gap_now_m` when the look-ahead is off), the robot moving on
@@ -218,6 +226,7 @@ class RobotNodeCore {
   std::int64_t last_step_ns_ = -1;  // real time: for RobotStatus.missed_control_deadlines
   // Around the body a robot follows, the obstacle memory remembers nothing (its radius plus this).
   static constexpr double kFollowedMarginM = 0.2;
+  static constexpr double kOnTheSpotMps = 0.05;  // wheel speed below which a turn is on the spot
 };
 
 }  // namespace swarmcare::robot_node

@@ -1,0 +1,75 @@
+#include "swarmcare/control/swept_path.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace swarmcare::control {
+
+namespace {
+
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+
+// Where range i puts its point (robot frame); none for "nothing sensed". NaN counts as touching.
+std::optional<Vec2> RangePoint(double range_m, const ProximityMount& mount) {
+  const double range = std::isnan(range_m) ? 0.0 : range_m;
+  if (!std::isfinite(range)) return std::nullopt;
+  return Vec2{mount.x_m + range * std::cos(mount.heading_rad), mount.y_m + range * std::sin(mount.heading_rad)};
+}
+
+double LimitFor(Vec2 point, const SweptPathParams& p) {
+  const double reach_m = p.body_radius_m + p.lateral_margin_m;
+  if (point.x <= 0.0 || std::abs(point.y) >= reach_m) return kNoLimit;
+  const double gap_m = point.x - std::sqrt(reach_m * reach_m - point.y * point.y);
+  return std::sqrt(2.0 * p.deceleration_mps2 * std::max(gap_m - p.stop_margin_m, 0.0));
+}
+
+}  // namespace
+
+double SweptPathSpeedLimit(const std::array<double, 4>& obstacle_distance_m, const ProximityLayout& layout,
+                           const SweptPathParams& p) {
+  double limit = kNoLimit;
+  if (!(p.deceleration_mps2 > 0.0)) return limit;
+  for (std::size_t i = 0; i < obstacle_distance_m.size(); ++i)
+    if (const std::optional<Vec2> point = RangePoint(obstacle_distance_m[i], layout[i]))
+      limit = std::min(limit, LimitFor(*point, p));
+  return limit;
+}
+
+double SweptPathSpeedLimit(const std::vector<Vec2>& points_m, const SweptPathParams& p) {
+  double limit = kNoLimit;
+  if (!(p.deceleration_mps2 > 0.0)) return limit;
+  for (const Vec2& point : points_m) limit = std::min(limit, LimitFor(point, p));
+  return limit;
+}
+
+void SweptPathLimiter::Reset() {
+  odom_ = {};
+  points_.clear();
+}
+
+double SweptPathLimiter::Step(const std::array<double, 4>& obstacle_distance_m, double forward_m, double turn_rad) {
+  if (!(params_.deceleration_mps2 > 0.0)) return kNoLimit;
+  if (std::isfinite(forward_m) && std::isfinite(turn_rad)) {
+    const double mid = odom_.heading_rad + 0.5 * turn_rad;  // midpoint heading
+    odom_.x_m += forward_m * std::cos(mid);
+    odom_.y_m += forward_m * std::sin(mid);
+    odom_.heading_rad = WrapAngle(odom_.heading_rad + turn_rad);
+  }
+  for (Kept& k : points_) k.age_s += params_.control_period_s;
+  std::erase_if(points_, [&](const Kept& k) { return k.age_s > params_.memory_s + 1e-9; });
+  scratch_.clear();
+  for (std::size_t i = 0; i < obstacle_distance_m.size(); ++i) {
+    const std::optional<Vec2> point = RangePoint(obstacle_distance_m[i], layout_[i]);
+    if (!point) continue;
+    scratch_.push_back(*point);
+    const double range = std::isnan(obstacle_distance_m[i]) ? 0.0 : obstacle_distance_m[i];
+    if (params_.memory_s > 0.0 && range < params_.remember_within_m)
+      points_.push_back({RobotToWorld(odom_, *point), 0.0});
+  }
+  for (const Kept& k : points_) scratch_.push_back(WorldToRobot(odom_, k.odom_m));
+  return SweptPathSpeedLimit(scratch_, params_);
+}
+
+}  // namespace swarmcare::control

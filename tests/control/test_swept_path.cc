@@ -1,0 +1,150 @@
+// The swept-path speed limit (swept_path.h): its geometry, and in closed loop (controller at
+// 100 Hz, plant eq 1-4 RK4 at 1 kHz, the four proximity rangers ray-cast noiselessly against a
+// world::Scene, the paper's front-corner layout) a robot that drives at a table leg one front
+// sensor sees.
+#include "swarmcare/control/swept_path.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+#include "swarmcare/control/controller.h"
+#include "swarmcare/dynamics/plant.h"
+#include "swarmcare/world/contacts.h"
+#include "swarmcare/world/scene.h"
+#include "swarmcare/world/sensors.h"
+
+namespace swarmcare::control {
+namespace {
+
+constexpr double kFar = std::numeric_limits<double>::infinity();
+constexpr double kHalfTrack = 0.14;  // deploy/config/robot_default.pbtxt
+constexpr double kBodyRadius = 0.2;
+
+SweptPathParams On() {
+  SweptPathParams p;
+  p.deceleration_mps2 = 1.0;
+  p.body_radius_m = kBodyRadius;
+  p.lateral_margin_m = 0.05;
+  p.stop_margin_m = 0.02;
+  return p;
+}
+
+TEST(SweptPath, NothingInThePathOrSwitchedOffLimitsNothing) {
+  const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
+  EXPECT_EQ(SweptPathSpeedLimit({kFar, kFar, kFar, kFar}, layout, On()), kFar);
+  // A wall 0.3 m beside each side sensor: beside the path, not in it.
+  EXPECT_EQ(SweptPathSpeedLimit({0.3, kFar, kFar, 0.3}, layout, On()), kFar);
+  SweptPathParams off = On();
+  off.deceleration_mps2 = 0.0;
+  EXPECT_EQ(SweptPathSpeedLimit({0.05, 0.05, 0.05, 0.05}, layout, off), kFar);
+}
+
+TEST(SweptPath, TheLimitIsTheSpeedThatStopsWithinTheGap) {
+  const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
+  const double reach = kBodyRadius + 0.05;
+  // Front-right sensor (0.14, −0.14) sees something 0.3 m ahead: the point (0.44, −0.14).
+  const double gap = 0.44 - std::sqrt(reach * reach - 0.14 * 0.14);
+  EXPECT_NEAR(SweptPathSpeedLimit({kFar, 0.3, kFar, kFar}, layout, On()), std::sqrt(2.0 * 1.0 * (gap - 0.02)), 1e-12);
+  // The nearer of two counts.
+  EXPECT_NEAR(SweptPathSpeedLimit({kFar, 0.3, 0.5, kFar}, layout, On()), std::sqrt(2.0 * (gap - 0.02)), 1e-12);
+  // Something 10 cm beside the front-right corner, seen by the right side sensor: (0.14, −0.24),
+  // inside the path (R + margin = 0.25), 0.14 − √(0.25² − 0.24²) ahead of the body's reach there;
+  // 4 cm beside the corner it is already inside that reach: no forward speed.
+  const double side_gap = 0.14 - std::sqrt(reach * reach - 0.24 * 0.24);
+  EXPECT_NEAR(SweptPathSpeedLimit({0.10, kFar, kFar, kFar}, layout, On()), std::sqrt(2.0 * (side_gap - 0.02)), 1e-12);
+  EXPECT_EQ(SweptPathSpeedLimit({0.04, kFar, kFar, kFar}, layout, On()), 0.0);
+  // Touching (NaN, the shape function's rule) or within the stop margin: no forward speed at all.
+  EXPECT_EQ(SweptPathSpeedLimit({kFar, std::nan(""), kFar, kFar}, layout, On()), 0.0);
+  EXPECT_EQ(SweptPathSpeedLimit({kFar, 0.0, kFar, kFar}, layout, On()), 0.0);
+  // Far enough ahead the limit is above v_max (0.8 m/s): the law is unchanged.
+  EXPECT_GT(SweptPathSpeedLimit({kFar, 0.5, 0.5, kFar}, layout, On()), 0.8);
+}
+
+TEST(SweptPath, TheLimiterRemembersWhatSlippedOutOfTheBeamsForMemoryS) {
+  const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
+  SweptPathLimiter limiter(On(), layout);  // memory 1 s, ranges nearer than 0.3 m, 10 ms steps
+  const double seen = limiter.Step({kFar, 0.15, kFar, kFar}, 0.0, 0.0);
+  EXPECT_NEAR(seen, SweptPathSpeedLimit({kFar, 0.15, kFar, kFar}, layout, On()), 1e-12);
+  // Turning left on the spot the point (0.29, −0.14) moves to the right, out of the beam; still in
+  // the path for a while, then beside it. The limit follows the remembered point.
+  const double turned = 0.2;
+  const double after_turn = limiter.Step({kFar, kFar, kFar, kFar}, 0.0, turned);
+  const Vec2 point{(kHalfTrack + 0.15) * std::cos(turned) + (-kHalfTrack) * std::sin(turned),
+                   -(kHalfTrack + 0.15) * std::sin(turned) + (-kHalfTrack) * std::cos(turned)};
+  EXPECT_NEAR(after_turn, SweptPathSpeedLimit(std::vector<Vec2>{point}, On()), 1e-12);
+  EXPECT_LT(after_turn, 0.8);
+  // Forgotten after memory_s.
+  double limit = after_turn;
+  for (int k = 0; k < 100; ++k) limit = limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0);
+  EXPECT_EQ(limit, kFar);
+  // Farther ranges are not remembered.
+  SweptPathLimiter far(On(), layout);
+  far.Step({kFar, 0.35, kFar, kFar}, 0.0, 0.0);
+  EXPECT_EQ(far.remembered(), 0u);
+  EXPECT_EQ(far.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), kFar);
+}
+
+// A robot driving at 0.6 m/s towards its slot 3 m ahead; a table leg (5 cm square, 0.7 m tall) lies
+// on the front-right sensor's beam, 1.2 m ahead, so that only that sensor sees it. The printed law
+// brakes with F1 = β1·s1 = 20 N against F_u = C_v·v_cmd ≤ 16 N and turns away with τ1 = α1·s1, too
+// little and too late: it touches the leg. With the limit it stops short of it, turns away (τ1), the
+// leg slips out of the beam into the unseen wedge between the front and the side beam of that
+// corner, and without the limiter's memory the robot drives on into it.
+double MinClearanceDrivingAtALeg(double deceleration_mps2, double memory_s) {
+  world::Scene scene;
+  world::BoxSpec leg;
+  leg.centre_m = {1.2, -kHalfTrack};
+  leg.length_m = 0.05;
+  leg.width_m = 0.05;
+  leg.z_max_m = 0.7;
+  scene.AddBox(leg);
+  ControllerParams p;
+  p.body = {10.0, 0.2, kHalfTrack, 0.05, 0.005, 0.05, 0.5};
+  p.proximity = PaperProximityLayout(kHalfTrack);
+  p.swept_path = On();
+  p.swept_path.deceleration_mps2 = deceleration_mps2;
+  p.swept_path.memory_s = memory_s;
+  world::ProximityModel rangers;
+  rangers.layout = PaperProximityLayout(kHalfTrack);
+  rangers.min_range_m = 0.04;
+  rangers.max_range_m = 0.8;
+  rangers.relative_sigma = 0.0;
+  const world::ProximitySensors sensors(rangers, 1);
+  Controller controller(p);
+  dynamics::PlantState plant;
+  double min_clearance = kFar;
+  for (int k = 0; k < 400; ++k) {  // 4 s
+    const Pose2D pose{plant.x_m, plant.y_m, plant.heading_rad};
+    ControlInputs in;
+    in.pose = pose;
+    in.measured_wheel_rates = {plant.wheel_rate_right_radps, plant.wheel_rate_left_radps};
+    in.obstacle_distance_m = {kFar, kFar, kFar, kFar};
+    const world::ProximityReadings r = sensors.ReadNoiseless(scene, pose, -1);
+    for (std::size_t i = 0; i < 4; ++i)
+      if (r[i].valid) in.obstacle_distance_m[i] = r[i].range_m;
+    in.target = {{3.0, 0.0}, 0.0, 0.6};
+    const ControlOutputs out = controller.Step(in, ControlMode::kFollow);
+    for (int i = 0; i < 10; ++i) plant = dynamics::StepPlant(plant, out.voltages, p.body, 0.001);
+    min_clearance = std::min(
+        min_clearance, world::Clearance(scene, {{plant.x_m, plant.y_m}, kBodyRadius, 0.0, 0.45}).clearance_m);
+  }
+  return min_clearance;
+}
+
+TEST(SweptPath, ARobotStopsShortOfALegOneFrontSensorSees) {
+  const double printed = MinClearanceDrivingAtALeg(0.0, 1.0);
+  const double forgetful = MinClearanceDrivingAtALeg(1.0, 0.0);
+  const double limited = MinClearanceDrivingAtALeg(1.0, 1.0);
+  std::printf("leg on the front-right beam: min clearance %.3f m with the law alone, %.3f m with the limit "
+              "but no memory, %.3f m with the limit\n", printed, forgetful, limited);
+  EXPECT_LT(printed, 0.0);
+  EXPECT_LT(forgetful, 0.0);
+  EXPECT_GT(limited, 0.04);
+}
+
+}  // namespace
+}  // namespace swarmcare::control
