@@ -712,8 +712,9 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelo
   }
   // Turning away on the spot in a local-minimum detour, the robot's disc sweeps no new ground, so
   // nothing can be run into; yet the nearest point of the obstacle it turns away from slides along
-  // the sectors and reads as approaching (setup d: 1.5 s of stops, three of them, while the leader
-  // turned from the low table). The moving-obstacle test waits until the robot drives again.
+  // the sectors and reads as approaching (setup d: three stops, 2.3 s in all, while the leader
+  // turned from the low table). The moving-obstacle test waits until the robot drives again; the
+  // rehabilitee's gap above still counts.
   if (last_control_.escape.phase == control::EscapePhase::kTurnAway && std::abs(own.speed_mps) < kOnTheSpotMps)
     return false;
   ObstacleInputs::MovingObstacleTest test;

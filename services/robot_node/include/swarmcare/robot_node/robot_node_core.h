@@ -118,8 +118,8 @@ class RobotNodeCore {
   // she walking towards it.
   bool PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const;
   // The body this robot follows (the person for a leader, the leader for a follower), world frame,
-  // with a margin round it: it stands still at times and walks off, not an obstacle to remember
-  // or to steer round. None without a role or a fresh fix of it.
+  // with a margin round it: it stands still at times and walks off, not an obstacle for the
+  // obstacle memory to remember. None without a role or a fresh fix of it.
   struct FollowedBody {
     Vec2 centre_m;
     double radius_m;
