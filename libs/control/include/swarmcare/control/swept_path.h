@@ -5,8 +5,8 @@
 // sensor at or below d̄ (s = 1) and the other free, F1 = β1 = 20 N against F_u up to C_v·v_max =
 // 16 N: the net 4 N lets v_d decay with the model's time constant M/C_v = 0.5 s, so a robot at
 // 0.6 m/s covers about 0.3 m more. A table leg seen 6 cm ahead, or 4 cm beside the front corner
-// by a side sensor (inside the disc's path: the side sensors sit at y = ±0.15, the body's radius is
-// 0.2), is run into. Legs are most of the families' contacts (README, "The randomized families").
+// by a side sensor (inside the disc's path: the side sensors sit at y = ±L = ±0.14 m, the body's
+// radius is 0.2 m), is run into. Legs are most of the families' contacts (README, "The randomized families").
 //
 // What. Each of the four eq-8 ranges is a point: its sensor mount plus the range along the beam
 // (robot frame; NaN counts as touching, at the mount). A point ahead of the axle (x > 0) whose
