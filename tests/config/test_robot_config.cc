@@ -32,7 +32,6 @@ TEST(RobotConfig, ShippedDefaultLoadsAndConverts) {
   EXPECT_DOUBLE_EQ(p.swept_path.memory_s, schema_defaults.swept_path_limit().memory_s());
   EXPECT_DOUBLE_EQ(p.swept_path.remember_within_m, schema_defaults.swept_path_limit().remember_within_m());
   EXPECT_DOUBLE_EQ(p.swept_path.body_radius_m, c.body().body_radius_m());
-  EXPECT_DOUBLE_EQ(p.swept_path.control_period_s, p.control_period_s);
 }
 
 TEST(RobotConfig, MissingFileIsAClearError) {

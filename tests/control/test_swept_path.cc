@@ -66,7 +66,7 @@ TEST(SweptPath, TheLimitIsTheSpeedThatStopsWithinTheGap) {
 
 TEST(SweptPath, TheLimiterRemembersWhatSlippedOutOfTheBeamsForMemoryS) {
   const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
-  SweptPathLimiter limiter(On(), layout);  // memory 1 s, ranges nearer than 0.3 m, 10 ms steps
+  SweptPathLimiter limiter(On(), layout, 0.01);  // memory 1 s, ranges nearer than 0.3 m, 10 ms steps
   const double seen = limiter.Step({kFar, 0.15, kFar, kFar}, 0.0, 0.0);
   EXPECT_NEAR(seen, SweptPathSpeedLimit({kFar, 0.15, kFar, kFar}, layout, On()), 1e-12);
   // Turning left on the spot the point (0.29, −0.14) moves to the right, out of the beam; still in
@@ -82,7 +82,7 @@ TEST(SweptPath, TheLimiterRemembersWhatSlippedOutOfTheBeamsForMemoryS) {
   for (int k = 0; k < 100; ++k) limit = limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0);
   EXPECT_EQ(limit, kFar);
   // Farther ranges are not remembered.
-  SweptPathLimiter far(On(), layout);
+  SweptPathLimiter far(On(), layout, 0.01);
   far.Step({kFar, 0.35, kFar, kFar}, 0.0, 0.0);
   EXPECT_EQ(far.remembered(), 0u);
   EXPECT_EQ(far.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), kFar);

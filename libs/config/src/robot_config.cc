@@ -121,7 +121,7 @@ control::ControllerParams ToControllerParams(const RobotConfig& c) {
   p.escape.retry_slot_motion_m = e.retry_slot_motion_m();
   const auto& swept = c.swept_path_limit();
   p.swept_path = {swept.deceleration_mps2(), b.body_radius_m(), swept.lateral_margin_m(), swept.stop_margin_m(),
-                  swept.memory_s(), swept.remember_within_m(), p.control_period_s};
+                  swept.memory_s(), swept.remember_within_m()};
   return p;
 }
 

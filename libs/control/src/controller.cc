@@ -10,11 +10,7 @@ Controller::Controller(const ControllerParams& params)
       shape_(params.shape),
       pi_(params.pi, params.body.motor_gain_nm_per_v, params.limits.max_voltage_v),
       escape_(params),
-      swept_path_([&] {
-        SweptPathParams swept = params.swept_path;
-        swept.control_period_s = params.control_period_s;
-        return swept;
-      }(), params.proximity) {}
+      swept_path_(params.swept_path, params.proximity, params.control_period_s) {}
 
 void Controller::Reset() {
   pi_.Reset();

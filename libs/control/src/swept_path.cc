@@ -45,20 +45,20 @@ double SweptPathSpeedLimit(const std::vector<Vec2>& points_m, const SweptPathPar
 }
 
 void SweptPathLimiter::Reset() {
+  step_ = 0;
   odom_ = {};
   points_.clear();
 }
 
 double SweptPathLimiter::Step(const std::array<double, 4>& obstacle_distance_m, double forward_m, double turn_rad) {
   if (!(params_.deceleration_mps2 > 0.0)) return kNoLimit;
-  if (std::isfinite(forward_m) && std::isfinite(turn_rad)) {
-    const double mid = odom_.heading_rad + 0.5 * turn_rad;  // midpoint heading
-    odom_.x_m += forward_m * std::cos(mid);
-    odom_.y_m += forward_m * std::sin(mid);
-    odom_.heading_rad = WrapAngle(odom_.heading_rad + turn_rad);
-  }
-  for (Kept& k : points_) k.age_s += params_.control_period_s;
-  std::erase_if(points_, [&](const Kept& k) { return k.age_s > params_.memory_s + 1e-9; });
+  if (std::isfinite(forward_m) && std::isfinite(turn_rad)) odom_ = AdvanceAlongArc(odom_, forward_m, turn_rad);
+  ++step_;
+  // Oldest first: drop from the front what is older than memory_s (1e-9: N steps of dt reach N·dt).
+  const auto young = std::find_if(points_.begin(), points_.end(), [&](const Kept& k) {
+    return static_cast<double>(step_ - k.seen_step) * period_s_ <= params_.memory_s + 1e-9;
+  });
+  points_.erase(points_.begin(), young);
   scratch_.clear();
   for (std::size_t i = 0; i < obstacle_distance_m.size(); ++i) {
     const std::optional<Vec2> point = RangePoint(obstacle_distance_m[i], layout_[i]);
@@ -66,9 +66,14 @@ double SweptPathLimiter::Step(const std::array<double, 4>& obstacle_distance_m, 
     scratch_.push_back(*point);
     const double range = std::isnan(obstacle_distance_m[i]) ? 0.0 : obstacle_distance_m[i];
     if (params_.memory_s > 0.0 && range < params_.remember_within_m)
-      points_.push_back({RobotToWorld(odom_, *point), 0.0});
+      points_.push_back({RobotToWorld(odom_, *point), step_});
   }
-  for (const Kept& k : points_) scratch_.push_back(WorldToRobot(odom_, k.odom_m));
+  // WorldToRobot with the rotation computed once for all kept points (a few hundred per step).
+  const double c = std::cos(odom_.heading_rad), s = std::sin(odom_.heading_rad);
+  for (const Kept& k : points_) {
+    const double dx = k.odom_m.x - odom_.x_m, dy = k.odom_m.y - odom_.y_m;
+    scratch_.push_back({c * dx + s * dy, -s * dx + c * dy});
+  }
   return SweptPathSpeedLimit(scratch_, params_);
 }
 

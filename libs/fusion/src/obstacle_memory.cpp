@@ -30,10 +30,7 @@ ObstacleMemory::ObstacleMemory(const ObstacleMemorySettings& s) : settings_(s) {
 
 void ObstacleMemory::AdvanceBy(double distance_m, double turn_rad) {
   if (!std::isfinite(distance_m) || !std::isfinite(turn_rad)) return;
-  const double mid = odom_.heading_rad + 0.5 * turn_rad;
-  odom_.x_m += distance_m * std::cos(mid);
-  odom_.y_m += distance_m * std::sin(mid);
-  odom_.heading_rad = WrapAngle(odom_.heading_rad + turn_rad);
+  odom_ = AdvanceAlongArc(odom_, distance_m, turn_rad);
 }
 
 Vec2 ObstacleMemory::ToOdom(Vec2 p) const { return RobotToWorld(odom_, p); }

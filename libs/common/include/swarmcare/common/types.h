@@ -45,6 +45,14 @@ inline Vec2 RobotToWorld(const Pose2D& pose, Vec2 p_robot) {
   return {pose.x_m + c * p_robot.x - s * p_robot.y, pose.y_m + s * p_robot.x + c * p_robot.y};
 }
 
+// Dead reckoning: `pose` after driving `distance_m` along an arc while turning by `turn_rad`
+// (wheel odometry between two samples; midpoint heading).
+inline Pose2D AdvanceAlongArc(const Pose2D& pose, double distance_m, double turn_rad) {
+  const double mid = pose.heading_rad + 0.5 * turn_rad;
+  return {pose.x_m + distance_m * std::cos(mid), pose.y_m + distance_m * std::sin(mid),
+          WrapAngle(pose.heading_rad + turn_rad)};
+}
+
 // World-frame point → robot frame.
 inline Vec2 WorldToRobot(const Pose2D& pose, Vec2 p_world) {
   const double c = std::cos(pose.heading_rad), s = std::sin(pose.heading_rad);

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "swarmcare/common/types.h"
@@ -32,7 +33,6 @@ struct SweptPathParams {
   double stop_margin_m = 0.02;
   double memory_s = 1.0;            // SweptPathLimiter; 0: what the rangers see now only
   double remember_within_m = 0.3;   // only ranges this near are kept
-  double control_period_s = 0.01;
 };
 
 // The highest forward speed (m/s) from which the robot stops short of what the four ranges see in
@@ -48,8 +48,10 @@ double SweptPathSpeedLimit(const std::vector<Vec2>& points_m, const SweptPathPar
 // reckoning of the measured wheel rates, free of the pose estimate's fix jumps) and count as seen.
 class SweptPathLimiter {
  public:
-  SweptPathLimiter(const SweptPathParams& params, const ProximityLayout& layout) : params_(params), layout_(layout) {}
-  // One control step: the robot moved `forward_m` and turned `turn_rad` since the last.
+  SweptPathLimiter(const SweptPathParams& params, const ProximityLayout& layout, double control_period_s)
+      : params_(params), layout_(layout), period_s_(control_period_s) {}
+  // One control step (control_period_s): the robot moved `forward_m` and turned `turn_rad` since
+  // the last.
   double Step(const std::array<double, 4>& obstacle_distance_m, double forward_m, double turn_rad);
   void Reset();
   std::size_t remembered() const { return points_.size(); }
@@ -57,12 +59,14 @@ class SweptPathLimiter {
  private:
   struct Kept {
     Vec2 odom_m;
-    double age_s;
+    std::uint64_t seen_step;
   };
   SweptPathParams params_;
   ProximityLayout layout_;
+  double period_s_;
+  std::uint64_t step_ = 0;
   Pose2D odom_;  // the robot in its odometry frame
-  std::vector<Kept> points_;
+  std::vector<Kept> points_;  // oldest first
   std::vector<Vec2> scratch_;
 };
 
