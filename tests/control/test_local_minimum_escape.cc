@@ -74,6 +74,7 @@ struct Loop {
       previous_ranges = in.obstacle_distance_m;
     }
     in.target = target;
+    in.detour_allowed = detour_allowed;
     const ControlOutputs out = controller.Step(in, ControlMode::kFollow);
     for (int i = 0; i < 10; ++i) plant = dynamics::StepPlant(plant, out.voltages, params.body, 0.001);
     min_clearance_m = std::min(min_clearance_m,
@@ -91,6 +92,7 @@ struct Loop {
   dynamics::PlantState plant;
   double min_clearance_m = kFar;
   bool with_approach_rates = false;  // F2 (eq 8) from the ranges; off: ḋ = 0
+  bool detour_allowed = true;
   std::array<double, 4> previous_ranges{kFar, kFar, kFar, kFar};
 };
 
@@ -153,6 +155,30 @@ TEST(LocalMinimumEscape, BoundaryFollowingGetsRoundTheBoxToTheSlot) {
   EXPECT_EQ(loop.controller.escape().detours_given_up, 0);
   std::printf("box: detour from %.2f s, slot reached after %.2f s, min clearance %.3f m, widest %.2f m\n",
               first_detour_s, reached_s, loop.min_clearance_m, max_lateral_m);
+}
+
+// A target without detour (ControlInputs::detour_allowed = false: a robot making room for the
+// rehabilitee) gets the printed law bit for bit, and a detour under way ends on the next step.
+TEST(LocalMinimumEscape, ATargetWithoutDetourGetsThePrintedLaw) {
+  const world::Scene scene = LowBoxScene();
+  Loop printed(Params(EscapeMethod::kNone), &scene, {0.0, 0.0, 0.0});
+  Loop without(Params(EscapeMethod::kBoundaryFollowing), &scene, {0.0, 0.0, 0.0});
+  without.detour_allowed = false;
+  for (int k = 0; k < 2000; ++k) {  // 20 s: the printed law stalls in front of the box
+    const ControlOutputs a = printed.Step({kSlotBehindTheBox, 0.0, 0.0});
+    const ControlOutputs b = without.Step({kSlotBehindTheBox, 0.0, 0.0});
+    ASSERT_EQ(a.voltages.right_v, b.voltages.right_v) << "step " << k;
+    ASSERT_EQ(a.voltages.left_v, b.voltages.left_v) << "step " << k;
+    ASSERT_FALSE(b.escape.detouring()) << "step " << k;
+  }
+  EXPECT_EQ(without.controller.escape().detours_started, 0);
+
+  Loop with(Params(EscapeMethod::kBoundaryFollowing), &scene, {0.0, 0.0, 0.0});
+  int k = 0;
+  while (k < 1000 && !with.Step({kSlotBehindTheBox, 0.0, 0.0}).escape.detouring()) ++k;
+  ASSERT_LT(k, 1000) << "no detour within 10 s";
+  with.detour_allowed = false;
+  EXPECT_FALSE(with.Step({kSlotBehindTheBox, 0.0, 0.0}).escape.detouring());
 }
 
 TEST(LocalMinimumEscape, TheSameRunTwiceIsBitIdentical) {

@@ -255,6 +255,59 @@ TEST(RobotNode, LeaderMakesRoomForTheRehabiliteeStandingInItsWay) {
   EXPECT_NE(node.status().mode, msgs::RobotMode::kStopped);
 }
 
+// The four rangers' readings of a person (a disc) from the plant's pose: the nearest hit of
+// each beam within the paper's 0.04-0.8 m, else nothing.
+std::array<double, 4> RangesToPerson(const dynamics::PlantState& plant, const ProximityLayout& layout,
+                                     Vec2 person, double person_radius_m) {
+  std::array<double, 4> ranges{INFINITY, INFINITY, INFINITY, INFINITY};
+  const Pose2D pose{plant.x_m, plant.y_m, plant.heading_rad};
+  for (std::size_t i = 0; i < ranges.size(); ++i) {
+    const Vec2 origin = RobotToWorld(pose, {layout[i].x_m, layout[i].y_m});
+    const double beam = plant.heading_rad + layout[i].heading_rad;
+    const Vec2 to = person - origin;
+    const double along = to.x * std::cos(beam) + to.y * std::sin(beam);
+    const double across = -to.x * std::sin(beam) + to.y * std::cos(beam);
+    if (along <= 0.0 || std::abs(across) >= person_radius_m) continue;
+    const double range = along - std::sqrt(person_radius_m * person_radius_m - across * across);
+    if (range >= 0.04 && range <= 0.8) ranges[i] = range;
+  }
+  return ranges;
+}
+
+// h_family seed 105: she stands 0.25 m from a stopped follower, beside its front-left corner,
+// where its front-left ranger sees her. Making room, the goal lies behind the robot, and with her
+// on a front sensor the local-minimum escape counted the robot as blocked: its detour turned the
+// robot back towards her, the Figure-6 stop interrupted it again and again, and it dithered for
+// 11 s, creeping 2 cm closer to her. Making room runs the printed law: turn on the spot, drive off.
+TEST(RobotNode, MakingRoomWithHerOnAFrontSensorTurnsAwayWithoutADetour) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings();
+  s.controller.escape.method = control::EscapeMethod::kBoundaryFollowing;
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  const Vec2 person{0.7 * std::cos(0.78), 1.0 + 0.7 * std::sin(0.78)};  // 45° left, gap 0.25 m
+  sim.person = [&](std::int64_t) { return person; };
+  RobotNodeCore node(bus, s);
+  const double start_gap = GapToStandingPerson(sim, person);
+  ASSERT_LT(start_gap, s.allowed_person_distance_m);
+  double min_gap = start_gap;
+  bool seen = false, detoured = false;
+  std::uint64_t room_tick = 0;
+  for (std::uint64_t k = 1; k <= 1000; ++k) {
+    sim.proximity_range_m = RangesToPerson(sim.plant, s.controller.proximity, person, s.person_radius_m);
+    seen = seen || std::isfinite(sim.proximity_range_m[2]);
+    ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, k, k));
+    min_gap = std::min(min_gap, GapToStandingPerson(sim, person));
+    detoured = detoured || node.last_control().escape.detouring();
+    if (room_tick == 0 && GapToStandingPerson(sim, person) > s.allowed_person_distance_m + 0.1) room_tick = k;
+  }
+  EXPECT_TRUE(seen) << "the front-left ranger never saw her: the test lost its point";
+  EXPECT_EQ(node.status().make_room_manoeuvres, 1u);
+  EXPECT_FALSE(detoured);
+  EXPECT_GE(min_gap, start_gap - 0.01);
+  ASSERT_GT(room_tick, 0u) << "still " << GapToStandingPerson(sim, person) << " m from her after 10 s";
+  EXPECT_LT(static_cast<double>(room_tick) * 0.01, s.make_room_after_s + 3.0);
+}
+
 TEST(RobotNode, WithoutMakingRoomTheLeaderStaysStoppedForTheStandingRehabilitee) {
   transport::InProcessBus bus;
   NodeSettings s = Settings();

@@ -52,8 +52,11 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
     if (mode == ControlMode::kFollow) {
       out.following = ComputeFollowingInputs(in.pose, in.target, params_.following,
                                              params_.reference, params_.limits);
-      out.following = escape_.Step({in.pose, in.target, out.following, in.obstacle_distance_m,
-                                    reference_.speed_mps});
+      if (in.detour_allowed)
+        out.following = escape_.Step({in.pose, in.target, out.following, in.obstacle_distance_m,
+                                      reference_.speed_mps});
+      else
+        escape_.ReturnToDirect();
       // The detour law steers along the obstacle on purpose; only the direct pull yields.
       if (!escape_.status().detouring())
         out.following.tau_u_nm = YieldToSideObstacle(out.following.tau_u_nm, out.shape_values,

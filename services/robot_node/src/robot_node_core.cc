@@ -789,6 +789,7 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   in.obstacle_distance_m = obstacles.distance_m;
   in.approach_rate_mps = obstacles.approach_rate_mps;
   if (target) in.target = *target;
+  in.detour_allowed = !making_room_;
   const control::ControlMode mode =
       reason == msgs::StopReason::kNone ? control::ControlMode::kFollow : control::ControlMode::kProtectiveStop;
   if (reason == msgs::StopReason::kPoseStale) {

@@ -39,6 +39,10 @@ struct ControlInputs {
   std::array<double, 4> obstacle_distance_m{};  // d_0..d_3 (eq 8 order); +inf = nothing sensed
   std::array<double, 2> approach_rate_mps{};    // ḋ_1, ḋ_2 (negative = approaching)
   FollowTarget target;
+  // false: no local-minimum detour towards this target (the printed law; a detour under way
+  // ends). A robot making room for the rehabilitee drives away from her: what blocks its front
+  // sensors is often her, and a detour round her turns it back towards her (h_family seed 105).
+  bool detour_allowed = true;
 };
 
 struct ControlOutputs {

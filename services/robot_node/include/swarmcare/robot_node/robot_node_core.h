@@ -138,7 +138,8 @@ class RobotNodeCore {
   // Making room: a robot stopped by the rehabilitee standing inside the allowed distance is in
   // her way (she waits for it, it waits for her). After make_room_after_s it turns away from her on
   // the spot and drives make_room_distance_m away (forward, where its sensors look), then follows
-  // again. `gap`: RehabiliteeGap(now_ns). Returns the target of that manoeuvre while it lasts.
+  // again. `gap`: RehabiliteeGap(now_ns). Returns the target of that manoeuvre while it lasts; the
+  // controller runs it without local-minimum detour (ControlInputs::detour_allowed).
   std::optional<control::FollowTarget> MakeRoom(std::int64_t now_ns, std::optional<double> gap,
                                                 bool stopped_for_her);
   // The follower's slot now: its formation slot, or on its way into / out of the column while
