@@ -31,6 +31,7 @@ TEST(RobotConfig, ShippedDefaultLoadsAndConverts) {
   EXPECT_DOUBLE_EQ(p.swept_path.deceleration_mps2, schema_defaults.swept_path_limit().deceleration_mps2());
   EXPECT_DOUBLE_EQ(p.swept_path.memory_s, schema_defaults.swept_path_limit().memory_s());
   EXPECT_DOUBLE_EQ(p.swept_path.remember_within_m, schema_defaults.swept_path_limit().remember_within_m());
+  EXPECT_DOUBLE_EQ(p.swept_path.max_memory_s, schema_defaults.swept_path_limit().max_memory_s());
   EXPECT_DOUBLE_EQ(p.swept_path.body_radius_m, c.body().body_radius_m());
 }
 

@@ -64,9 +64,9 @@ TEST(SweptPath, TheLimitIsTheSpeedThatStopsWithinTheGap) {
   EXPECT_GT(SweptPathSpeedLimit({kFar, 0.5, 0.5, kFar}, layout, On()), 0.8);
 }
 
-TEST(SweptPath, TheLimiterRemembersWhatSlippedOutOfTheBeamsForMemoryS) {
+TEST(SweptPath, TheLimiterRemembersWhatSlippedOutOfTheBeamsForMemorySOfMotion) {
   const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
-  SweptPathLimiter limiter(On(), layout, 0.01);  // memory 1 s, ranges nearer than 0.3 m, 10 ms steps
+  SweptPathLimiter limiter(On(), layout, 0.01);  // 1 s of motion, at most 5 s; nearer than 0.3 m; 10 ms steps
   const double seen = limiter.Step({kFar, 0.15, kFar, kFar}, 0.0, 0.0);
   EXPECT_NEAR(seen, SweptPathSpeedLimit({kFar, 0.15, kFar, kFar}, layout, On()), 1e-12);
   // Turning left on the spot the point (0.29, −0.14) moves to the right, out of the beam; still in
@@ -77,15 +77,42 @@ TEST(SweptPath, TheLimiterRemembersWhatSlippedOutOfTheBeamsForMemoryS) {
                    -(kHalfTrack + 0.15) * std::sin(turned) + (-kHalfTrack) * std::cos(turned)};
   EXPECT_NEAR(after_turn, SweptPathSpeedLimit(std::vector<Vec2>{point}, On()), 1e-12);
   EXPECT_LT(after_turn, 0.8);
-  // Forgotten after memory_s.
+  // Standing (the body's edge slower than 2 cm/s) it does not age: 3 s later it is still there.
   double limit = after_turn;
-  for (int k = 0; k < 100; ++k) limit = limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0);
+  for (int k = 0; k < 300; ++k) limit = limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.00005);  // 1 mm/s
+  EXPECT_EQ(limiter.remembered(), 1u);
+  EXPECT_LT(limit, 0.8);
+  // Moving, it is forgotten once memory_s of motion has passed (the turn was the first moving step).
+  for (int k = 0; k < 99; ++k) limit = limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.002);  // 4 cm/s at R
+  EXPECT_EQ(limiter.remembered(), 1u);
+  limit = limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.002);
+  EXPECT_EQ(limiter.remembered(), 0u);
   EXPECT_EQ(limit, kFar);
   // Farther ranges are not remembered.
   SweptPathLimiter far(On(), layout, 0.01);
   far.Step({kFar, 0.35, kFar, kFar}, 0.0, 0.0);
   EXPECT_EQ(far.remembered(), 0u);
   EXPECT_EQ(far.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), kFar);
+  // Nor what could not be measured: touching now (no forward speed), nothing once measured again.
+  SweptPathLimiter unknown(On(), layout, 0.01);
+  EXPECT_EQ(unknown.Step({kFar, std::nan(""), kFar, kFar}, 0.0, 0.0), 0.0);
+  EXPECT_EQ(unknown.remembered(), 0u);
+  EXPECT_EQ(unknown.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), kFar);
+}
+
+// A passer-by who stood in the path of a standing robot and walked off: nothing ages the point
+// while the robot stands, and with the slot straight ahead the law would not turn it either. It is
+// forgotten max_memory_s after it was seen, and the robot drives again.
+TEST(SweptPath, AStandingRobotForgetsAfterMaxMemoryS) {
+  const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
+  SweptPathLimiter limiter(On(), layout, 0.01);
+  EXPECT_EQ(limiter.Step({kFar, 0.05, 0.05, kFar}, 0.0, 0.0), 0.0);  // 5 cm ahead: no forward speed
+  double limit = 0.0;
+  for (int k = 1; k < 500; ++k) limit = limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0);
+  EXPECT_EQ(limit, 0.0) << "held 4.99 s";
+  EXPECT_EQ(limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), 0.0) << "5.00 s: still kept";
+  EXPECT_EQ(limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), kFar) << "5.01 s: forgotten";
+  EXPECT_EQ(limiter.remembered(), 0u);
 }
 
 // A robot driving at 0.6 m/s towards its slot 3 m ahead; a table leg (5 cm square, 0.7 m tall) lies

@@ -64,6 +64,10 @@ std::vector<std::string> ValidateRobotConfig(const RobotConfig& c, const std::st
                                  "exceeds limits.max_speed_mps (allowed: (0, " +
                                      std::to_string(c.limits().max_speed_mps()) + "])"));
   }
+  if (c.swept_path_limit().max_memory_s() < c.swept_path_limit().memory_s())
+    problems.push_back(Problem(origin, "swept_path_limit.max_memory_s",
+                               "is shorter than swept_path_limit.memory_s (allowed: >= " +
+                                   std::to_string(c.swept_path_limit().memory_s()) + ")"));
   return problems;
 }
 
@@ -121,7 +125,7 @@ control::ControllerParams ToControllerParams(const RobotConfig& c) {
   p.escape.retry_slot_motion_m = e.retry_slot_motion_m();
   const auto& swept = c.swept_path_limit();
   p.swept_path = {swept.deceleration_mps2(), b.body_radius_m(), swept.lateral_margin_m(), swept.stop_margin_m(),
-                  swept.memory_s(), swept.remember_within_m()};
+                  swept.memory_s(), swept.remember_within_m(), swept.max_memory_s()};
   return p;
 }
 

@@ -10,6 +10,7 @@ namespace swarmcare::control {
 namespace {
 
 constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+constexpr double kStandingSpeedMps = 0.02;  // below this (forward plus the disc's edge turning) memory does not age
 
 // Where range i puts its point (robot frame); none for "nothing sensed". NaN counts as touching.
 std::optional<Vec2> RangePoint(double range_m, const ProximityMount& mount) {
@@ -46,17 +47,25 @@ double SweptPathSpeedLimit(const std::vector<Vec2>& points_m, const SweptPathPar
 
 void SweptPathLimiter::Reset() {
   step_ = 0;
+  moving_steps_ = 0;
   odom_ = {};
   points_.clear();
 }
 
 double SweptPathLimiter::Step(const std::array<double, 4>& obstacle_distance_m, double forward_m, double turn_rad) {
   if (!(params_.deceleration_mps2 > 0.0)) return kNoLimit;
-  if (std::isfinite(forward_m) && std::isfinite(turn_rad)) odom_ = AdvanceAlongArc(odom_, forward_m, turn_rad);
   ++step_;
-  // Oldest first: drop from the front what is older than memory_s (1e-9: N steps of dt reach N·dt).
+  if (std::isfinite(forward_m) && std::isfinite(turn_rad)) {
+    odom_ = AdvanceAlongArc(odom_, forward_m, turn_rad);
+    // Moving: the body's edge sweeps faster than kStandingSpeedMps (forward, or turning).
+    if (std::abs(forward_m) + params_.body_radius_m * std::abs(turn_rad) > kStandingSpeedMps * period_s_)
+      ++moving_steps_;
+  }
+  // Forget what is older than memory_s of motion or max_memory_s (1e-9: N steps of dt reach N·dt).
+  // Both ages grow with the order of insertion, so the old points are a prefix.
   const auto young = std::find_if(points_.begin(), points_.end(), [&](const Kept& k) {
-    return static_cast<double>(step_ - k.seen_step) * period_s_ <= params_.memory_s + 1e-9;
+    return static_cast<double>(moving_steps_ - k.seen_moving_step) * period_s_ <= params_.memory_s + 1e-9 &&
+           static_cast<double>(step_ - k.seen_step) * period_s_ <= params_.max_memory_s + 1e-9;
   });
   points_.erase(points_.begin(), young);
   scratch_.clear();
@@ -64,9 +73,11 @@ double SweptPathLimiter::Step(const std::array<double, 4>& obstacle_distance_m, 
     const std::optional<Vec2> point = RangePoint(obstacle_distance_m[i], layout_[i]);
     if (!point) continue;
     scratch_.push_back(*point);
-    const double range = std::isnan(obstacle_distance_m[i]) ? 0.0 : obstacle_distance_m[i];
+    // What the rangers could not measure (NaN: touching for now) is not kept: once they measure
+    // again they say what is there. (Kept, it held a robot after every stale-data stop.)
+    const double range = obstacle_distance_m[i];
     if (params_.memory_s > 0.0 && range < params_.remember_within_m)
-      points_.push_back({RobotToWorld(odom_, *point), step_});
+      points_.push_back({RobotToWorld(odom_, *point), step_, moving_steps_});
   }
   // WorldToRobot with the rotation computed once for all kept points (a few hundred per step).
   const double c = std::cos(odom_.heading_rad), s = std::sin(odom_.heading_rad);

@@ -31,8 +31,9 @@ struct SweptPathParams {
   double body_radius_m = 0.2;      // R
   double lateral_margin_m = 0.05;
   double stop_margin_m = 0.02;
-  double memory_s = 1.0;            // SweptPathLimiter; 0: what the rangers see now only
+  double memory_s = 1.0;            // SweptPathLimiter: of motion; 0: what the rangers see now only
   double remember_within_m = 0.3;   // only ranges this near are kept
+  double max_memory_s = 5.0;        // kept at most this long, moving or not
 };
 
 // The highest forward speed (m/s) from which the robot stops short of what the four ranges see in
@@ -44,8 +45,13 @@ double SweptPathSpeedLimit(const std::vector<Vec2>& points_m, const SweptPathPar
 
 // The limit with a short memory: a thin leg that slips out of a beam as the robot turns lies in
 // the unseen wedge between the front and the side beam of a corner, still in the path. Points the
-// rangers saw nearer than remember_within_m are kept for memory_s in a wheel-odometry frame (dead
-// reckoning of the measured wheel rates, free of the pose estimate's fix jumps) and count as seen.
+// rangers saw nearer than remember_within_m are kept in a wheel-odometry frame (dead reckoning of
+// the measured wheel rates, free of the pose estimate's fix jumps) and count as seen. They age only
+// while the robot moves: standing, what it saw is still where it was (forgetting by time, a robot
+// that stopped for a leg stood a second with nothing on its beams and drove into it: f_family
+// seed 32, g_family seed 13). Forgotten after memory_s of motion, or max_memory_s after they were
+// seen at the latest (a passer-by who stood in the path and walked off). NaN readings count as
+// touching for the step they come in, and are not kept.
 class SweptPathLimiter {
  public:
   SweptPathLimiter(const SweptPathParams& params, const ProximityLayout& layout, double control_period_s)
@@ -59,12 +65,14 @@ class SweptPathLimiter {
  private:
   struct Kept {
     Vec2 odom_m;
-    std::uint64_t seen_step;
+    std::uint64_t seen_step;         // step_ when seen
+    std::uint64_t seen_moving_step;  // moving_steps_ when seen
   };
   SweptPathParams params_;
   ProximityLayout layout_;
   double period_s_;
   std::uint64_t step_ = 0;
+  std::uint64_t moving_steps_ = 0;  // control steps in which the robot moved
   Pose2D odom_;  // the robot in its odometry frame
   std::vector<Kept> points_;  // oldest first
   std::vector<Vec2> scratch_;
