@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
+#include <random>
 
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/config/text_config.h"
@@ -424,6 +426,50 @@ TEST(RobotNode, AFollowerStopsForTheRehabiliteeInItsWayToo) {
   EXPECT_TRUE(stopped_for_her);
   // It stops at the allowed distance and brakes a little past it (0.334 m here).
   EXPECT_GT(min_gap, s.allowed_person_distance_m - 0.03);
+}
+
+// Setup h, 61-64 s: a follower stopped for her standing in its way, its slot beyond her. Her tag's
+// noise lets the stop release now and then and the follower creeps at her at a few cm/s before it
+// stops again. That creeping restarted the wait for making room (it asked for wheel speeds under
+// 0.05 m/s), and the follower crept from 0.303 to 0.274 m of her instead. Here: she stands 1.75 m
+// ahead of a follower whose leader drives off; her tag reads with 5 cm of noise per axis (the
+// simulator's). Returns the tick of the first make-room manoeuvre (0: none in 10 s) and the
+// smallest gap to her.
+std::pair<std::uint64_t, double> FollowerStoppedByHerNoisyTag(std::uint64_t seed) {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings(Role::kFollower);
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  const Vec2 person{1.75, 1.0};
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> tag_noise(0.0, 0.05);
+  sim.person = [&](std::int64_t) { return person + Vec2{tag_noise(rng), tag_noise(rng)}; };
+  RobotNodeCore node(bus, s);
+  auto leader = bus.CreateWriter<msgs::RobotPose>(Partition::Team(3), Simulator::Lockstep());
+  double min_gap = INFINITY;
+  std::uint64_t first = 0;
+  for (std::uint64_t k = 1; k <= 1000; ++k) {
+    FollowerTick(sim, node, *leader, k, 2.5);
+    if (::testing::Test::HasFatalFailure()) break;
+    min_gap = std::min(min_gap, GapToStandingPerson(sim, person));
+    if (!first && node.status().make_room_manoeuvres) first = k;
+  }
+  return {first, min_gap};
+}
+
+TEST(RobotNode, CreepingAtHerDoesNotRestartTheWaitForMakingRoom) {
+  // Ten noise seeds. With the 0.05 m/s rule 3 of them made no room within 10 s (seeds 2, 8, 9);
+  // seed 9 still makes none: the tracked position of her wanders more than 0.15 m, which reads as
+  // her walking on and restarts the wait too.
+  int made_room = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const auto [first, min_gap] = FollowerStoppedByHerNoisyTag(seed);
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
+    std::printf("tag noise seed %llu: first make-room manoeuvre at %.2f s, closest %.3f m\n",
+                static_cast<unsigned long long>(seed), static_cast<double>(first) * 0.01, min_gap);
+    if (first > 0) ++made_room;
+    EXPECT_GT(min_gap, Settings().allowed_person_distance_m) << "seed " << seed;
+  }
+  EXPECT_GE(made_room, 9);
 }
 
 // The follower drives along y = 1 behind its leader while the rehabilitee walks towards it on

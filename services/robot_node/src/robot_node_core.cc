@@ -771,8 +771,12 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
     // noise moves the gap by centimetres and the stop flickers: the hysteresis keeps the count.)
     const std::optional<double> gap = RehabiliteeGap(now_ns);
     constexpr double kGapHysteresisM = 0.1;
+    // Her tag's noise lets the stop release now and then, and the robot creeps at her at up to
+    // ~0.1 m/s before it stops again (setup h, 62-64 s: 0.303 -> 0.274 m); that must not restart
+    // the wait.
+    constexpr double kCreepingMps = 0.15;
     const bool stopped_for_her = gap && *gap < settings_.allowed_person_distance_m + kGapHysteresisM &&
-                                 std::abs(own.speed_mps) < 0.05;
+                                 std::abs(own.speed_mps) < kCreepingMps;
     if (const std::optional<control::FollowTarget> room = MakeRoom(now_ns, gap, stopped_for_her)) {
       target = room;
       last_person_close_ns_ = std::numeric_limits<std::int64_t>::min();
