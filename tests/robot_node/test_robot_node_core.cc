@@ -19,6 +19,8 @@
 #include "swarmcare/formation/slots.h"
 #include "swarmcare/services/lockstep.h"
 #include "swarmcare/transport/in_process_bus.h"
+#include "swarmcare/world/scene.h"
+#include "swarmcare/world/sensors.h"
 
 namespace swarmcare::robot_node {
 namespace {
@@ -257,22 +259,19 @@ TEST(RobotNode, LeaderMakesRoomForTheRehabiliteeStandingInItsWay) {
   EXPECT_NE(node.status().mode, msgs::RobotMode::kStopped);
 }
 
-// The four rangers' readings of a person (a disc) from the plant's pose: the nearest hit of
-// each beam within the paper's 0.04-0.8 m, else nothing.
-std::array<double, 4> RangesToPerson(const dynamics::PlantState& plant, const ProximityLayout& layout,
-                                     Vec2 person, double person_radius_m) {
+// The four rangers' readings (the paper's 0.04-0.8 m, noiseless) of a scene from the plant's pose.
+std::array<double, 4> RangerReadings(const world::Scene& scene, const dynamics::PlantState& plant,
+                                     const ProximityLayout& layout) {
+  world::ProximityModel model;
+  model.layout = layout;
+  model.min_range_m = 0.04;
+  model.max_range_m = 0.8;
+  model.relative_sigma = 0.0;
+  const world::ProximityReadings r =
+      world::ProximitySensors(model, 1).ReadNoiseless(scene, {plant.x_m, plant.y_m, plant.heading_rad}, -1);
   std::array<double, 4> ranges{INFINITY, INFINITY, INFINITY, INFINITY};
-  const Pose2D pose{plant.x_m, plant.y_m, plant.heading_rad};
-  for (std::size_t i = 0; i < ranges.size(); ++i) {
-    const Vec2 origin = RobotToWorld(pose, {layout[i].x_m, layout[i].y_m});
-    const double beam = plant.heading_rad + layout[i].heading_rad;
-    const Vec2 to = person - origin;
-    const double along = to.x * std::cos(beam) + to.y * std::sin(beam);
-    const double across = -to.x * std::sin(beam) + to.y * std::cos(beam);
-    if (along <= 0.0 || std::abs(across) >= person_radius_m) continue;
-    const double range = along - std::sqrt(person_radius_m * person_radius_m - across * across);
-    if (range >= 0.04 && range <= 0.8) ranges[i] = range;
-  }
+  for (std::size_t i = 0; i < ranges.size(); ++i)
+    if (r[i].valid) ranges[i] = r[i].range_m;
   return ranges;
 }
 
@@ -288,6 +287,8 @@ TEST(RobotNode, MakingRoomWithHerOnAFrontSensorTurnsAwayWithoutADetour) {
   Simulator sim(bus, s, {0.0, 1.0, 0.0});
   const Vec2 person{0.7 * std::cos(0.78), 1.0 + 0.7 * std::sin(0.78)};  // 45° left, gap 0.25 m
   sim.person = [&](std::int64_t) { return person; };
+  world::Scene scene;
+  scene.AddCylinder(world::BodyKind::kPerson, person, s.person_radius_m, 1.7);
   RobotNodeCore node(bus, s);
   const double start_gap = GapToStandingPerson(sim, person);
   ASSERT_LT(start_gap, s.allowed_person_distance_m);
@@ -295,7 +296,7 @@ TEST(RobotNode, MakingRoomWithHerOnAFrontSensorTurnsAwayWithoutADetour) {
   bool seen = false, detoured = false;
   std::uint64_t room_tick = 0;
   for (std::uint64_t k = 1; k <= 1000; ++k) {
-    sim.proximity_range_m = RangesToPerson(sim.plant, s.controller.proximity, person, s.person_radius_m);
+    sim.proximity_range_m = RangerReadings(scene, sim.plant, s.controller.proximity);
     seen = seen || std::isfinite(sim.proximity_range_m[2]);
     ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, k, k));
     min_gap = std::min(min_gap, GapToStandingPerson(sim, person));
