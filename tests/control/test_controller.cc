@@ -85,6 +85,29 @@ TEST(Controller, AnApproachingObstacleBrakes) {
   EXPECT_LT(approaching.Speed(), calm.Speed() - 0.3);
 }
 
+TEST(Controller, AForwardSpeedCapHoldsTheReferenceSpeedAndLeavesTurningAlone) {
+  Loop capped(Params());
+  for (int k = 0; k < 500; ++k) {
+    ControlInputs in = Clear();
+    in.target = {{capped.plant.x_m + 3.0, 1.0}, 0.0, 0.8};  // ahead and to the left
+    in.max_forward_speed_mps = 0.3;
+    const ControlOutputs out = capped.Step(in, ControlMode::kFollow);
+    ASSERT_LE(out.reference.speed_mps, 0.3) << "step " << k;
+  }
+  EXPECT_NEAR(capped.Speed(), 0.3, 0.02);
+  EXPECT_GT(capped.plant.heading_rad, 0.05);  // it still turned towards the target
+  // A cap of zero: it turns on the spot, no forward speed.
+  Loop held(Params());
+  for (int k = 0; k < 200; ++k) {
+    ControlInputs in = Clear();
+    in.target = {{held.plant.x_m, held.plant.y_m + 2.0}, 0.0, 0.5};  // to the left
+    in.max_forward_speed_mps = 0.0;
+    held.Step(in, ControlMode::kFollow);
+  }
+  EXPECT_LT(std::hypot(held.plant.x_m, held.plant.y_m), 0.01);
+  EXPECT_GT(held.plant.heading_rad, 0.5);
+}
+
 TEST(Controller, ProtectiveStopReachesStandstillWithin500ms) {
   Loop loop(Params());
   for (int k = 0; k < 1000; ++k) {

@@ -64,6 +64,26 @@ TEST(SweptPath, TheLimitIsTheSpeedThatStopsWithinTheGap) {
   EXPECT_GT(SweptPathSpeedLimit({kFar, 0.5, 0.5, kFar}, layout, On()), 0.8);
 }
 
+TEST(SweptPath, ADiscToKeepOffLimitsTheSpeedByTheGapToItsEdge) {
+  // Her centre 1 m ahead, her radius plus the allowed distance 0.6 m: the body's edge reaches that
+  // circle after 1 − (0.2 + 0.6) = 0.2 m.
+  EXPECT_NEAR(SpeedLimitBeforeDisc({1.0, 0.0}, 0.6, On()), std::sqrt(2.0 * 1.0 * (0.2 - 0.02)), 1e-12);
+  // 0.5 m to the side: the straight path meets the circle √(0.8² − 0.5²) before her centre.
+  EXPECT_NEAR(SpeedLimitBeforeDisc({1.0, 0.5}, 0.6, On()),
+              std::sqrt(2.0 * (1.0 - std::sqrt(0.64 - 0.25) - 0.02)), 1e-12);
+  // Beside the path (0.8 m off the line), behind the axle, or switched off: no limit.
+  EXPECT_EQ(SpeedLimitBeforeDisc({0.5, 0.8}, 0.6, On()), kFar);
+  EXPECT_EQ(SpeedLimitBeforeDisc({-0.5, 0.0}, 0.6, On()), kFar);
+  SweptPathParams off = On();
+  off.deceleration_mps2 = 0.0;
+  EXPECT_EQ(SpeedLimitBeforeDisc({0.5, 0.0}, 0.6, off), kFar);
+  // Already inside the circle with her ahead, or ahead to the side: no forward speed.
+  EXPECT_EQ(SpeedLimitBeforeDisc({0.7, 0.0}, 0.6, On()), 0.0);
+  EXPECT_EQ(SpeedLimitBeforeDisc({0.3, 0.7}, 0.6, On()), 0.0);
+  // The lateral margin for points does not widen a disc: 0.82 m off the line is beside the path.
+  EXPECT_EQ(SpeedLimitBeforeDisc({0.5, 0.82}, 0.6, On()), kFar);
+}
+
 TEST(SweptPath, TheLimiterRemembersWhatSlippedOutOfTheBeamsForMemorySOfMotion) {
   const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
   SweptPathLimiter limiter(On(), layout, 0.01);  // 1 s of motion, at most 5 s; nearer than 0.3 m; 10 ms steps

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 namespace swarmcare::estimation {
@@ -48,6 +50,34 @@ TEST(TargetTracker, PredictsAheadAndRejectsJumpsAndOldFixes) {
   EXPECT_TRUE(tracker.Update(5.6, {8.0, 3.0}, 0.05));
   EXPECT_EQ(tracker.restarts(), 1u);
   EXPECT_NEAR(tracker.state().position_m.x, 8.0, 1e-12);
+}
+
+TEST(TargetTracker, AfterADeadStopTheRecentFixMeanIsWhereSheStands) {
+  TargetTracker tracker({});
+  EXPECT_FALSE(tracker.RecentFixMean().has_value());
+  // Noise-free fixes: 5 s at 0.5 m/s along x, then she stands at x = 2.5.
+  for (int k = 0; k <= 70; ++k) {
+    const double t = 0.1 * k;
+    tracker.Update(t, {0.5 * std::min(t, 5.0), 0.0}, 0.05);
+    if (k == 50) {
+      // Walking: the mean of the last 3 fixes (4.8, 4.9, 5.0 s) lags her by one fix period.
+      ASSERT_TRUE(tracker.RecentFixMean().has_value());
+      EXPECT_NEAR(tracker.RecentFixMean()->x, 2.45, 1e-12);
+    }
+    if (k == 55) {
+      // 0.5 s after the stop the track still puts her on (the constant-velocity model); the mean
+      // of the last three fixes is where she stands.
+      std::printf("0.5 s after her stop: track %.3f m on, ahead 0.1 s %.3f m\n",
+                  tracker.state().position_m.x - 2.5, tracker.PredictedAt(t + 0.1).position_m.x - 2.5);
+      EXPECT_GT(tracker.PredictedAt(t + 0.1).position_m.x, 2.5 + 0.03);
+      EXPECT_NEAR(tracker.RecentFixMean()->x, 2.5, 1e-12);
+    }
+  }
+  // A restarted track forgets the old fixes.
+  for (int k = 1; k <= 6; ++k) tracker.Update(7.0 + 0.1 * k, {8.0, 3.0}, 0.05);
+  ASSERT_EQ(tracker.restarts(), 1u);
+  EXPECT_NEAR(tracker.RecentFixMean()->x, 8.0, 1e-12);
+  EXPECT_NEAR(tracker.RecentFixMean()->y, 3.0, 1e-12);
 }
 
 }  // namespace

@@ -484,6 +484,7 @@ MeetingHeadOn FollowerMeetsTheRehabiliteeHeadOn(double person_lookahead_s) {
   transport::InProcessBus bus;
   NodeSettings s = Settings(Role::kFollower);
   s.person_lookahead_s = person_lookahead_s;
+  s.person_approach_deceleration_mps2 = 0.0;  // the stop alone
   Simulator sim(bus, s, {0.0, 1.0, 0.0});
   sim.person = [](std::int64_t t) { return Vec2{std::max(4.0 - 0.5 * static_cast<double>(t) * 1e-9, 2.2), 1.0}; };
   RobotNodeCore node(bus, s);
@@ -511,6 +512,62 @@ TEST(RobotNode, TheStopForTheRehabiliteeLooksAheadWhenSheWalksTowardsTheRobot) {
   EXPECT_GT(now_only.speed_when_inside_mps, 0.2) << "min gap " << now_only.min_gap_m;
   EXPECT_LT(std::abs(ahead.speed_when_inside_mps), 0.05) << "min gap " << ahead.min_gap_m;
   EXPECT_GT(ahead.min_gap_m, now_only.min_gap_m + 0.03);
+}
+
+// The follower drives at 0.8 m/s towards its slot behind a leader far ahead; the rehabilitee walks
+// ahead of it on its line at 0.5 m/s from 0.95 m ahead of its body and stops dead at 2.6 s (setup
+// h, 61.6 s), her tag's fixes with 5 cm of noise (seeded). Returns the follower's speed when she
+// stops and the smallest gap (ground truth).
+struct CatchingUp {
+  double speed_when_she_stops_mps = NAN;
+  double min_gap_m = INFINITY;
+};
+CatchingUp FollowerCatchesUpWithHerAsSheStops(double person_approach_deceleration_mps2, std::uint64_t seed) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings(Role::kFollower);
+  s.person_approach_deceleration_mps2 = person_approach_deceleration_mps2;
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  const double stop_s = 2.6;
+  auto her = [stop_s](double t_s) { return Vec2{1.4 + 0.5 * std::min(t_s, stop_s), 1.0}; };
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> tag_noise(0.0, 0.05);
+  sim.person = [&](std::int64_t t_ns) {
+    return her(static_cast<double>(t_ns) * 1e-9) + Vec2{tag_noise(rng), tag_noise(rng)};
+  };
+  RobotNodeCore node(bus, s);
+  auto leader = bus.CreateWriter<msgs::RobotPose>(Partition::Team(3), Simulator::Lockstep());
+  CatchingUp out;
+  for (std::uint64_t k = 1; k <= 600; ++k) {
+    FollowerTick(sim, node, *leader, k, 6.0);
+    if (::testing::Test::HasFatalFailure()) return out;
+    const double t_s = static_cast<double>(k - 1) * 0.01;
+    if (std::isnan(out.speed_when_she_stops_mps) && t_s >= stop_s) out.speed_when_she_stops_mps = sim.Speed();
+    out.min_gap_m = std::min(out.min_gap_m, GapToStandingPerson(sim, her(t_s)));
+  }
+  return out;
+}
+
+TEST(RobotNode, CatchingUpWithHerTheRobotCanStopShouldSheStop) {
+  // The stop alone fires once her track shows she stopped, and the track runs on after a dead
+  // stop: a follower catching up at full speed is inside the allowed distance now and then before
+  // it stands. Limited to the speed it can stop from short of the allowed distance (and the
+  // margin) of where she is should she stop, it never is. It is slower when she stops (0.37-0.71
+  // m/s over the seeds, against 0.8), closer to her than its following distance; at that distance
+  // it keeps up with her (LeaderFollowsTheWalkingPersonAtItsFollowingDistance).
+  double stop_only_closest = INFINITY;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const CatchingUp stop_only = FollowerCatchesUpWithHerAsSheStops(0.0, seed);
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
+    const CatchingUp limited = FollowerCatchesUpWithHerAsSheStops(3.0, seed);  // the measured setting (README)
+    ASSERT_FALSE(::testing::Test::HasFatalFailure());
+    std::printf("seed %llu: stop only %.2f m/s when she stops, closest %.3f m; limited %.2f m/s, closest %.3f m\n",
+                static_cast<unsigned long long>(seed), stop_only.speed_when_she_stops_mps, stop_only.min_gap_m,
+                limited.speed_when_she_stops_mps, limited.min_gap_m);
+    stop_only_closest = std::min(stop_only_closest, stop_only.min_gap_m);
+    EXPECT_GE(limited.min_gap_m, Settings().allowed_person_distance_m) << "seed " << seed;
+    EXPECT_GT(limited.speed_when_she_stops_mps, 0.35) << "seed " << seed;
+  }
+  EXPECT_LT(stop_only_closest, Settings().allowed_person_distance_m);
 }
 
 // The leader stops for the rehabilitee standing 0.25 m ahead of it and starts making room after

@@ -19,11 +19,15 @@ std::optional<Vec2> RangePoint(double range_m, const ProximityMount& mount) {
   return Vec2{mount.x_m + range * std::cos(mount.heading_rad), mount.y_m + range * std::sin(mount.heading_rad)};
 }
 
-double LimitFor(Vec2 point, const SweptPathParams& p) {
-  const double reach_m = p.body_radius_m + p.lateral_margin_m;
+// Stopping short of a disc of radius reach_m − R (a point: the lateral margin) centred at `point`.
+double LimitFor(Vec2 point, double reach_m, const SweptPathParams& p) {
   if (point.x <= 0.0 || std::abs(point.y) >= reach_m) return kNoLimit;
   const double gap_m = point.x - std::sqrt(reach_m * reach_m - point.y * point.y);
   return std::sqrt(2.0 * p.deceleration_mps2 * std::max(gap_m - p.stop_margin_m, 0.0));
+}
+
+double LimitFor(Vec2 point, const SweptPathParams& p) {
+  return LimitFor(point, p.body_radius_m + p.lateral_margin_m, p);
 }
 
 }  // namespace
@@ -43,6 +47,11 @@ double SweptPathSpeedLimit(const std::vector<Vec2>& points_m, const SweptPathPar
   if (!(p.deceleration_mps2 > 0.0)) return limit;
   for (const Vec2& point : points_m) limit = std::min(limit, LimitFor(point, p));
   return limit;
+}
+
+double SpeedLimitBeforeDisc(Vec2 centre_m, double keep_off_radius_m, const SweptPathParams& p) {
+  if (!(p.deceleration_mps2 > 0.0)) return kNoLimit;
+  return LimitFor(centre_m, p.body_radius_m + keep_off_radius_m, p);
 }
 
 void SweptPathLimiter::Reset() {

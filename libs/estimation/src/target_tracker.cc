@@ -1,6 +1,7 @@
 #include "swarmcare/estimation/target_tracker.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 
 namespace swarmcare::estimation {
 
@@ -49,6 +50,8 @@ bool TargetTracker::Update(double stamp_s, Vec2 fix, double std_dev_m) {
     state_.initialised = true;
     last_stamp_s_ = stamp_s;
     consecutive_rejections_ = 0;
+    recent_.clear();
+    Remember(fix);
     return true;
   }
   TargetState predicted = PredictedAt(stamp_s);
@@ -72,7 +75,20 @@ bool TargetTracker::Update(double stamp_s, Vec2 fix, double std_dev_m) {
                          sigma * sigma * K * K.transpose();
   state_ = predicted;
   last_stamp_s_ = stamp_s;
+  Remember(fix);
   return true;
+}
+
+void TargetTracker::Remember(Vec2 fix) {
+  recent_.push_back(fix);
+  while (recent_.size() > static_cast<std::size_t>(std::max(params_.recent_fixes, 1))) recent_.pop_front();
+}
+
+std::optional<Vec2> TargetTracker::RecentFixMean() const {
+  if (recent_.empty()) return std::nullopt;
+  Vec2 sum{0.0, 0.0};
+  for (const Vec2 fix : recent_) sum = sum + fix;
+  return (1.0 / static_cast<double>(recent_.size())) * sum;
 }
 
 }  // namespace swarmcare::estimation

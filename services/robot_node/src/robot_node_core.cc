@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <type_traits>
 #include <utility>
 
 #include "swarmcare/control/following_law.h"
+#include "swarmcare/control/swept_path.h"
 #include "swarmcare/services/endpoint_options.h"
 #include "swarmcare/services/lockstep.h"
 
@@ -631,6 +633,28 @@ std::optional<double> RobotNodeCore::RehabiliteeGap(std::int64_t now_ns) const {
   return Norm(person - Vec2{me.x_m, me.y_m}) - settings_.body_radius_m - settings_.person_radius_m;
 }
 
+Vec2 RobotNodeCore::NearestHer(std::int64_t now_ns) const {
+  const Pose2D me = pose_filter_.estimate().pose;
+  const Vec2 tracked = person_tracker_.PredictedAt(Seconds(now_ns)).position_m;
+  const std::optional<Vec2> stopped = person_tracker_.RecentFixMean();
+  if (!stopped) return tracked;
+  const Vec2 here{me.x_m, me.y_m};
+  return Norm(*stopped - here) < Norm(tracked - here) ? *stopped : tracked;
+}
+
+double RobotNodeCore::ForwardSpeedLimitForHer(std::int64_t now_ns) const {
+  if (settings_.person_approach_deceleration_mps2 <= 0.0 || role_ == Role::kUnassigned ||
+      !Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s))
+    return std::numeric_limits<double>::infinity();
+  const Vec2 her = WorldToRobot(pose_filter_.estimate().pose, NearestHer(now_ns));
+  control::SweptPathParams braking = settings_.controller.swept_path;
+  braking.deceleration_mps2 = settings_.person_approach_deceleration_mps2;
+  braking.stop_margin_m = settings_.person_approach_margin_m;
+  const double limit =
+      control::SpeedLimitBeforeDisc(her, settings_.person_radius_m + settings_.allowed_person_distance_m, braking);
+  return std::isnan(limit) ? 0.0 : limit;
+}
+
 RobotNodeCore::GapAhead RobotNodeCore::RehabiliteeGapAhead(std::int64_t now_ns, double gap_now_m,
                                                            const dynamics::BodyVelocity& own) const {
   if (settings_.person_lookahead_s <= 0.0) return {gap_now_m, gap_now_m};
@@ -794,6 +818,7 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   in.approach_rate_mps = obstacles.approach_rate_mps;
   if (target) in.target = *target;
   in.detour_allowed = !making_room_;
+  in.max_forward_speed_mps = ForwardSpeedLimitForHer(now_ns);
   const control::ControlMode mode =
       reason == msgs::StopReason::kNone ? control::ControlMode::kFollow : control::ControlMode::kProtectiveStop;
   if (reason == msgs::StopReason::kPoseStale) {

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 
 #include "swarmcare/control/following_law.h"
 #include "swarmcare/control/local_minimum_escape.h"
@@ -43,6 +44,9 @@ struct ControlInputs {
   // ends). A robot making room for the rehabilitee drives away from her: what blocks its front
   // sensors is often her, and a detour round her turns it back towards her (h_family seed 105).
   bool detour_allowed = true;
+  // A cap on the forward reference speed v_d from what the node knows and the rangers may not see
+  // (the rehabilitee's allowed distance: SpeedLimitBeforeDisc). +∞: none.
+  double max_forward_speed_mps = std::numeric_limits<double>::infinity();
 };
 
 struct ControlOutputs {

@@ -43,6 +43,11 @@ double SweptPathSpeedLimit(const std::array<double, 4>& obstacle_distance_m, con
 // The same for robot-frame points.
 double SweptPathSpeedLimit(const std::vector<Vec2>& points_m, const SweptPathParams& params);
 
+// The same for a disc the robot's body must keep out of (a person and the distance allowed to
+// her: keep_off_radius_m = her radius plus that distance), centred at `centre_m` (robot frame):
+// driving straight on, the body's edge stops keep_off_radius_m from her centre.
+double SpeedLimitBeforeDisc(Vec2 centre_m, double keep_off_radius_m, const SweptPathParams& params);
+
 // The limit with a short memory: a thin leg that slips out of a beam as the robot turns lies in
 // the unseen wedge between the front and the side beam of a corner, still in the path. Points the
 // rangers saw nearer than remember_within_m are kept in a wheel-odometry frame (dead reckoning of

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <deque>
+#include <optional>
 
 #include "swarmcare/common/types.h"
 
@@ -18,6 +20,7 @@ struct TargetTrackerParams {
   double fix_std_dev_m = 0.05;
   double outlier_gate_chi2 = 13.8;
   int restart_after_rejections = 5;
+  int recent_fixes = 3;  // RecentFixMean's window (≥ 1)
 };
 
 struct TargetState {
@@ -39,6 +42,14 @@ class TargetTracker {
   // The state predicted to stamp_s (≥ the last fix), without changing the filter.
   TargetState PredictedAt(double stamp_s) const;
 
+  // Where she is should she have stopped: the mean of the last recent_fixes accepted fixes of this
+  // track (fewer just after a (re)start; none before the first). The track itself, a
+  // constant-velocity model with gentle accelerations, runs on after she stops dead: 0.5 s after
+  // a stop from 0.5 m/s it puts her 5 cm on (noise-free fixes, tests/estimation). Walking
+  // on, the mean lags her by (recent_fixes − 1)/2 fix periods (5 cm at 0.5 m/s and 10 Hz); its
+  // noise is σ/√recent_fixes.
+  std::optional<Vec2> RecentFixMean() const;
+
   const TargetState& state() const { return state_; }
   double last_fix_stamp_s() const { return last_stamp_s_; }
   std::uint64_t rejected_fixes() const { return rejected_; }
@@ -46,12 +57,15 @@ class TargetTracker {
   std::uint64_t restarts() const { return restarts_; }
 
  private:
+  void Remember(Vec2 fix);
+
   TargetTrackerParams params_;
   TargetState state_;
   double last_stamp_s_ = 0.0;
   std::uint64_t rejected_ = 0;
   std::uint64_t restarts_ = 0;
   int consecutive_rejections_ = 0;
+  std::deque<Vec2> recent_;  // the last accepted fixes, oldest first
 };
 
 }  // namespace swarmcare::estimation

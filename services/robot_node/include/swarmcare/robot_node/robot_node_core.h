@@ -127,6 +127,13 @@ class RobotNodeCore {
   std::optional<FollowedBody> FollowedBodyAt(std::int64_t at_ns) const;
   // The gap to the rehabilitee (body edge to body edge), if her fix is fresh and it has a role.
   std::optional<double> RehabiliteeGap(std::int64_t now_ns) const;
+  // Her position for the approach speed limit: the nearer to it of where her track puts her
+  // now and where she is should she have stopped (TargetTracker::RecentFixMean).
+  Vec2 NearestHer(std::int64_t now_ns) const;
+  // The forward speed from which the robot, driving straight on, stops before the allowed distance
+  // of her and person_approach_margin_m more, where she is should she stop now (NearestHer), at
+  // person_approach_deceleration_mps2: +∞ without a fresh fix or a role, or when off.
+  double ForwardSpeedLimitForHer(std::int64_t now_ns) const;
   // That gap person_lookahead_s ahead (`gap_now_m` when the look-ahead is off), the robot moving on
   // as now and she standing, and both moving on as now: the stop starts before the gap closes
   // (the robot needs ~0.15 s to stop; she may walk towards it).
