@@ -617,6 +617,28 @@ TEST(RobotNode, ThePersonLookAheadIsConfiguredAndCheckedAtStartUp) {
   EXPECT_NE(problems[0].find("person_lookahead_s"), std::string::npos) << problems[0];
 }
 
+TEST(RobotNode, TheApproachSpeedLimitIsOffByDefaultConfiguredAndCheckedAtStartUp) {
+  config::RobotNodeConfig node;
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER", "node.pbtxt", &node);
+  const config::RobotConfig robot = config::LoadRobotConfig(config::DefaultRobotConfigPath());
+  const NodeSettings defaults = MakeNodeSettings(node, robot, "node.pbtxt");
+  // The schema's defaults are the settings' defaults: off, 8 cm margin.
+  EXPECT_DOUBLE_EQ(defaults.person_approach_deceleration_mps2, NodeSettings{}.person_approach_deceleration_mps2);
+  EXPECT_DOUBLE_EQ(defaults.person_approach_deceleration_mps2, 0.0);
+  EXPECT_DOUBLE_EQ(defaults.person_approach_margin_m, NodeSettings{}.person_approach_margin_m);
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER person_approach_deceleration_mps2: 3 person_approach_margin_m: 0.1",
+                    "node.pbtxt", &node);
+  EXPECT_TRUE(config::CheckFieldRules(node, "node.pbtxt").empty());
+  EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").person_approach_deceleration_mps2, 3.0);
+  EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").person_approach_margin_m, 0.1);
+  config::RobotNodeConfig broken;
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER person_approach_deceleration_mps2: -1", "broken.pbtxt",
+                    &broken);
+  const std::vector<std::string> problems = config::CheckFieldRules(broken, "broken.pbtxt");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("person_approach_deceleration_mps2"), std::string::npos) << problems[0];
+}
+
 TEST(RobotNode, RealTimeStepIsDueOnlyForItsOwnEncoders) {
   // Encoders are robot-scoped: a teammate's, in its own partition, never reach this node. A sample
   // with another robot's key in this robot's partition (a misconfigured driver) wakes the

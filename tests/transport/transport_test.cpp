@@ -1018,12 +1018,18 @@ TEST(DdsBus, RequestedDeadlineMissedIsCounted) {
   if (Clock::now() - written < 90ms) {
     EXPECT_EQ(status_early.deadline_missed_total, 0u);
   }
-  // Silent for 500 ms: the 100 ms deadline expires about every 100 ms.
-  std::this_thread::sleep_until(written + 500ms);
+  // Silent: the 100 ms deadline expires about every 100 ms. Wait until three are counted and
+  // reported (a loaded machine delays Cyclone's event thread: in a CI run with 64 DDS processes
+  // starting beside it, one was counted after 500 ms), then check the count against the silence.
+  const auto give_up = written + 10s;
+  while (Clock::now() < give_up &&
+         (reader->Status().deadline_missed_total < 3u || reported.load() < 3u))
+    std::this_thread::sleep_for(20ms);
   const auto missed = reader->Status().deadline_missed_total;
-  EXPECT_GE(missed, 3u);
-  EXPECT_LE(missed, 6u);
-  EXPECT_GE(reported.load(), 3u);
+  const auto silent_ms = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - written).count();
+  EXPECT_GE(missed, 3u) << "after " << silent_ms << " ms";
+  EXPECT_LE(static_cast<long long>(missed), silent_ms / 100 + 1) << "after " << silent_ms << " ms";
+  EXPECT_GE(reported.load(), 3u) << "after " << silent_ms << " ms";
 }
 
 TEST(DdsBus, FailingCallThrowsWithStrretcode) {
