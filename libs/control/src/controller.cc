@@ -71,7 +71,8 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
                                     params_.body.mass_kg, params_.reference, params_.limits,
                                     params_.control_period_s);
     // The safety layer under eq 7: never faster than the robot can stop in before what it senses
-    // (or sensed within memory_s) in its path (swept_path.h).
+    // (or sensed within memory_s) in its path (swept_path.h), nor than the node's cap
+    // (ControlInputs::max_forward_speed_mps).
     reference_.speed_mps = std::min({reference_.speed_mps, swept_limit_mps, in.max_forward_speed_mps});
   }
   out.escape = escape_.status();  // protective stop: kept as it was (frozen)
