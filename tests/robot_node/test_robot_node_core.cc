@@ -639,6 +639,26 @@ TEST(RobotNode, TheApproachSpeedLimitIsOffByDefaultConfiguredAndCheckedAtStartUp
   EXPECT_NE(problems[0].find("person_approach_deceleration_mps2"), std::string::npos) << problems[0];
 }
 
+TEST(RobotNode, TheLocalisationSectionReachesThePoseFilter) {
+  config::RobotNodeConfig node;
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER rfid_tag_pitch_m: 0.3", "node.pbtxt", &node);
+  config::RobotConfig robot = config::LoadRobotConfig(config::DefaultRobotConfigPath());
+  const NodeSettings shipped = MakeNodeSettings(node, robot, "node.pbtxt");
+  EXPECT_EQ(shipped.pose_filter.fix_model, estimation::FixModel::kInflatedGaussian);
+  EXPECT_EQ(config::RobotConfig{}.localisation().fix_model(), config::Localisation::INFLATED_GAUSSIAN);
+  EXPECT_DOUBLE_EQ(shipped.pose_filter.slip_fraction, config::RobotConfig{}.localisation().slip_fraction());
+  EXPECT_DOUBLE_EQ(shipped.pose_filter.tag_pitch_m, 0.3);
+  robot.mutable_localisation()->set_fix_model(config::Localisation::CELL);
+  robot.mutable_localisation()->set_slip_fraction(0.2);
+  const NodeSettings cells = MakeNodeSettings(node, robot, "node.pbtxt");
+  EXPECT_EQ(cells.pose_filter.fix_model, estimation::FixModel::kCell);
+  EXPECT_DOUBLE_EQ(cells.pose_filter.slip_fraction, 0.2);
+  robot.mutable_localisation()->set_slip_fraction(0.0);
+  const std::vector<std::string> problems = config::CheckFieldRules(robot, "robot.pbtxt");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("slip_fraction"), std::string::npos) << problems[0];
+}
+
 TEST(RobotNode, RealTimeStepIsDueOnlyForItsOwnEncoders) {
   // Encoders are robot-scoped: a teammate's, in its own partition, never reach this node. A sample
   // with another robot's key in this robot's partition (a misconfigured driver) wakes the

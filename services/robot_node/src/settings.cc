@@ -60,6 +60,10 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
   s.pose_filter.half_track_m = r.body().half_track_m();
   s.pose_filter.fix_std_dev_m = n.rfid_fix_std_dev_m();
   s.pose_filter.tag_pitch_m = n.rfid_tag_pitch_m();
+  s.pose_filter.fix_model = r.localisation().fix_model() == config::Localisation::INFLATED_GAUSSIAN
+                                ? estimation::FixModel::kInflatedGaussian
+                                : estimation::FixModel::kCell;
+  s.pose_filter.slip_fraction = r.localisation().slip_fraction();
   if (n.has_initial_x_m() != n.has_initial_y_m())
     throw config::ConfigError({config::Problem(origin, n.has_initial_x_m() ? "initial_y_m" : "initial_x_m",
                                                "give both initial_x_m and initial_y_m, or neither")});
