@@ -603,6 +603,34 @@ TEST(PathWalker, AttentiveWalksRoundARobotOnHerPathInattentiveWalksIntoIt) {
   }
 }
 
+// Stepping round robots can leave her where the straight way to her waypoint crosses a table she
+// cannot step over (g_family seed 13: through a dining table, 0.13 m deep with her centre). Here
+// she starts so: her waypoint lies straight across a dining table. Attentive, she walks round it,
+// keeping her margin; as a walker without a scene she would walk through.
+TEST(PathWalker, AttentiveSheWalksRoundATableAcrossTheWayToHerWaypoint) {
+  Scene scene;
+  TableSpec table;
+  table.centre_m = {2.0, 0.0};
+  table.yaw_rad = std::numbers::pi / 2;  // x 1.7-2.3, y -0.6-0.6
+  scene.AddTable(table);
+  PathWalkerParams params;
+  auto walk = [&](bool with_scene) {
+    PathWalker walker({{0.0, 0.3}, {4.0, 0.3}}, params);
+    double min_clearance = 1e9;
+    for (int i = 0; i < 4000 && !walker.arrived(); ++i) {
+      walker.Step(0.01, with_scene ? &scene : nullptr);
+      const BodyDisc body{walker.position_m(), params.body_radius_m, 0.3, 1.7};
+      min_clearance = std::min(min_clearance, Clearance(scene, body).clearance_m);
+    }
+    EXPECT_TRUE(walker.arrived());
+    return min_clearance;
+  };
+  const double attentive = walk(true), blind = walk(false);
+  std::printf("her clearance to the table: attentive %.3f m, without a scene %.3f m\n", attentive, blind);
+  EXPECT_GE(attentive, params.robots.wall_margin_m - 0.02);
+  EXPECT_LT(blind, -0.3);
+}
+
 TEST(PathWalker, FarFromRobotsAttentiveWalksExactlyAsWithoutAScene) {
   Scene scene(PaperHomeDescription());
   scene.AddCylinder(BodyKind::kRobot, {9, 5}, 0.2, 0.4);  // far from the path

@@ -69,7 +69,6 @@ void PathWalker::FindRobotsWithinReach(const Scene& scene) {
 
 bool PathWalker::WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clearance_m,
                             bool check_static) const {
-  const RobotAvoidanceParams& a = params_.robots;
   for (const Primitive* r : near_robots_) {
     const double keep = r->radius_m + params_.body_radius_m + clearance_m;
     if (Norm(from - r->a) < keep) {
@@ -78,7 +77,11 @@ bool PathWalker::WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clear
       return false;
     }
   }
-  if (!check_static) return true;
+  return !check_static || StaticWayIsClear(scene, from, to);
+}
+
+bool PathWalker::StaticWayIsClear(const Scene& scene, Vec2 from, Vec2 to) const {
+  const RobotAvoidanceParams& a = params_.robots;
   const double body_keep = params_.body_radius_m + a.wall_margin_m;
   for (const Primitive& q : scene.primitives()) {
     if (q.shape == ShapeType::kCircle) continue;
@@ -90,6 +93,26 @@ bool PathWalker::WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clear
     }
   }
   return true;
+}
+
+double PathWalker::GoalAroundStaticBodies(const Scene& scene, double goal_rad, double distance_m) const {
+  const Vec2 p = position_m();
+  if (StaticWayIsClear(scene, p, waypoints_[target_])) return goal_rad;
+  const RobotAvoidanceParams& a = params_.robots;
+  const double look = std::clamp(distance_m, kMinLookM, a.look_ahead_m);
+  const int steps = static_cast<int>(std::floor(a.max_detour_rad / a.heading_step_rad));
+  for (int k = 1; k <= steps; ++k) {
+    const double left = WrapAngle(goal_rad + k * a.heading_step_rad);
+    const double right = WrapAngle(goal_rad - k * a.heading_step_rad);
+    const bool left_free = StaticWayIsClear(scene, p, p + look * Unit(left));
+    const bool right_free = StaticWayIsClear(scene, p, p + look * Unit(right));
+    if (left_free && right_free)  // the side she is already turned towards
+      return std::abs(WrapAngle(left - pose_.heading_rad)) <= std::abs(WrapAngle(right - pose_.heading_rad)) ? left
+                                                                                                           : right;
+    if (left_free) return left;
+    if (right_free) return right;
+  }
+  return goal_rad;  // nothing clear within the search: her waypoint's way, as before
 }
 
 PathWalker::Steering PathWalker::SteerClearOfRobots(const Scene& scene, double goal_rad,
@@ -180,7 +203,11 @@ void PathWalker::Step(double dt_s, const Scene* scene) {
   } else {
     near_robots_.clear();
   }
-  const double goal = distance > 0.0 ? std::atan2(to.y, to.x) : pose_.heading_rad;
+  double goal = distance > 0.0 ? std::atan2(to.y, to.x) : pose_.heading_rad;
+  // Her planned legs are clear of walls and tables by construction, but stepping round robots can
+  // leave her where the straight way to her waypoint crosses one (g_family seed 13: 6.4-8.6 s
+  // through a dining table, 0.13 m deep with her centre, and the leader followed her trail in).
+  if (attentive && distance > 0.0) goal = GoalAroundStaticBodies(*scene, goal, distance);
   double heading_wanted = goal;
   double speed_cap = std::numeric_limits<double>::infinity();
   const bool squeezing = attentive && held_s_ > params_.robots.patience_s;

@@ -30,7 +30,9 @@ namespace swarmcare::world {
 //   clear of every robot's body where it is now (from a robot she is already closer to: she does
 //   not approach it); a direction other than her waypoint's must also keep wall_margin_m from
 //   walls and from bodies she cannot step over (z_max > step_over_height_m); her planned way is
-//   clear of those by construction;
+//   clear of those by construction, and where stepping round robots has left her with a wall or
+//   such a body across the straight way to her waypoint, "her waypoint's" direction is the one
+//   nearest it whose way ahead keeps that margin (robots near or not);
 // - if no direction keeps clearance_m she searches again with min_clearance_m (she passes
 //   closer rather than stand boxed in between two robots and a wall), and then with
 //   edge_clearance_m over edge_look_ahead_m: she edges past a robot stopped next to her (the
@@ -114,6 +116,12 @@ class PathWalker {
   // a body she cannot step over closer than wall_margin_m.
   bool WayIsClear(const Scene& scene, Vec2 from, Vec2 to, double clearance_m,
                   bool check_static) const;
+  // The straight way from → to does not approach a wall or a body she cannot step over closer
+  // than wall_margin_m (or than she already is).
+  bool StaticWayIsClear(const Scene& scene, Vec2 from, Vec2 to) const;
+  // Her waypoint's heading if the straight way there is statically clear; else the heading
+  // nearest it (±max_detour_rad in heading_step_rad) whose way ahead is.
+  double GoalAroundStaticBodies(const Scene& scene, double goal_rad, double distance_m) const;
   // The heading to walk (RobotAvoidanceParams).
   Steering SteerClearOfRobots(const Scene& scene, double goal_rad, double look_m) const;
   // The speed cap along `heading_rad` that keeps `clearance_m` from the robots within reach.
