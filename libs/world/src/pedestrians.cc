@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -57,6 +58,27 @@ void PathWalker::AppendWaypoint(Vec2 waypoint_m) {
 
 Vec2 PathWalker::velocity_mps() const { return speed_mps_ * Unit(pose_.heading_rad); }
 
+namespace {
+
+// The heading nearest goal_rad, k·step_rad either side for k = 1..steps, along which is_free holds;
+// of two equally near, the one needing less turning from heading_rad. nullopt: none.
+template <class IsFree>
+std::optional<double> NearestFreeHeadingAside(double goal_rad, double heading_rad, double step_rad, int steps,
+                                              IsFree is_free) {
+  for (int k = 1; k <= steps; ++k) {
+    const double left = WrapAngle(goal_rad + k * step_rad);
+    const double right = WrapAngle(goal_rad - k * step_rad);
+    const bool left_free = is_free(left), right_free = is_free(right);
+    if (left_free && right_free)  // the side she is already turned towards
+      return std::abs(WrapAngle(left - heading_rad)) <= std::abs(WrapAngle(right - heading_rad)) ? left : right;
+    if (left_free) return left;
+    if (right_free) return right;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 void PathWalker::FindRobotsWithinReach(const Scene& scene) {
   const RobotAvoidanceParams& a = params_.robots;
   near_robots_.clear();
@@ -101,17 +123,10 @@ double PathWalker::GoalAroundStaticBodies(const Scene& scene, double goal_rad, d
   const RobotAvoidanceParams& a = params_.robots;
   const double look = std::clamp(distance_m, kMinLookM, a.look_ahead_m);
   const int steps = static_cast<int>(std::floor(a.max_detour_rad / a.heading_step_rad));
-  for (int k = 1; k <= steps; ++k) {
-    const double left = WrapAngle(goal_rad + k * a.heading_step_rad);
-    const double right = WrapAngle(goal_rad - k * a.heading_step_rad);
-    const bool left_free = StaticWayIsClear(scene, p, p + look * Unit(left));
-    const bool right_free = StaticWayIsClear(scene, p, p + look * Unit(right));
-    if (left_free && right_free)  // the side she is already turned towards
-      return std::abs(WrapAngle(left - pose_.heading_rad)) <= std::abs(WrapAngle(right - pose_.heading_rad)) ? left
-                                                                                                           : right;
-    if (left_free) return left;
-    if (right_free) return right;
-  }
+  if (const std::optional<double> aside = NearestFreeHeadingAside(
+          goal_rad, pose_.heading_rad, a.heading_step_rad, steps,
+          [&](double heading) { return StaticWayIsClear(scene, p, p + look * Unit(heading)); }))
+    return *aside;
   return goal_rad;  // nothing clear within the search: her waypoint's way, as before
 }
 
@@ -134,18 +149,10 @@ PathWalker::Steering PathWalker::SteerClearOfRobots(const Scene& scene, double g
       return WayIsClear(scene, p, p + look * Unit(heading), c, heading != goal_rad);
     };
     if (is_free(goal_rad, clearance)) return {goal_rad, false, clearance};
-    for (int k = 1; k <= steps; ++k) {
-      const double left = WrapAngle(goal_rad + k * a.heading_step_rad);
-      const double right = WrapAngle(goal_rad - k * a.heading_step_rad);
-      const bool left_free = is_free(left, clearance), right_free = is_free(right, clearance);
-      if (left_free && right_free) {  // the side she is already turned towards
-        const bool left_nearer = std::abs(WrapAngle(left - pose_.heading_rad)) <=
-                                 std::abs(WrapAngle(right - pose_.heading_rad));
-        return {left_nearer ? left : right, false, clearance};
-      }
-      if (left_free) return {left, false, clearance};
-      if (right_free) return {right, false, clearance};
-    }
+    if (const std::optional<double> aside =
+            NearestFreeHeadingAside(goal_rad, pose_.heading_rad, a.heading_step_rad, steps,
+                                    [&](double heading) { return is_free(heading, clearance); }))
+      return {*aside, false, clearance};
   }
   return {goal_rad, true, tiers[2].clearance_m};
 }
