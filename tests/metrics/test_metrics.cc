@@ -98,6 +98,41 @@ TEST(Metrics, ClearancesToWallsTableLegsPeopleAndRobots) {
   EXPECT_TRUE(std::isinf(ComputeMetrics(alone, Empty()).robots[0].min_clearance_passers_by_m));
 }
 
+TEST(Metrics, HerClearanceToWallsAndTablesSheCannotStepOverChecksTheSimulatedWalk) {
+  // She (r 0.25) walks along y = 1 from x = 0 to 4 at 0.1 m per sample, through a dining table
+  // centred at (2, 1) (1.2 × 0.6: x in [1.4, 2.6]) and over a low table centred at (2, 3), which
+  // she steps over. The wall y = 0 is 0.75 m from her disc all the way.
+  world::Scene scene;
+  scene.AddWall({-10.0, 0.0}, {10.0, 0.0}, 2.5);
+  scene.AddTable(world::DiningTable({2.0, 1.0}));
+  scene.AddTable(world::LowTable({2.0, 1.0 + 2.0}));
+  const Recording rec = Make(41, 1, 0, [](int k, double, Sample& s) {
+    s.robots[0].pose = {0.0, -5.0, 0.0};
+    s.person = {0.1 * k, 1.0, 0.0};
+  });
+  const RunMetrics m = ComputeMetrics(rec, scene);
+  // At x = 2 her centre is 0.3 m inside the table's top (its nearest edge y = 0.7 or 1.3).
+  EXPECT_NEAR(m.person_min_clearance_static_m, -0.3 - 0.25, 1e-9);
+  // Her disc overlaps the footprint while her centre is within 0.25 m of x in [1.4, 2.6]: x in
+  // (1.15, 2.85), samples 12..28, 17 samples of 0.05 s.
+  EXPECT_NEAR(m.person_inside_static_s, 17 * kDt, 1e-9);
+  // Walking along y = 3 instead, across the low table: that one she steps over, so only the
+  // dining table counts, its far side 1.7 m away.
+  const Recording beside = Make(41, 1, 0, [](int k, double, Sample& s) {
+    s.robots[0].pose = {0.0, -5.0, 0.0};
+    s.person = {0.1 * k, 3.0, 0.0};  // across the low table
+  });
+  const RunMetrics b = ComputeMetrics(beside, scene);
+  EXPECT_NEAR(b.person_min_clearance_static_m, (3.0 - 1.3) - 0.25, 1e-9);  // the dining table's far side
+  EXPECT_DOUBLE_EQ(b.person_inside_static_s, 0.0);
+  // Taller than she steps over (the scenario's person.step_over_height_m): the low table counts.
+  MetricsOptions low;
+  low.person_step_over_height_m = 0.2;
+  EXPECT_GT(ComputeMetrics(beside, scene, low).person_inside_static_s, 0.0);
+  // Nothing she could touch: +inf, not 0.
+  EXPECT_TRUE(std::isinf(ComputeMetrics(rec, Empty()).person_min_clearance_static_m));
+}
+
 TEST(Metrics, RippleIsTheLateralDistanceToTheTargetsTrail) {
   // The person walks along y = 0 at 0.5 m/s; robot 0 (leader) follows 1 m behind, 0.1 m to the
   // side during the first half and on the trail in the second; robot 1 follows robot 0's trail
@@ -404,6 +439,11 @@ TEST(Batch, SummaryCountsRatesAndRanksTheWorstSeeds) {
   const BatchSummary b = Summarize(seeds, boxed_in, 3);
   EXPECT_EQ(b.runs_with_long_person_standstill, 1);
   EXPECT_DOUBLE_EQ(b.person_longest_standstill_s.max, kLongStandstillS + 2.0);
+  // A run in which her simulated walk went through a table is counted.
+  EXPECT_EQ(s.runs_with_person_inside_static, 0);
+  std::vector<RunMetrics> through = runs;
+  through[1].person_inside_static_s = 0.05;
+  EXPECT_EQ(Summarize(seeds, through, 3).runs_with_person_inside_static, 1);
 }
 
 }  // namespace

@@ -171,6 +171,8 @@ TEST(Report, JsonRoundTrips) {
   run.metrics.protective_stops.push_back({0, 1, 4.0, true, 0.35, 1.2, true});
   run.metrics.person_standstill_s = 7.5;
   run.metrics.person_longest_standstill_s = 4.25;
+  run.metrics.person_min_clearance_static_m = -0.12;
+  run.metrics.person_inside_static_s = 0.6;
   const nlohmann::json json = ToJson(run.metrics);
   const metrics::RunMetrics back = RunMetricsFromJson(nlohmann::json::parse(json.dump()));
   EXPECT_EQ(ToJson(back), json);
@@ -181,12 +183,20 @@ TEST(Report, JsonRoundTrips) {
   EXPECT_EQ(back.collisions[0].cause, metrics::CollisionCause::kPasserByWalkedIntoStoppedRobot);
   EXPECT_DOUBLE_EQ(back.protective_stops.back().reaction_time_s, 0.35);
   EXPECT_DOUBLE_EQ(back.person_longest_standstill_s, 4.25);
+  EXPECT_DOUBLE_EQ(back.person_min_clearance_static_m, -0.12);
+  EXPECT_DOUBLE_EQ(back.person_inside_static_s, 0.6);
   EXPECT_EQ(back.criteria.size(), run.metrics.criteria.size());
   // No passers-by: the clearance to them is +inf, written as null and read back as +inf.
   SyntheticRun alone = Synthetic("a", 5.0);
   const nlohmann::json j = ToJson(alone.metrics);
   EXPECT_TRUE(j["robots"][0]["min_clearance_passers_by_m"].is_null());
   EXPECT_TRUE(std::isinf(RunMetricsFromJson(j).robots[0].min_clearance_passers_by_m));
+  // A report written before her clearance to the scene was measured reads as "not measured".
+  nlohmann::json older = json;
+  older.erase("person_min_clearance_static_m");
+  older.erase("person_inside_static_s");
+  EXPECT_TRUE(std::isinf(RunMetricsFromJson(older).person_min_clearance_static_m));
+  EXPECT_DOUBLE_EQ(RunMetricsFromJson(older).person_inside_static_s, 0.0);
   const std::string path = TempPath("run.json");
   WriteJson(path, run.metrics);
   std::ifstream in(path);

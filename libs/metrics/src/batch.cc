@@ -57,6 +57,7 @@ BatchSummary Summarize(std::span<const std::uint64_t> seeds, std::span<const Run
     ripple.push_back(run.WorstRipple());
     standstill.push_back(run.person_longest_standstill_s);
     if (run.person_longest_standstill_s > kLongStandstillS) ++s.runs_with_long_person_standstill;
+    if (run.person_inside_static_s > 0.0) ++s.runs_with_person_inside_static;
     s.worst_protective_stop_reaction_s = std::max(s.worst_protective_stop_reaction_s, run.WorstProtectiveStopReaction());
     std::string reason;
     if (collisions > 0) reason = std::to_string(collisions) + " robot-caused collision(s)";

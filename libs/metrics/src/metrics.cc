@@ -427,6 +427,20 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
   }
   out.team.formation_health = total_time > 0.0 ? healthy_time / total_time : 0.0;
 
+  // The rehabilitee's clearance to what she cannot walk through (a check of the simulated walk).
+  std::vector<const world::Primitive*> her_obstacles;
+  for (const world::Primitive& p : static_scene.primitives())
+    if (IsStatic(p.kind) && (p.kind == world::BodyKind::kWall || p.z_max_m > options.person_step_over_height_m))
+      her_obstacles.push_back(&p);
+  for (std::size_t k = 0; k < n && !her_obstacles.empty(); ++k) {
+    const Vec2 her = PositionOf(samples[k].person);
+    double clearance = kInf;
+    for (const world::Primitive* p : her_obstacles)
+      clearance = std::min(clearance, world::SignedDistance(her, *p) - info.person_radius_m);
+    out.person_min_clearance_static_m = std::min(out.person_min_clearance_static_m, clearance);
+    if (clearance < 0.0) out.person_inside_static_s += weight[k];
+  }
+
   // The rehabilitee's standstill.
   double spell_s = 0.0;
   for (std::size_t k = 0; k < n; ++k) {

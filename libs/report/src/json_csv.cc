@@ -103,6 +103,8 @@ json ToJson(const metrics::RunMetrics& run) {
           {"protective_stops", stops},
           {"person_standstill_s", run.person_standstill_s},
           {"person_longest_standstill_s", run.person_longest_standstill_s},
+          {"person_min_clearance_static_m", Number(run.person_min_clearance_static_m)},
+          {"person_inside_static_s", run.person_inside_static_s},
           {"criteria", criteria}};
 }
 
@@ -142,6 +144,10 @@ metrics::RunMetrics RunMetricsFromJson(const json& j) {
   }
   run.person_standstill_s = j.at("person_standstill_s").get<double>();
   run.person_longest_standstill_s = j.at("person_longest_standstill_s").get<double>();
+  // Absent from reports written before 2026-12-14: left at "not measured" (+inf, 0 s).
+  if (j.contains("person_min_clearance_static_m"))
+    run.person_min_clearance_static_m = NumberOf(j.at("person_min_clearance_static_m"));
+  if (j.contains("person_inside_static_s")) run.person_inside_static_s = j.at("person_inside_static_s").get<double>();
   for (const json& c : j.at("criteria"))
     run.criteria.push_back({c.at("name").get<std::string>(), c.at("limit").get<double>(),
                             NumberOf(c.at("measured")), c.at("passed").get<bool>()});
@@ -170,6 +176,7 @@ json ToJson(const metrics::BatchSummary& s) {
           {"ripple_rms_m", dist(s.ripple_rms_m)},
           {"person_longest_standstill_s", dist(s.person_longest_standstill_s)},
           {"runs_with_person_standstill_over_10_s", s.runs_with_long_person_standstill},
+          {"runs_with_person_inside_static", s.runs_with_person_inside_static},
           {"worst_protective_stop_reaction_s", s.worst_protective_stop_reaction_s},
           {"worst_seeds", worst}};
 }

@@ -71,6 +71,14 @@ std::string FormatRunTable(const metrics::RunMetrics& run) {
          Fixed(run.WorstProtectiveStopReaction(), 2) + " s\n";
   out += "rehabilitee stood still: " + Fixed(run.person_standstill_s, 1) + " s in all, longest " +
          Fixed(run.person_longest_standstill_s, 1) + " s\n";
+  if (std::isfinite(run.person_min_clearance_static_m)) {
+    out += "rehabilitee's clearance to walls and bodies she cannot step over: " +
+           Fixed(run.person_min_clearance_static_m) + " m";
+    if (run.person_inside_static_s > 0.0)
+      out += "; her walk went through one for " + Fixed(run.person_inside_static_s, 2) +
+             " s (a fault of the simulated walk, not of the robots)";
+    out += "\n";
+  }
   for (const metrics::CriterionResult& c : run.criteria)
     out += "  " + std::string(c.passed ? "ok   " : "FAIL ") + c.name + ": measured " + Fixed(c.measured) +
            ", limit " + Fixed(c.limit) + "\n";
@@ -109,6 +117,8 @@ std::string FormatBatchSummary(const std::string& family, const metrics::BatchSu
                 row("person_longest_standstill_s", s.person_longest_standstill_s)});
   out += "runs in which the rehabilitee stood still for more than " + Fixed(metrics::kLongStandstillS, 0) +
          " s on end: " + std::to_string(s.runs_with_long_person_standstill) + "/" + std::to_string(s.runs) + "\n";
+  out += "runs in which her walk went through a wall or a table she cannot step over (a fault of the "
+         "simulated walk): " + std::to_string(s.runs_with_person_inside_static) + "/" + std::to_string(s.runs) + "\n";
   out += "worst protective-stop reaction: " + Fixed(s.worst_protective_stop_reaction_s, 2) + " s\n";
   out += "worst seeds:";
   for (const metrics::WorstSeed& w : s.worst_seeds)

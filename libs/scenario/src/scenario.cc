@@ -506,6 +506,7 @@ metrics::MetricsOptions MetricsOptionsOf(const Scenario& scenario) {
   metrics::MetricsOptions o;
   o.passer_by_allowed_distance_m = scenario.criteria().passer_by_allowed_distance_m();
   o.formation_threshold_m = scenario.criteria().formation_threshold_m();
+  o.person_step_over_height_m = scenario.person().step_over_height_m();
   return o;
 }
 

@@ -51,6 +51,9 @@ struct BatchSummary {
   Distribution ripple_rms_m;
   Distribution person_longest_standstill_s;
   int runs_with_long_person_standstill = 0;  // a spell longer than kLongStandstillS
+  // Runs in which her disc overlapped a wall or a body she cannot step over: the simulated walk
+  // is at fault there, not the robots (RunMetrics::person_inside_static_s > 0).
+  int runs_with_person_inside_static = 0;
   double worst_protective_stop_reaction_s = 0.0;
   // Failed or collided runs first (most robot-caused collisions, then failures, then the
   // smallest clearance to people), ties by seed; at most `worst_count` entries.

@@ -19,6 +19,11 @@
 // - rehabilitee standstill: samples in which her speed ≤ stop_speed_mps; the total and the longest
 //   contiguous spell (time-weighted). In the families she walks on for the whole run, so a long
 //   spell is her being boxed in by her escort (an attentive walker waits for the robots).
+// - the rehabilitee's clearance to the static scene: her disc to walls and to the bodies she
+//   cannot step over (z_max > person_step_over_height_m; she steps over low tables), and the time
+//   her disc overlapped one. Not a robot's doing: a check of the simulated walk itself (her walker
+//   keeps a margin from those bodies), so a world-model bug is seen in every report instead of in
+//   replays (until 10a3ec0 she walked through dining tables after stepping round robots).
 // - formation health: a sample is healthy if every robot has a slot and is within
 //   formation_threshold_m of it; the health is the time-weighted fraction of healthy samples.
 // - time weights: each sample counts for the time to the next one (the last for the one before).
@@ -28,6 +33,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -42,6 +48,7 @@ struct MetricsOptions {
   double formation_threshold_m = 0.5;
   double stop_speed_mps = 0.02;            // |v| at or below this counts as standing still
   double moving_towards_speed_mps = 0.02;  // velocity towards a contact above this: robot's fault
+  double person_step_over_height_m = 0.3;  // the rehabilitee steps over bodies this low or lower
   bool keep_time_series = true;            // fill RunMetrics::series (for CSV)
 };
 
@@ -144,6 +151,10 @@ struct RunMetrics {
   std::vector<ProtectiveStopEvent> protective_stops;
   double person_standstill_s = 0.0;          // the rehabilitee stood still, in all
   double person_longest_standstill_s = 0.0;  // the longest spell of it
+  // Her disc to walls and bodies she cannot step over (+inf when there are none), and the time it
+  // overlapped one: a simulated walk that goes through a table (see the definitions above).
+  double person_min_clearance_static_m = std::numeric_limits<double>::infinity();
+  double person_inside_static_s = 0.0;
   std::vector<CriterionResult> criteria;   // filled by Evaluate
   bool passed = true;                      // all criteria hold (true with none)
   TimeSeries series;                       // not part of the JSON report
