@@ -430,7 +430,7 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
   // The rehabilitee's clearance to what she cannot walk through (a check of the simulated walk).
   std::vector<const world::Primitive*> her_obstacles;
   for (const world::Primitive& p : static_scene.primitives())
-    if (IsStatic(p.kind) && (p.kind == world::BodyKind::kWall || p.z_max_m > options.person_step_over_height_m))
+    if (IsStatic(p.kind) && world::PersonCannotStepOver(p, options.person_step_over_height_m))
       her_obstacles.push_back(&p);
   for (std::size_t k = 0; k < n && !her_obstacles.empty(); ++k) {
     const Vec2 her = PositionOf(samples[k].person);

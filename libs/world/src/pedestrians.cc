@@ -107,7 +107,7 @@ bool PathWalker::StaticWayIsClear(const Scene& scene, Vec2 from, Vec2 to) const 
   const double body_keep = params_.body_radius_m + a.wall_margin_m;
   for (const Primitive& q : scene.primitives()) {
     if (q.shape == ShapeType::kCircle) continue;
-    if (q.kind != BodyKind::kWall && q.z_max_m <= a.step_over_height_m) continue;
+    if (!PersonCannotStepOver(q, a.step_over_height_m)) continue;
     // Only what the way itself approaches: a body she is already closer to than the margin
     // (corner rounding past a table) does not block every direction.
     if (SegmentPrimitiveDistance(from, to, q) < std::min(body_keep, SignedDistance(from, q))) {
@@ -284,7 +284,7 @@ bool RandomWalkPlanner::IsSegmentClear(const Scene& scene, Vec2 a, Vec2 b) const
   const double keep = params_.person_radius_m + params_.margin_m;
   for (const Primitive& q : scene.primitives()) {
     if (q.shape == ShapeType::kCircle) continue;
-    if (q.kind != BodyKind::kWall && q.z_max_m <= params_.step_over_height_m) continue;
+    if (!PersonCannotStepOver(q, params_.step_over_height_m)) continue;
     if (SegmentPrimitiveDistance(a, b, q) < keep) return false;
   }
   return true;

@@ -23,7 +23,7 @@
 //   cannot step over (z_max > person_step_over_height_m; she steps over low tables), and the time
 //   her disc overlapped one. Not a robot's doing: a check of the simulated walk itself (her walker
 //   keeps a margin from those bodies), so a world-model bug is seen in every report instead of in
-//   replays (until 10a3ec0 she walked through dining tables after stepping round robots).
+//   replays (10a3ec0 fixed one: she walked through dining tables after stepping round robots).
 // - formation health: a sample is healthy if every robot has a slot and is within
 //   formation_threshold_m of it; the health is the time-weighted fraction of healthy samples.
 // - time weights: each sample counts for the time to the next one (the last for the one before).

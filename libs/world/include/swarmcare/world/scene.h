@@ -55,6 +55,12 @@ struct Primitive {
   double z_max_m = 0.0;
 };
 
+// What a walking person cannot pass: a wall, or a body taller than she steps over (low tables she
+// steps over). The one rule of her walk planner, her walker and the metrics' check of her walk.
+inline bool PersonCannotStepOver(const Primitive& q, double step_over_height_m) {
+  return q.kind == BodyKind::kWall || q.z_max_m > step_over_height_m;
+}
+
 // ---- Scene description: plain vectors that a scenario loader fills in --------------------------
 
 struct WallSpec {
