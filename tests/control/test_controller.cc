@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "swarmcare/dynamics/plant.h"
@@ -123,6 +125,48 @@ TEST(Controller, ProtectiveStopReachesStandstillWithin500ms) {
   }
   EXPECT_LE(steps * 0.01, 0.5) << "standstill took " << steps * 10 << " ms";
   EXPECT_DOUBLE_EQ(loop.controller.reference().speed_mps, 0.0);
+}
+
+// A protective stop brakes and never backs the robot up (h_family seed 223, 7.55 s: the PI run to
+// a zero reference braked 0.65 m/s to -0.025 m/s within 50 ms, its integral wound up against the
+// motion, and the robot backed into a passer-by walking up behind it). It stops about as fast as
+// the PI did, holds still, and drives off again without a backward lurch.
+TEST(Controller, AProtectiveStopBrakesWithoutBackingUpAndDrivesOffCleanly) {
+  for (const double speed : {0.3, 0.65, 0.8}) {
+    Loop loop(Params());
+    for (int k = 0; k < 1000; ++k) {
+      ControlInputs in = Clear();
+      in.target = {{loop.plant.x_m + 3.0, 0.0}, 0.0, speed};
+      loop.Step(in, ControlMode::kFollow);
+    }
+    ASSERT_GT(loop.Speed(), speed - 0.05);
+    double slowest_rim_mps = 0.0;
+    int steps_to_standstill = -1;
+    for (int k = 0; k < 100; ++k) {
+      loop.Step(Clear(), ControlMode::kProtectiveStop);
+      slowest_rim_mps = std::min({slowest_rim_mps, loop.plant.wheel_rate_right_radps * loop.params.body.wheel_radius_m,
+                                  loop.plant.wheel_rate_left_radps * loop.params.body.wheel_radius_m});
+      if (steps_to_standstill < 0 && std::abs(loop.Speed()) <= 0.01) steps_to_standstill = k + 1;
+    }
+    std::printf("from %.2f m/s: standstill after %d ms, slowest rim %.4f m/s\n", speed, steps_to_standstill * 10,
+                slowest_rim_mps);
+    EXPECT_GE(slowest_rim_mps, -0.002) << "it backed up, from " << speed << " m/s";
+    EXPECT_GT(steps_to_standstill, 0) << "from " << speed << " m/s";
+    EXPECT_LE(steps_to_standstill * 0.01, 0.2) << "from " << speed << " m/s";
+    EXPECT_LT(std::abs(loop.Speed()), 0.002) << "it did not hold still, from " << speed << " m/s";
+    const double stopped_x = loop.plant.x_m;
+    double least_x = stopped_x;
+    for (int k = 0; k < 100; ++k) {
+      ControlInputs in = Clear();
+      in.target = {{loop.plant.x_m + 3.0, 0.0}, 0.0, speed};
+      loop.Step(in, ControlMode::kFollow);
+      least_x = std::min(least_x, loop.plant.x_m);
+    }
+    std::printf("  driving off: least x %.4f m behind the stop, speed after 1 s %.3f m/s\n", stopped_x - least_x,
+                loop.Speed());
+    EXPECT_LT(stopped_x - least_x, 0.002) << "it backed up on driving off, from " << speed << " m/s";
+    EXPECT_GT(loop.Speed(), 0.2) << "from " << speed << " m/s";
+  }
 }
 
 }  // namespace

@@ -41,5 +41,30 @@ TEST(WheelPi, SaturatesAndDoesNotWindUp) {
   EXPECT_GT(v.left_v, -24.0);
 }
 
+// Braking for a protective stop: each wheel's voltage opposes its rate and is at most the
+// proportional term's; the integral unwinds towards zero and stops there.
+TEST(WheelPi, BrakingOpposesTheRateNoMoreThanTheProportionalTermAndUnwindsTheIntegralToZero) {
+  WheelPi pi({1.0, 20.0}, 0.5, 24.0);
+  for (int i = 0; i < 50; ++i) pi.Step({10.0, -4.0}, {9.0, -3.5}, 0.01);  // driving, integrals built up
+  ASSERT_GT(pi.integral_right_rad(), 0.0);
+  ASSERT_LT(pi.integral_left_rad(), 0.0);
+  for (const double rate : {9.0, 3.0, 0.5, 0.0}) {
+    const auto v = pi.Brake({rate, -rate}, 0.01);
+    const double proportional_v = 1.0 * rate / 0.5;
+    EXPECT_LE(v.right_v, 0.0) << rate;
+    EXPECT_GE(v.right_v, -proportional_v) << rate;
+    EXPECT_GE(v.left_v, 0.0) << rate;
+    EXPECT_LE(v.left_v, proportional_v) << rate;
+    EXPECT_GE(pi.integral_right_rad(), 0.0) << rate;
+    EXPECT_LE(pi.integral_left_rad(), 0.0) << rate;
+  }
+  for (int i = 0; i < 100; ++i) pi.Brake({2.0, -2.0}, 0.01);
+  EXPECT_EQ(pi.integral_right_rad(), 0.0);
+  EXPECT_EQ(pi.integral_left_rad(), 0.0);
+  const auto standing = pi.Brake({0.0, 0.0}, 0.01);
+  EXPECT_EQ(standing.right_v, 0.0);
+  EXPECT_EQ(standing.left_v, 0.0);
+}
+
 }  // namespace
 }  // namespace swarmcare::control

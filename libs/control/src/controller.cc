@@ -79,7 +79,11 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
   out.reference = reference_;
   out.wheel_references =
       WheelReferences(reference_.speed_mps, reference_.turn_rate_radps, params_.body);
-  out.voltages = pi_.Step(out.wheel_references, in.measured_wheel_rates, params_.control_period_s);
+  // A protective stop brakes and never backs up: a robot stopped for someone must not roll into
+  // whoever is behind it (WheelPi::Brake).
+  out.voltages = mode == ControlMode::kProtectiveStop
+                     ? pi_.Brake(in.measured_wheel_rates, params_.control_period_s)
+                     : pi_.Step(out.wheel_references, in.measured_wheel_rates, params_.control_period_s);
   if (!std::isfinite(out.voltages.right_v) || !std::isfinite(out.voltages.left_v)) {
     Reset();
     out.voltages = {};

@@ -34,6 +34,25 @@ double WheelPi::StepWheel(double error, double* integral, double dt_s) const {
   return std::clamp(volts, -max_voltage_v_, max_voltage_v_);
 }
 
+double WheelPi::BrakeWheel(double rate_radps, double* integral_rad, double dt_s) const {
+  const double before = *integral_rad;
+  StepWheel(-rate_radps, integral_rad, dt_s);  // the PI's integral update towards a zero rate ...
+  // ... which may unwind the integral to zero but not wind it past: at standstill nothing is to
+  // be held against, and the robot drives off from there.
+  *integral_rad = before >= 0.0 ? std::clamp(*integral_rad, 0.0, before) : std::clamp(*integral_rad, before, 0.0);
+  const double K = motor_gain_nm_per_v_;
+  const double proportional_v = -gains_.kp_nms_per_rad * rate_radps / K;
+  const double volts = std::clamp(proportional_v + gains_.ki_nm_per_rad * *integral_rad / K, -max_voltage_v_,
+                                  max_voltage_v_);
+  // Only against the rate, never more than the proportional term: nothing pushes at zero rate.
+  return proportional_v >= 0.0 ? std::clamp(volts, 0.0, proportional_v) : std::clamp(volts, proportional_v, 0.0);
+}
+
+dynamics::WheelVoltages WheelPi::Brake(const WheelRates& measured, double dt_s) {
+  return {BrakeWheel(measured.right_radps, &integral_right_rad_, dt_s),
+          BrakeWheel(measured.left_radps, &integral_left_rad_, dt_s)};
+}
+
 dynamics::WheelVoltages WheelPi::Step(const WheelRates& reference, const WheelRates& measured,
                                       double dt_s) {
   dynamics::WheelVoltages v;

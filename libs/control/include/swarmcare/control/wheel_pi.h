@@ -29,6 +29,13 @@ class WheelPi {
   // One control period: returns the voltages to hold until the next call.
   dynamics::WheelVoltages Step(const WheelRates& reference, const WheelRates& measured,
                                double dt_s);
+  // A protective stop's braking, towards a zero rate. The PI run to a zero reference backed the
+  // robot up (to -0.06 m/s at the rims): its integral, wound up against the motion while the
+  // saturated P term braked, drove the wheels backwards once they stood. Here each wheel's
+  // voltage only opposes its rate and is at most the proportional term's (zero at standstill),
+  // and the integral unwinds towards zero but not past it, so driving off after the stop starts
+  // from a clean state.
+  dynamics::WheelVoltages Brake(const WheelRates& measured, double dt_s);
   void Reset();
 
   double integral_right_rad() const { return integral_right_rad_; }  // S_r (A.3)
@@ -36,6 +43,7 @@ class WheelPi {
 
  private:
   double StepWheel(double error_radps, double* integral_rad, double dt_s) const;
+  double BrakeWheel(double rate_radps, double* integral_rad, double dt_s) const;
 
   dynamics::PiGains gains_;
   double motor_gain_nm_per_v_ = 1.0;
