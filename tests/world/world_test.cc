@@ -631,6 +631,32 @@ TEST(PathWalker, AttentiveSheWalksRoundATableAcrossTheWayToHerWaypoint) {
   EXPECT_LT(blind, -0.3);
 }
 
+// In a corner nothing may be clear a full look-ahead away (f_family seed 61, 54.5 s: robots had
+// led her along the north wall past a dining table; every heading within ±100° of her waypoint's
+// came within her margin of the wall or the table 1 m out, and the fallback, her waypoint's
+// straight way, took her 0.40 m into the table). She looks nearer before giving up, and gets
+// round the table's end. Both parts of the fix count: without the nearer looks she goes 0.40 m in;
+// without the rounding tolerance (a way along the table's end, keeping her distance to a leg
+// exactly, read as approaching it), 0.18 m.
+TEST(PathWalker, CorneredBetweenAWallAndATableSheStillWalksRoundTheTable) {
+  Scene scene;
+  scene.AddWall({0.0, 6.0}, {10.0, 6.0}, 2.5);  // north
+  scene.AddWall({0.0, 0.0}, {0.0, 6.0}, 2.5);   // west
+  scene.AddTable(DiningTable({1.436, 4.787}));  // x 0.84-2.04, y 4.49-5.09
+  PathWalkerParams params;
+  PathWalker walker({{2.3, 5.55}, {1.396, 5.533}, {0.59, 4.01}}, params);
+  double min_clearance = 1e9;
+  for (int i = 0; i < 3000 && !walker.arrived(); ++i) {
+    walker.Step(0.01, &scene);
+    const BodyDisc body{walker.position_m(), params.body_radius_m, 0.3, 1.7};
+    min_clearance = std::min(min_clearance, Clearance(scene, body).clearance_m);
+  }
+  std::printf("her clearance to the wall and the table: %.3f m, arrived %d at (%.2f, %.2f)\n", min_clearance,
+              walker.arrived(), walker.position_m().x, walker.position_m().y);
+  EXPECT_TRUE(walker.arrived());
+  EXPECT_GE(min_clearance, 0.0);
+}
+
 TEST(PathWalker, FarFromRobotsAttentiveWalksExactlyAsWithoutAScene) {
   Scene scene(PaperHomeDescription());
   scene.AddCylinder(BodyKind::kRobot, {9, 5}, 0.2, 0.4);  // far from the path

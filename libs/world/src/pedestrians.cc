@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@ void Require(bool ok, const std::string& what) {
 Vec2 Unit(double angle) { return {std::cos(angle), std::sin(angle)}; }
 constexpr double kMinLookM = 0.2;       // the shortest way ahead a walker checks for robots
 constexpr double kProgressStepM = 0.05;  // progress towards a waypoint, in these milestones
+constexpr double kRoundingM = 1e-9;      // distances this close are equal
 }  // namespace
 
 // ---- PathWalker ----------------------------------------------------------------------------------
@@ -110,7 +112,9 @@ bool PathWalker::StaticWayIsClear(const Scene& scene, Vec2 from, Vec2 to) const 
     if (!PersonCannotStepOver(q, a.step_over_height_m)) continue;
     // Only what the way itself approaches: a body she is already closer to than the margin
     // (corner rounding past a table) does not block every direction.
-    if (SegmentPrimitiveDistance(from, to, q) < std::min(body_keep, SignedDistance(from, q))) {
+    // (The tolerance: the way's distance and hers come from different formulas; a way that keeps
+    // her distance exactly, along a table's edge, must not read as approaching it by rounding.)
+    if (SegmentPrimitiveDistance(from, to, q) < std::min(body_keep, SignedDistance(from, q)) - kRoundingM) {
       return false;
     }
   }
@@ -123,11 +127,21 @@ double PathWalker::GoalAroundStaticBodies(const Scene& scene, double goal_rad, d
   const RobotAvoidanceParams& a = params_.robots;
   const double look = std::clamp(distance_m, kMinLookM, a.look_ahead_m);
   const int steps = static_cast<int>(std::floor(a.max_detour_rad / a.heading_step_rad));
-  if (const std::optional<double> aside = NearestFreeHeadingAside(
-          goal_rad, pose_.heading_rad, a.heading_step_rad, steps,
-          [&](double heading) { return StaticWayIsClear(scene, p, p + look * Unit(heading)); }))
-    return *aside;
-  return goal_rad;  // nothing clear within the search: her waypoint's way, as before
+  // In a corner nothing may be clear a full look-ahead out (f_family seed 61: the way along a wall
+  // past a table's end came within her margin of the far wall 1 m out, and her waypoint's way
+  // went 0.40 m into the table): she looks nearer, and at the nearest all round, before giving up.
+  const int all_round = static_cast<int>(std::floor(std::numbers::pi / a.heading_step_rad));
+  const struct {
+    double look_m;
+    int steps;
+  } tiers[] = {{look, steps}, {std::max(kMinLookM, 0.5 * look), steps}, {kMinLookM, std::max(steps, all_round)}};
+  for (const auto& [tier_look, tier_steps] : tiers) {
+    if (const std::optional<double> aside = NearestFreeHeadingAside(
+            goal_rad, pose_.heading_rad, a.heading_step_rad, tier_steps,
+            [&](double heading) { return StaticWayIsClear(scene, p, p + tier_look * Unit(heading)); }))
+      return *aside;
+  }
+  return goal_rad;  // nothing clear even close by: her waypoint's way
 }
 
 PathWalker::Steering PathWalker::SteerClearOfRobots(const Scene& scene, double goal_rad,

@@ -32,7 +32,8 @@ namespace swarmcare::world {
 //   walls and from bodies she cannot step over (z_max > step_over_height_m); her planned way is
 //   clear of those by construction, and where stepping round robots has left her with a wall or
 //   such a body across the straight way to her waypoint, "her waypoint's" direction is the one
-//   nearest it whose way ahead keeps that margin (robots near or not);
+//   nearest it whose way ahead keeps that margin (robots near or not), looking look_ahead_m
+//   ahead, else half that, else 0.2 m and all round (in a corner nothing may be clear further out);
 // - if no direction keeps clearance_m she searches again with min_clearance_m (she passes
 //   closer rather than stand boxed in between two robots and a wall), and then with
 //   edge_clearance_m over edge_look_ahead_m: she edges past a robot stopped next to her (the
