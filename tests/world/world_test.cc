@@ -864,6 +864,21 @@ TEST(Proximity, RangesLimitsAndNoise) {
   EXPECT_EQ(r[1].status, ProximityReading::Status::kTooClose);
   EXPECT_EQ(r[1].range_m, 0.10);
   EXPECT_TRUE(r[1].valid);
+  // Buried: the robot has run 5 cm into a table leg (bodies overlap in simulation): the front-left
+  // sensor, inside the leg, reads too close (its ray, from behind the leg's faces, would see the
+  // wall beyond); the front-right one still sees the wall.
+  Scene with_leg = scene;
+  BoxSpec leg;
+  leg.centre_m = {0.52, 0.15};  // the front-left sensor is at (0.5, 0.15)
+  leg.length_m = leg.width_m = 0.05;
+  leg.z_max_m = 0.7;
+  with_leg.AddBox(leg, BodyKind::kTable);
+  r = sensors.ReadNoiseless(with_leg, {0.35, 0, 0}, self);
+  EXPECT_EQ(r[2].status, ProximityReading::Status::kTooClose);
+  EXPECT_TRUE(r[2].valid);
+  EXPECT_EQ(r[2].range_m, 0.10);
+  EXPECT_EQ(r[1].status, ProximityReading::Status::kOk);
+  EXPECT_NEAR(r[1].range_m, 0.5, 1e-12);
   // Noise: σ = 3 % of 0.5 m.
   double sum = 0, sum2 = 0;
   const int n = 20000;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "swarmcare/world/geometry.h"
+
 namespace swarmcare::world {
 
 namespace {
@@ -21,6 +23,15 @@ ProximitySensors::ProximitySensors(const ProximityModel& model, std::uint64_t se
   Require(model.mount_height_m >= 0.0, "ProximityModel: mount_height_m must be ≥ 0");
 }
 
+bool ProximitySensors::BuriedInABody(const Scene& scene, Vec2 origin_m, int self_body_id) const {
+  for (const Primitive& p : scene.primitives()) {
+    if (p.body_id == self_body_id || model_.mount_height_m < p.z_min_m || model_.mount_height_m > p.z_max_m)
+      continue;
+    if (SignedDistance(origin_m, p) < 0.0) return true;
+  }
+  return false;
+}
+
 ProximityReadings ProximitySensors::ReadNoiseless(const Scene& scene, const Pose2D& pose,
                                                   int self_body_id) const {
   ProximityReadings out;
@@ -31,7 +42,9 @@ ProximityReadings ProximitySensors::ReadNoiseless(const Scene& scene, const Pose
     const RayHit hit = scene.CastRay(origin, {std::cos(angle), std::sin(angle)},
                                      model_.mount_height_m, model_.max_range_m, self_body_id);
     ProximityReading& r = out[i];
-    if (!hit.hit) {
+    if (BuriedInABody(scene, origin, self_body_id)) {
+      r = {model_.min_range_m, true, ProximityReading::Status::kTooClose};
+    } else if (!hit.hit) {
       r = {model_.max_range_m, false, ProximityReading::Status::kNoEcho};
     } else if (hit.range_m < model_.min_range_m) {
       r = {model_.min_range_m, true, ProximityReading::Status::kTooClose};

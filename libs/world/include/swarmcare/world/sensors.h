@@ -21,7 +21,10 @@ namespace swarmcare::world {
 // a range error growing with range; 3 % matches the scatter such rangers show in bench tests).
 // Beyond max_range_m there is no echo: status kNoEcho, valid = false, range_m = max_range_m. Closer
 // than min_range_m the reading is clamped to min_range_m (status kTooClose, still valid: an
-// obstacle is there), instead of the real sensor's ambiguous fold-back.
+// obstacle is there), instead of the real sensor's ambiguous fold-back. A sensor whose mount is
+// inside a body (the simulated robot has run into a table leg or a person: bodies overlap, where
+// real ones would touch) reads kTooClose too, as one pressed against it would; its ray would start
+// behind the body's faces and see past it.
 struct ProximityModel {
   ProximityLayout layout = PaperProximityLayout(0.15);
   double mount_height_m = 0.1;
@@ -49,6 +52,8 @@ class ProximitySensors {
   const ProximityModel& model() const { return model_; }
 
  private:
+  bool BuriedInABody(const Scene& scene, Vec2 origin_m, int self_body_id) const;
+
   ProximityModel model_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
