@@ -66,5 +66,34 @@ TEST(WheelPi, BrakingOpposesTheRateNoMoreThanTheProportionalTermAndUnwindsTheInt
   EXPECT_EQ(standing.left_v, 0.0);
 }
 
+// Whatever the integral holds when the stop begins, none of it is left once the wheel stands: one
+// wound against the motion (a stop begun while decelerating), and one near its limit that the
+// saturated braking does not unwind (conditional integration freezes it). Left over, either would
+// move the robot as it drives off: back, or forward at up to V_max.
+TEST(WheelPi, BrakingToAStandLeavesNoIntegralWhateverItHeldAtTheStart) {
+  for (const bool against_the_motion : {true, false}) {
+    WheelPi pi({1.0, 20.0}, 0.5, 24.0);
+    // Right wheel at 10 rad/s: commanded down to 2 rad/s (the integral goes negative), or held just
+    // short of 10.5 rad/s (it winds up to where it saturates the output, near its limit).
+    const double reference = against_the_motion ? 2.0 : 10.5;
+    for (int i = 0; i < 200; ++i) pi.Step({reference, reference}, {10.0, 10.0}, 0.01);
+    ASSERT_TRUE(against_the_motion ? pi.integral_right_rad() < -0.1 : pi.integral_right_rad() > 0.5)
+        << pi.integral_right_rad();
+    // The wheel coasts down to a stand as the brake acts (a stand-in for the plant).
+    double rate = 10.0;
+    for (int i = 0; i < 100 && rate > 0.0; ++i) {
+      const auto v = pi.Brake({rate, rate}, 0.01);
+      EXPECT_LE(v.right_v, 0.0);
+      EXPECT_GE(v.right_v, -1.0 * rate / 0.5);
+      rate = std::max(0.0, rate - 0.5);
+    }
+    pi.Brake({0.0, 0.0}, 0.01);
+    EXPECT_EQ(pi.integral_right_rad(), 0.0) << (against_the_motion ? "wound against the motion" : "near its limit");
+    // Driving off: the first step's voltage is the proportional term's alone.
+    const auto v = pi.Step({2.0, 2.0}, {0.0, 0.0}, 0.01);
+    EXPECT_NEAR(v.right_v, (1.0 * 2.0 + 20.0 * 2.0 * 0.01) / 0.5, 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace swarmcare::control

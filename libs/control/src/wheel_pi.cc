@@ -37,9 +37,13 @@ double WheelPi::StepWheel(double error, double* integral, double dt_s) const {
 double WheelPi::BrakeWheel(double rate_radps, double* integral_rad, double dt_s) const {
   const double before = *integral_rad;
   StepWheel(-rate_radps, integral_rad, dt_s);  // the PI's integral update towards a zero rate ...
-  // ... which may unwind the integral to zero but not wind it past: at standstill nothing is to
-  // be held against, and the robot drives off from there.
+  // ... which may unwind the integral to zero but not wind it past. That update freezes while the
+  // P term saturates and cannot move an integral already wound against the motion (a stop begun
+  // while decelerating): standing, the wheel has nothing to be held against on a flat floor, so
+  // there the integral is cleared and the robot drives off from a clean state.
   *integral_rad = before >= 0.0 ? std::clamp(*integral_rad, 0.0, before) : std::clamp(*integral_rad, before, 0.0);
+  constexpr double kStandingRadps = 0.2;  // 1 cm/s at the rim of a 5 cm wheel
+  if (std::abs(rate_radps) < kStandingRadps) *integral_rad = 0.0;
   const double K = motor_gain_nm_per_v_;
   const double proportional_v = -gains_.kp_nms_per_rad * rate_radps / K;
   const double volts = std::clamp(proportional_v + gains_.ki_nm_per_rad * *integral_rad / K, -max_voltage_v_,

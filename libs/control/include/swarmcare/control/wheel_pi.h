@@ -33,8 +33,9 @@ class WheelPi {
   // robot up (to -0.06 m/s at the rims): its integral, wound up against the motion while the
   // saturated P term braked, drove the wheels backwards once they stood. Here each wheel's
   // voltage only opposes its rate and is at most the proportional term's (zero at standstill),
-  // and the integral unwinds towards zero but not past it, so driving off after the stop starts
-  // from a clean state.
+  // and the integral unwinds towards zero but not past it, and is cleared once the wheel stands
+  // (below 0.2 rad/s), so driving off after the stop starts from a clean state. Every stop of the
+  // node brakes so, the stop for the rehabilitee (Figure 6) included.
   dynamics::WheelVoltages Brake(const WheelRates& measured, double dt_s);
   void Reset();
 
