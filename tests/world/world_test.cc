@@ -864,9 +864,10 @@ TEST(Proximity, RangesLimitsAndNoise) {
   EXPECT_EQ(r[1].status, ProximityReading::Status::kTooClose);
   EXPECT_EQ(r[1].range_m, 0.10);
   EXPECT_TRUE(r[1].valid);
-  // Buried: the robot has run 5 cm into a table leg (bodies overlap in simulation): the front-left
-  // sensor, inside the leg, reads too close (its ray, from behind the leg's faces, would see the
-  // wall beyond); the front-right one still sees the wall.
+  // Buried: the robot has run into a table leg (bodies overlap in simulation) so that the front-left
+  // mount is inside it: both sensors there read too close (the front one's ray, from behind the
+  // leg's faces, would see the wall beyond); the front-right one still sees the wall. A table top
+  // above the mount height does not count, and a person's disc does.
   Scene with_leg = scene;
   BoxSpec leg;
   leg.centre_m = {0.52, 0.15};  // the front-left sensor is at (0.5, 0.15)
@@ -877,8 +878,21 @@ TEST(Proximity, RangesLimitsAndNoise) {
   EXPECT_EQ(r[2].status, ProximityReading::Status::kTooClose);
   EXPECT_TRUE(r[2].valid);
   EXPECT_EQ(r[2].range_m, 0.10);
+  EXPECT_EQ(r[3].status, ProximityReading::Status::kTooClose);
   EXPECT_EQ(r[1].status, ProximityReading::Status::kOk);
   EXPECT_NEAR(r[1].range_m, 0.5, 1e-12);
+  Scene with_top = scene;
+  BoxSpec top;
+  top.centre_m = {0.52, 0.15};
+  top.z_min_m = 0.7;
+  top.z_max_m = 0.75;
+  with_top.AddBox(top, BodyKind::kTable);
+  r = sensors.ReadNoiseless(with_top, {0.35, 0, 0}, self);
+  EXPECT_EQ(r[2].status, ProximityReading::Status::kOk);  // the wall beyond, under the top
+  EXPECT_NEAR(r[2].range_m, 0.5, 1e-12);
+  Scene with_person = scene;
+  with_person.AddCylinder(BodyKind::kPerson, {0.6, 0.1}, 0.25, 1.7);
+  EXPECT_EQ(sensors.ReadNoiseless(with_person, {0.35, 0, 0}, self)[2].status, ProximityReading::Status::kTooClose);
   // Noise: σ = 3 % of 0.5 m.
   double sum = 0, sum2 = 0;
   const int n = 20000;

@@ -39,12 +39,14 @@ ProximityReadings ProximitySensors::ReadNoiseless(const Scene& scene, const Pose
     const ProximityMount& m = model_.layout[i];
     const Vec2 origin = RobotToWorld(pose, {m.x_m, m.y_m});
     const double angle = pose.heading_rad + m.heading_rad;
-    const RayHit hit = scene.CastRay(origin, {std::cos(angle), std::sin(angle)},
-                                     model_.mount_height_m, model_.max_range_m, self_body_id);
     ProximityReading& r = out[i];
     if (BuriedInABody(scene, origin, self_body_id)) {
       r = {model_.min_range_m, true, ProximityReading::Status::kTooClose};
-    } else if (!hit.hit) {
+      continue;
+    }
+    const RayHit hit = scene.CastRay(origin, {std::cos(angle), std::sin(angle)},
+                                     model_.mount_height_m, model_.max_range_m, self_body_id);
+    if (!hit.hit) {
       r = {model_.max_range_m, false, ProximityReading::Status::kNoEcho};
     } else if (hit.range_m < model_.min_range_m) {
       r = {model_.min_range_m, true, ProximityReading::Status::kTooClose};

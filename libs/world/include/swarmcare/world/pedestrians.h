@@ -121,7 +121,8 @@ class PathWalker {
   // than wall_margin_m (or than she already is).
   bool StaticWayIsClear(const Scene& scene, Vec2 from, Vec2 to) const;
   // Her waypoint's heading if the straight way there is statically clear; else the heading
-  // nearest it (±max_detour_rad in heading_step_rad) whose way ahead is.
+  // nearest it (±max_detour_rad in heading_step_rad) whose way ahead is: look_ahead_m, else half
+  // that, else 0.2 m and all round; else her waypoint's.
   double GoalAroundStaticBodies(const Scene& scene, double goal_rad, double distance_m) const;
   // The heading to walk (RobotAvoidanceParams).
   Steering SteerClearOfRobots(const Scene& scene, double goal_rad, double look_m) const;
