@@ -130,11 +130,12 @@ double PathWalker::GoalAroundStaticBodies(const Scene& scene, double goal_rad, d
   // In a corner nothing may be clear a full look-ahead out (f_family seed 61: the way along a wall
   // past a table's end came within her margin of the far wall 1 m out, and her waypoint's way
   // went 0.40 m into the table): she looks nearer, and at the nearest all round, before giving up.
+  // All round: at least `steps`, as max_detour_rad ≤ π.
   const int all_round = static_cast<int>(std::floor(std::numbers::pi / a.heading_step_rad));
   const struct {
     double look_m;
     int steps;
-  } tiers[] = {{look, steps}, {std::max(kMinLookM, 0.5 * look), steps}, {kMinLookM, std::max(steps, all_round)}};
+  } tiers[] = {{look, steps}, {std::max(kMinLookM, 0.5 * look), steps}, {kMinLookM, all_round}};
   for (const auto& [tier_look, tier_steps] : tiers) {
     if (const std::optional<double> aside = NearestFreeHeadingAside(
             goal_rad, pose_.heading_rad, a.heading_step_rad, tier_steps,
