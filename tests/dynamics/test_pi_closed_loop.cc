@@ -2,6 +2,8 @@
 // integrated exactly with the matrix exponential.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -38,7 +40,8 @@ StepErrors CompareStepResponse(double pi_period_s) {
   const PiGains gains{1.0, 20.0};
   const PiClosedLoop m = PiClosedLoopA9(p, gains);
   const Eigen::Vector2d u(0.4, 0.5);  // step in (v_d, φ̇_d), small enough to stay unsaturated
-  control::WheelPi pi(gains, p.motor_gain_nm_per_v, 1e6);
+  // A.9 is the linear loop: no saturation, and integrating at any error (no band).
+  control::WheelPi pi(gains, p.motor_gain_nm_per_v, 1e6, std::numeric_limits<double>::infinity());
   const control::WheelRates reference = control::WheelReferences(u[0], u[1], p);
   PlantState s;
   WheelVoltages volts;

@@ -100,6 +100,7 @@ control::ControllerParams ToControllerParams(const RobotConfig& c) {
   p.following = {f.k_rho_per_s(), f.k_theta_nm_per_rad(), f.following_distance_m(),
                  f.heading_blend_radius_m(), f.side_yield()};
   p.pi = {c.pi().kp_nms_per_rad(), c.pi().ki_nm_per_rad()};
+  p.pi_integration_band_radps = c.pi().integration_band_radps();
   p.limits = {c.limits().max_speed_mps(), c.limits().max_turn_rate_radps(),
               c.limits().max_voltage_v()};
   p.proximity = ProximityLayoutOf(c);

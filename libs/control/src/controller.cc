@@ -8,7 +8,8 @@ namespace swarmcare::control {
 Controller::Controller(const ControllerParams& params)
     : params_(params),
       shape_(params.shape),
-      pi_(params.pi, params.body.motor_gain_nm_per_v, params.limits.max_voltage_v),
+      pi_(params.pi, params.body.motor_gain_nm_per_v, params.limits.max_voltage_v,
+          params.pi_integration_band_radps),
       escape_(params),
       swept_path_(params.swept_path, params.proximity, params.control_period_s) {}
 
@@ -79,11 +80,9 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
   out.reference = reference_;
   out.wheel_references =
       WheelReferences(reference_.speed_mps, reference_.turn_rate_radps, params_.body);
-  // A protective stop brakes and never backs up: a robot stopped for someone must not roll into
-  // whoever is behind it (WheelPi::Brake).
-  out.voltages = mode == ControlMode::kProtectiveStop
-                     ? pi_.Brake(in.measured_wheel_rates, params_.control_period_s)
-                     : pi_.Step(out.wheel_references, in.measured_wheel_rates, params_.control_period_s);
+  // A protective stop's zero reference brakes without backing up: a robot stopped for someone must
+  // not roll into whoever is behind it (the standing bound in wheel_pi.h).
+  out.voltages = pi_.Step(out.wheel_references, in.measured_wheel_rates, params_.control_period_s);
   if (!std::isfinite(out.voltages.right_v) || !std::isfinite(out.voltages.left_v)) {
     Reset();
     out.voltages = {};

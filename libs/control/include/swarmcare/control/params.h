@@ -81,6 +81,9 @@ struct ControllerParams {
   ReferenceModelParams reference;
   FollowingParams following;
   dynamics::PiGains pi;
+  // The wheel PI integrates only while its error is within this (wheel_pi.h; not in the paper,
+  // whose A.9 is the loop inside the band).
+  double pi_integration_band_radps = 1.0;
   MotionLimits limits;
   ProximityLayout proximity = PaperProximityLayout(0.15);
   double control_period_s = 0.01;
