@@ -415,6 +415,61 @@ TEST(LocalMinimumEscape, TurnsAwayWhenHeldShortOfACornerAlongTheBoundary) {
   EXPECT_EQ(escape.status().detours_started, 1);  // the same detour
 }
 
+// A corner too close to arc round (setup g, seed 1: the leader stood 80 s between a low table's
+// corner and the wall beside a doorway): each arc towards the boundary, which the side sensor does
+// not see, turns the front into the corner and starts another turn away, with the robot on the
+// spot. After switch_side_after_turns of them within progress_distance_m it goes round the other
+// way; a robot that gets on along the boundary between the turns keeps its side.
+TEST(LocalMinimumEscape, GoesRoundTheOtherWayAfterTurningAwayOnTheSpot) {
+  ControllerParams p = Params(EscapeMethod::kBoundaryFollowing);
+  auto cycle = [&](LocalMinimumEscape& escape, EscapeInputs& in, double advance_m) {
+    in.obstacle_distance_m = {kFar, kFar, kFar, kFar};  // turned: front free, no boundary echo
+    escape.Step(in);
+    EXPECT_EQ(escape.status().phase, EscapePhase::kFollow);
+    in.pose.x_m += advance_m;
+    in.obstacle_distance_m = {kFar, 0.35, 0.9, kFar};  // the arc ran the front into the corner
+    escape.Step(in);
+    EXPECT_EQ(escape.status().phase, EscapePhase::kTurnAway);
+  };
+  auto blocked_detour = [&](LocalMinimumEscape& escape, EscapeInputs& in) {
+    in.printed.slot_distance_m = 2.0;
+    in.printed.slot_bearing_rad = -1.5;
+    in.obstacle_distance_m = {0.4, 0.36, 0.36, kFar};  // the right side occupied: turn left
+    for (int k = 0; k < 50; ++k) escape.Step(in);
+    ASSERT_EQ(escape.status().phase, EscapePhase::kTurnAway);
+    ASSERT_EQ(escape.status().side, +1);
+  };
+  {
+    LocalMinimumEscape escape(p);
+    EscapeInputs in;
+    blocked_detour(escape, in);
+    cycle(escape, in, 0.0);
+    cycle(escape, in, 0.01);
+    EXPECT_EQ(escape.status().side, +1) << "two turns away: still this side";
+    cycle(escape, in, 0.01);
+    EXPECT_EQ(escape.status().side, -1) << "three on the spot: the other way";
+    EXPECT_EQ(escape.status().side_switches, 1);
+    EXPECT_DOUBLE_EQ(escape.Step(in).tau_u_nm, -6.0 * 0.8) << "turning right in place";
+    EXPECT_EQ(escape.status().detours_started, 1) << "the same detour";
+  }
+  {
+    LocalMinimumEscape escape(p);
+    EscapeInputs in;
+    blocked_detour(escape, in);
+    for (int k = 0; k < 6; ++k) cycle(escape, in, 0.2);  // on along the boundary between corners
+    EXPECT_EQ(escape.status().side, +1);
+    EXPECT_EQ(escape.status().side_switches, 0);
+  }
+  p.escape.switch_side_after_turns = 0;  // never
+  {
+    LocalMinimumEscape escape(p);
+    EscapeInputs in;
+    blocked_detour(escape, in);
+    for (int k = 0; k < 6; ++k) cycle(escape, in, 0.0);
+    EXPECT_EQ(escape.status().side, +1);
+  }
+}
+
 // A pocket open to the west and south: a wall across the way to the slot, joined at its north end
 // by a wall running west. Boundary following turns left at the first wall, drives north along it
 // into the corner and must turn there too, then runs west along the north wall, round its end

@@ -112,6 +112,11 @@ struct Simulator {
       s.approach_rate_raw_mps = {scan_rate_mps};
       s.approach_rate_compensated_mps = {scan_rate_mps};
       s.status = {std::isfinite(scan_range_m) ? msgs::SectorStatus::kObstacle : msgs::SectorStatus::kClear};
+      if (front_left_blind) s.eq8_status[2] = msgs::SectorStatus::kNoData;
+      if (camera_dark) {
+        s.eq8_status[1] = s.eq8_status[2] = msgs::SectorStatus::kNoData;
+        s.status = {msgs::SectorStatus::kNoData};
+      }
       scans->Write(s);
     }
   }
@@ -132,6 +137,8 @@ struct Simulator {
   dynamics::PlantState plant;
   dynamics::WheelVoltages volts;
   bool braking = false, got_command = false, publish_scans = true;
+  bool front_left_blind = false;  // the front-left Kinect sector without a valid pixel
+  bool camera_dark = false;       // no valid pixel anywhere
   std::array<double, 4> proximity_range_m{INFINITY, INFINITY, INFINITY, INFINITY};
   double scan_range_m = INFINITY, scan_rate_mps = 0.0;
   std::function<Vec2(std::int64_t)> person = [](std::int64_t t) {
@@ -220,6 +227,48 @@ TEST(RobotNode, StopsWhileAPasserByApproachesInsideTheAllowedDistance) {
   ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1061, 1300));
   EXPECT_NE(node.status().mode, msgs::RobotMode::kStopped);
   EXPECT_GT(sim.Speed(), 0.2);
+}
+
+
+// A front sector the camera cannot see into, its beam without an echo (f_family seed 35: a table
+// leg at the leader's front shoulder; it stood 43 s): a protective stop, in which the standing
+// robot may turn on the spot by the law towards its target, its forward speed held at 0, when
+// configured so (robot.proto BlindFront, off by default). With the camera dark everywhere, or
+// the switch off, it stands still.
+TEST(RobotNode, ABlindFrontSectorStopsTheRobotButLetsItTurnOnTheSpot) {
+  auto run = [](bool camera_dark, double* turned_rad, double* fastest_mps, bool switched_on = true) {
+    transport::InProcessBus bus;
+    NodeSettings s = Settings();
+    s.turn_on_the_spot_when_front_blind = switched_on;
+    Simulator sim(bus, s, {0.0, 1.0, 0.0});
+    RobotNodeCore node(bus, s);
+    RunTicks(sim, node, 1, 600);  // following at ~0.5 m/s
+    sim.front_left_blind = !camera_dark;
+    sim.camera_dark = camera_dark;
+    RunTicks(sim, node, 601, 800);  // braked to a stand
+    EXPECT_EQ(node.status().mode, msgs::RobotMode::kProtectiveStop);
+    EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kObstacleDataStale);
+    const Vec2 here{sim.plant.x_m, sim.plant.y_m};
+    const double heading = sim.plant.heading_rad;
+    sim.person = [here](std::int64_t) { return Vec2{here.x - 0.5, here.y + 2.0}; };  // to its left
+    *fastest_mps = 0.0;
+    for (std::uint64_t k = 801; k <= 1100; ++k) {
+      RunTicks(sim, node, k, k);
+      *fastest_mps = std::max(*fastest_mps, std::abs(sim.Speed()));
+      EXPECT_EQ(node.status().mode, msgs::RobotMode::kProtectiveStop) << "tick " << k;
+    }
+    *turned_rad = WrapAngle(sim.plant.heading_rad - heading);
+  };
+  double turned_rad = 0.0, fastest_mps = 0.0;
+  run(false, &turned_rad, &fastest_mps);
+  EXPECT_GT(turned_rad, 0.5) << "turned towards her on the spot";
+  EXPECT_LT(fastest_mps, 0.03);
+  run(true, &turned_rad, &fastest_mps);
+  EXPECT_LT(std::abs(turned_rad), 0.01) << "the camera dark: it stands";
+  EXPECT_LT(fastest_mps, 0.01);
+  run(false, &turned_rad, &fastest_mps, false);
+  EXPECT_LT(std::abs(turned_rad), 0.01) << "switched off (the default): it stands";
+  EXPECT_LT(fastest_mps, 0.01);
 }
 
 // The rehabilitee stands 0.25 m in front of the stopped leader (inside the allowed 0.35 m): she
@@ -1064,6 +1113,37 @@ TEST(ObstacleInputs, ASideSensorSeesSomeoneWalkingInButNotAWallAlongside) {
   EXPECT_FALSE(run(0.45, 1.0, 1.5)) << "turning at 1.5 rad/s sweeps up to 0.75 m/s";
 }
 
+
+// A front sector without a valid pixel while the camera sees elsewhere, and its beam without an
+// echo: something nearer than the camera ranges that the beam misses. The Kinect does not cover
+// the front (a protective stop), and the node may turn on the spot (front_blind). Not when the
+// camera sees nothing anywhere, nor when the beam's reading is stale.
+TEST(ObstacleInputs, AFrontSectorTheCameraCannotSeeIntoIsBlindNotStale) {
+  const std::int64_t t = 1'000'000'000;
+  auto fuse = [&](bool camera_sees_elsewhere, bool beam_fresh) {
+    ObstacleInputs inputs{fusion::SectorFusionSettings{}};
+    inputs.OnProximity({3, 1, beam_fresh ? t : t - 500'000'000, 0, {0.8, 0.8, 0.8, 0.8},
+                        {false, false, false, false}, 0.8});  // no echo anywhere
+    msgs::ObstacleScan scan = FineScan(t, {{7, 1.7}});        // a table 1.7 m off on the left
+    scan.eq8_status[2] = msgs::SectorStatus::kNoData;         // the front-left sector: no pixel
+    if (!camera_sees_elsewhere) {
+      scan.eq8_status[1] = msgs::SectorStatus::kNoData;
+      scan.status.assign(scan.status.size(), msgs::SectorStatus::kNoData);
+    }
+    inputs.OnScan(scan);
+    return inputs.Fuse(t, 0.0, 0.0);
+  };
+  const FusedObstacles blind = fuse(true, true);
+  EXPECT_TRUE(blind.all_valid);
+  EXPECT_FALSE(blind.kinect_fresh);
+  EXPECT_TRUE(blind.front_blind);
+  const FusedObstacles dark = fuse(false, true);
+  EXPECT_FALSE(dark.kinect_fresh);
+  EXPECT_FALSE(dark.front_blind) << "the camera sees nothing anywhere";
+  const FusedObstacles stale = fuse(true, false);
+  EXPECT_FALSE(stale.all_valid);
+  EXPECT_FALSE(stale.front_blind) << "the beam's reading is stale";
+}
 
 // The obstacle memory in the node's fusion: a table edge the Kinect saw 1.2 m ahead and no longer
 // sees (after 0.8 m of driving it is above the camera's view) still counts for the front

@@ -124,6 +124,8 @@ control::ControllerParams ToControllerParams(const RobotConfig& c) {
   p.escape.default_side = e.default_side() == LocalMinimumEscape::LEFT ? +1 : -1;
   p.escape.max_detour_s = e.max_detour_s();
   p.escape.retry_slot_motion_m = e.retry_slot_motion_m();
+  p.escape.switch_side_after_turns = static_cast<int>(e.switch_side_after_turns());
+  p.escape.progress_distance_m = e.progress_distance_m();
   const auto& swept = c.swept_path_limit();
   p.swept_path = {swept.deceleration_mps2(), b.body_radius_m(), swept.lateral_margin_m(), swept.stop_margin_m(),
                   swept.memory_s(), swept.remember_within_m(), swept.max_memory_s()};

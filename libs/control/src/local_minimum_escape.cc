@@ -102,8 +102,21 @@ FollowingInputs LocalMinimumEscape::BoundaryFollowing(const EscapeInputs& in) {
                              : front_m < params_.wall_distance_m || stalled;
   if (turn_away) {
     follow_stalled_s_ = 0.0;
+    if (status_.phase == EscapePhase::kFollow) ++turns_on_side_;
+    const Vec2 position{in.pose.x_m, in.pose.y_m};
+    if (params_.switch_side_after_turns > 0 && turns_on_side_ >= params_.switch_side_after_turns &&
+        Norm(position - side_start_m_) < params_.progress_distance_m) {
+      // No way round on this side (a corner too close to arc round): the other way.
+      status_.side = -status_.side;
+      side_start_m_ = position;
+      turns_on_side_ = 0;
+      ++status_.side_switches;
+    } else if (Norm(position - side_start_m_) >= params_.progress_distance_m) {
+      side_start_m_ = position;  // got on along this side: count anew from here
+      turns_on_side_ = 0;
+    }
     status_.phase = EscapePhase::kTurnAway;
-    steering_rad = sigma * params_.turn_away_rad;
+    steering_rad = status_.side * params_.turn_away_rad;
   } else {
     status_.phase = EscapePhase::kFollow;
     // No echo (+∞) saturates: a convex corner, arc towards the boundary.
@@ -133,6 +146,8 @@ FollowingInputs LocalMinimumEscape::Step(const EscapeInputs& in) {
     // Half a step of slack: the sum of dt over N steps must reach N·dt despite rounding.
     if (status_.blocked_s + 0.5 * dt_s_ < params_.blocked_time_s) return in.printed;
     status_.side = ChooseSide(in);
+    side_start_m_ = {in.pose.x_m, in.pose.y_m};
+    turns_on_side_ = 0;
     status_.phase = EscapePhase::kTurnAway;
     status_.detour_s = 0.0;
     status_.blocked_s = 0.0;

@@ -107,6 +107,7 @@ FusedRanges SectorFusion::Fuse(double now_s, const ProximityRanges& proximity,
     // Blind: a recent frame without valid pixels here (or rejected whole: everything too close).
     const bool kinect_blind =
         kinect_recent && (!kinect->ok() || kinect->proximity_sectors[index].status == perception::SectorStatus::kNoData);
+    out.kinect_blind = kinect_blind;
     out.kinect_covered = out.kinect_fresh || (kinect_blind && proximity_range_m < settings_.kinect_min_range_m);
     const double kinect_range_m =
         out.kinect_fresh && sector->status == perception::SectorStatus::kObstacle ? sector->range_m : infinity;

@@ -789,6 +789,20 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   }
   std::optional<control::FollowTarget> target;
   if (reason == msgs::StopReason::kNone) target = Target(now_ns, obstacles.distance_m, &reason);
+  // Standing in a protective stop because a front sector is blind (something nearer than the
+  // camera ranges that the beam misses, FusedObstacles::front_blind), the robot may turn on the
+  // spot by the law, its forward speed held at 0, if so configured (robot.proto BlindFront): the
+  // disc sweeps no new ground, and turning lets the camera or a beam see what is there
+  // (f_family seed 35: the leader stood 43 s against a table leg at its front shoulder). It stays
+  // a protective stop.
+  bool turn_on_the_spot_only = false;
+  if (settings_.turn_on_the_spot_when_front_blind && reason == msgs::StopReason::kObstacleDataStale &&
+      obstacles.front_blind && std::abs(own.speed_mps) < kOnTheSpotMps) {
+    msgs::StopReason target_problem = msgs::StopReason::kNone;
+    target = Target(now_ns, obstacles.distance_m, &target_problem);
+    turn_on_the_spot_only = target_problem == msgs::StopReason::kNone && target.has_value();
+    if (!turn_on_the_spot_only) target.reset();
+  }
   bool person_close = false;
   if (reason == msgs::StopReason::kNone) {
     // Standing (nearly) inside the allowed distance of her: the case for making room. (Her tag's
@@ -818,9 +832,10 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   in.approach_rate_mps = obstacles.approach_rate_mps;
   if (target) in.target = *target;
   in.detour_allowed = !making_room_;
-  in.max_forward_speed_mps = ForwardSpeedLimitForHer(now_ns);
-  const control::ControlMode mode =
-      reason == msgs::StopReason::kNone ? control::ControlMode::kFollow : control::ControlMode::kProtectiveStop;
+  in.max_forward_speed_mps = turn_on_the_spot_only ? 0.0 : ForwardSpeedLimitForHer(now_ns);
+  const control::ControlMode mode = reason == msgs::StopReason::kNone || turn_on_the_spot_only
+                                        ? control::ControlMode::kFollow
+                                        : control::ControlMode::kProtectiveStop;
   if (reason == msgs::StopReason::kPoseStale) {
     // No fresh wheel feedback: the PI would push against a frozen measurement (full voltage
     // backwards for a robot stopped at speed). Cut the motors; their damping brakes the wheels.

@@ -52,6 +52,7 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
   s.make_room_distance_m = n.make_room_distance_m();
   s.make_room_timeout_s = n.make_room_timeout_s();
   s.obstacle_memory_lifetime_s = r.obstacle_memory().lifetime_s();
+  s.turn_on_the_spot_when_front_blind = r.blind_front().turn_on_the_spot();
   s.person_trail_half_window_s = r.following().person_trail_half_window_s();
   s.kinect_origin_x_m = n.kinect_origin_x_m();
   s.body_radius_m = r.body().body_radius_m();

@@ -41,6 +41,10 @@
 //             Bug2's "closer to the goal than at the hit point" does not fit a slot that walks
 //             away during the detour; requiring the slot to be in view along the heading with the
 //             front free plays its part (no leaving while still facing the obstacle).
+//             Going round the other way: switch_side_after_turns turns away on one side while
+//             the robot is still within progress_distance_m of where it began going round on
+//             it (a corner too close to arc round: every arc towards the boundary turns the
+//             front into it; Bug's other direction) flip σ and start again with a turn away.
 //             After max_detour_s without that (the slot is unreachable along this boundary, e.g.
 //             inside an obstacle) the robot gives up: back to the printed law, which waits at the
 //             obstacle, and no new detour until the slot has moved retry_slot_motion_m.
@@ -80,6 +84,7 @@ struct EscapeStatus {
   double detour_s = 0.0;       // time since the detour began (detour)
   int detours_started = 0;     // since construction / Reset
   int detours_given_up = 0;    // ended by max_detour_s
+  int side_switches = 0;       // went round the other way (switch_side_after_turns)
   bool detouring() const { return phase != EscapePhase::kDirect; }
 };
 
@@ -127,6 +132,8 @@ class LocalMinimumEscape {
   bool waiting_for_slot_motion_ = false;
   Vec2 slot_at_give_up_;
   double follow_stalled_s_ = 0.0;  // along the boundary below blocked_speed_mps (a corner)
+  Vec2 side_start_m_;              // where the robot began going round on this side
+  int turns_on_side_ = 0;          // turns away since then (concave corners)
 };
 
 }  // namespace swarmcare::control

@@ -85,6 +85,8 @@ struct FusedRange {
   // whole) while the fresh proximity reading is nearer than kinect_min_range_m (the camera's
   // blind zone).
   bool kinect_covered = false;
+  // A recent Kinect frame without a valid pixel in this sector, or rejected whole.
+  bool kinect_blind = false;
 };
 
 using FusedRanges = std::array<FusedRange, kProximitySensorCount>;

@@ -27,6 +27,11 @@ struct FusedObstacles {
   std::array<bool, 4> remembered{};           // d_i is the obstacle memory's, nearer than sensed
   bool all_valid = false;                     // every d_i has a fresh source
   bool kinect_fresh = false;                  // the front sectors 1 and 2 have fresh Kinect data
+  // Every d_i valid, and what keeps kinect_fresh false is a front sector the camera cannot see
+  // into while it sees elsewhere (a recent scan with data in another sector): no valid pixel
+  // there, and its beam sees nothing. Something nearer than the camera ranges that the beam
+  // misses (f_family seed 35: a table leg at the front shoulder), or a lens covered on one side.
+  bool front_blind = false;
 };
 
 // The obstacle memory (libs/fusion obstacle_memory.h) as the node uses it: off when not given.

@@ -46,6 +46,9 @@ struct NodeSettings {
   double make_room_distance_m = 0.5;
   double make_room_timeout_s = 6.0;
   double obstacle_memory_lifetime_s = 0.0;  // 0: no obstacle memory (2.5: the measured setting)
+  // A blind front sector's protective stop lets the standing robot turn on the spot (robot.proto
+  // BlindFront; RobotNodeCore::Step).
+  bool turn_on_the_spot_when_front_blind = false;
   double person_trail_half_window_s = 0.5;  // centred smoothing of the person's trail; 0: the tracker's
   double kinect_origin_x_m = 0.1;           // the Kinect fine sectors' origin ahead of the axle
 
