@@ -418,8 +418,9 @@ TEST(LocalMinimumEscape, TurnsAwayWhenHeldShortOfACornerAlongTheBoundary) {
 // A corner too close to arc round (setup g, seed 1: the leader stood 80 s between a low table's
 // corner and the wall beside a doorway): each arc towards the boundary, which the side sensor does
 // not see, turns the front into the corner and starts another turn away, with the robot on the
-// spot. After switch_side_after_turns of them within progress_distance_m it goes round the other
-// way; a robot that gets on along the boundary between the turns keeps its side.
+// spot. After switch_side_after_turns of them (the detour's first turn not counted) within
+// progress_distance_m it goes round the other way; a robot that gets on along the boundary between
+// the turns keeps its side, and counts anew from where it got to.
 TEST(LocalMinimumEscape, GoesRoundTheOtherWayAfterTurningAwayOnTheSpot) {
   ControllerParams p = Params(EscapeMethod::kBoundaryFollowing);
   auto cycle = [&](LocalMinimumEscape& escape, EscapeInputs& in, double advance_m) {
@@ -459,6 +460,10 @@ TEST(LocalMinimumEscape, GoesRoundTheOtherWayAfterTurningAwayOnTheSpot) {
     for (int k = 0; k < 6; ++k) cycle(escape, in, 0.2);  // on along the boundary between corners
     EXPECT_EQ(escape.status().side, +1);
     EXPECT_EQ(escape.status().side_switches, 0);
+    // Stuck from here: counted anew from where it got to, so three more on the spot switch.
+    for (int k = 0; k < 3; ++k) cycle(escape, in, 0.0);
+    EXPECT_EQ(escape.status().side, -1);
+    EXPECT_EQ(escape.status().side_switches, 1);
   }
   p.escape.switch_side_after_turns = 0;  // never
   {

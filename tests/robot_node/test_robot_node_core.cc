@@ -233,8 +233,8 @@ TEST(RobotNode, StopsWhileAPasserByApproachesInsideTheAllowedDistance) {
 // A front sector the camera cannot see into, its beam without an echo (f_family seed 35: a table
 // leg at the leader's front shoulder; it stood 43 s): a protective stop, in which the standing
 // robot may turn on the spot by the law towards its target, its forward speed held at 0, when
-// configured so (robot.proto BlindFront, off by default). With the camera dark everywhere, or
-// the switch off, it stands still.
+// configured so (robot.proto BlindFront, off by default). With the camera dark (its scans not
+// taken, so stale), or the switch off, it stands still.
 TEST(RobotNode, ABlindFrontSectorStopsTheRobotButLetsItTurnOnTheSpot) {
   auto run = [](bool camera_dark, double* turned_rad, double* fastest_mps, bool switched_on = true) {
     transport::InProcessBus bus;
@@ -1114,10 +1114,11 @@ TEST(ObstacleInputs, ASideSensorSeesSomeoneWalkingInButNotAWallAlongside) {
 }
 
 
-// A front sector without a valid pixel while the camera sees elsewhere, and its beam without an
-// echo: something nearer than the camera ranges that the beam misses. The Kinect does not cover
-// the front (a protective stop), and the node may turn on the spot (front_blind). Not when the
-// camera sees nothing anywhere, nor when the beam's reading is stale.
+// A front sector without a valid pixel while the other front sector has data, and its beam
+// without an echo: something nearer than the camera ranges that the beam misses. The Kinect does
+// not cover the front (a protective stop), and the node may turn on the spot (front_blind). Not
+// when the camera sees nothing (OnScan does not take a scan without front data, so the last one
+// goes stale), nor when the beam's reading is stale.
 TEST(ObstacleInputs, AFrontSectorTheCameraCannotSeeIntoIsBlindNotStale) {
   const std::int64_t t = 1'000'000'000;
   auto fuse = [&](bool camera_sees_elsewhere, bool beam_fresh) {
@@ -1139,7 +1140,7 @@ TEST(ObstacleInputs, AFrontSectorTheCameraCannotSeeIntoIsBlindNotStale) {
   EXPECT_TRUE(blind.front_blind);
   const FusedObstacles dark = fuse(false, true);
   EXPECT_FALSE(dark.kinect_fresh);
-  EXPECT_FALSE(dark.front_blind) << "the camera sees nothing anywhere";
+  EXPECT_FALSE(dark.front_blind) << "the camera sees nothing: no scan taken";
   const FusedObstacles stale = fuse(true, false);
   EXPECT_FALSE(stale.all_valid);
   EXPECT_FALSE(stale.front_blind) << "the beam's reading is stale";

@@ -1,6 +1,5 @@
 #include "swarmcare/robot_node/obstacle_inputs.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -111,12 +110,10 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   }
   // Front sectors seen by the Kinect, or too close for it and seen by their proximity sensor.
   out.kinect_fresh = fused[1].kinect_covered && fused[2].kinect_covered;
+  // (all_valid: every beam reading is fresh. The scan has data in a front sector: OnScan.)
   if (out.all_valid && !out.kinect_fresh && ScanFresh(now_ns, fusion_.settings().kinect_max_age_s)) {
-    const bool sees_elsewhere = std::any_of(scan_.status.begin(), scan_.status.end(), HasData);
-    auto blind_or_covered = [&](std::size_t i) {
-      return fused[i].kinect_covered || (fused[i].kinect_blind && fused[i].proximity_fresh);
-    };
-    out.front_blind = sees_elsewhere && blind_or_covered(1) && blind_or_covered(2);
+    auto blind_or_covered = [&](std::size_t i) { return fused[i].kinect_covered || fused[i].kinect_blind; };
+    out.front_blind = blind_or_covered(1) && blind_or_covered(2);
   }
   return out;
 }

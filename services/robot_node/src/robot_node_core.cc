@@ -790,14 +790,16 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   std::optional<control::FollowTarget> target;
   if (reason == msgs::StopReason::kNone) target = Target(now_ns, obstacles.distance_m, &reason);
   // Standing in a protective stop because a front sector is blind (something nearer than the
-  // camera ranges that the beam misses, FusedObstacles::front_blind), the robot may turn on the
-  // spot by the law, its forward speed held at 0, if so configured (robot.proto BlindFront): the
-  // disc sweeps no new ground, and turning lets the camera or a beam see what is there
-  // (f_family seed 35: the leader stood 43 s against a table leg at its front shoulder). It stays
-  // a protective stop.
+  // camera ranges that the beam misses, FusedObstacles::front_blind), a robot that has started
+  // may turn on the spot by the law, its forward speed held at 0 and without a detour, if so
+  // configured (robot.proto BlindFront): the disc sweeps no new ground, and turning lets the
+  // camera or a beam see what is there (f_family seed 35: the leader stood 43 s against a table
+  // leg at its front shoulder). It stays a protective stop in its status, but its commands do not
+  // brake (WheelCommand.braking is false while it turns).
   bool turn_on_the_spot_only = false;
-  if (settings_.turn_on_the_spot_when_front_blind && reason == msgs::StopReason::kObstacleDataStale &&
-      obstacles.front_blind && std::abs(own.speed_mps) < kOnTheSpotMps) {
+  if (settings_.turn_on_the_spot_when_front_blind && started_ &&
+      reason == msgs::StopReason::kObstacleDataStale && obstacles.front_blind &&
+      std::abs(own.speed_mps) < kOnTheSpotMps) {
     msgs::StopReason target_problem = msgs::StopReason::kNone;
     target = Target(now_ns, obstacles.distance_m, &target_problem);
     turn_on_the_spot_only = target_problem == msgs::StopReason::kNone && target.has_value();
@@ -831,7 +833,7 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   in.obstacle_distance_m = obstacles.distance_m;
   in.approach_rate_mps = obstacles.approach_rate_mps;
   if (target) in.target = *target;
-  in.detour_allowed = !making_room_;
+  in.detour_allowed = !making_room_ && !turn_on_the_spot_only;
   in.max_forward_speed_mps = turn_on_the_spot_only ? 0.0 : ForwardSpeedLimitForHer(now_ns);
   const control::ControlMode mode = reason == msgs::StopReason::kNone || turn_on_the_spot_only
                                         ? control::ControlMode::kFollow

@@ -41,7 +41,8 @@
 //             Bug2's "closer to the goal than at the hit point" does not fit a slot that walks
 //             away during the detour; requiring the slot to be in view along the heading with the
 //             front free plays its part (no leaving while still facing the obstacle).
-//             Going round the other way: switch_side_after_turns turns away on one side while
+//             Going round the other way: switch_side_after_turns turns away along the boundary
+//             (the first, at the detour's start, not counted) on one side while
 //             the robot is still within progress_distance_m of where it began going round on
 //             it (a corner too close to arc round: every arc towards the boundary turns the
 //             front into it; Bug's other direction) flip σ and start again with a turn away.

@@ -73,8 +73,9 @@ struct EscapeParams {
   int default_side = +1;                 // +1: turn left (boundary on the right), −1: right
   double max_detour_s = 30.0;
   double retry_slot_motion_m = 1.0;      // after giving up: the slot must move this far first
-  // Going round the other way: this many turns away in one detour without the robot getting
-  // progress_distance_m from where it began going round on this side (0: never switch).
+  // Going round the other way: this many turns away along the boundary (the detour's first turn
+  // not counted) without the robot getting progress_distance_m from where it began going round on
+  // this side (0: never switch).
   int switch_side_after_turns = 3;
   double progress_distance_m = 0.3;
 };

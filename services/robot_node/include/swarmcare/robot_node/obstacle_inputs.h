@@ -27,10 +27,11 @@ struct FusedObstacles {
   std::array<bool, 4> remembered{};           // d_i is the obstacle memory's, nearer than sensed
   bool all_valid = false;                     // every d_i has a fresh source
   bool kinect_fresh = false;                  // the front sectors 1 and 2 have fresh Kinect data
-  // Every d_i valid, and what keeps kinect_fresh false is a front sector the camera cannot see
-  // into while it sees elsewhere (a recent scan with data in another sector): no valid pixel
-  // there, and its beam sees nothing. Something nearer than the camera ranges that the beam
-  // misses (f_family seed 35: a table leg at the front shoulder), or a lens covered on one side.
+  // Every d_i valid, and what keeps kinect_fresh false is one front sector the camera cannot see
+  // into: no valid pixel there in a recent scan, and its beam sees nothing within the camera's
+  // blind zone (SectorFusionSettings::kinect_min_range_m). Something nearer than the camera ranges
+  // that the beam misses (f_family seed 35: a table leg at the front shoulder), or a lens covered
+  // on one side. The other front sector has data: OnScan does not take a scan with neither.
   bool front_blind = false;
 };
 
