@@ -229,7 +229,6 @@ TEST(RobotNode, StopsWhileAPasserByApproachesInsideTheAllowedDistance) {
   EXPECT_GT(sim.Speed(), 0.2);
 }
 
-
 // A front sector the camera cannot see into, its beam without an echo (f_family seed 35: a table
 // leg at the leader's front shoulder; it stood 43 s): a protective stop, in which the standing
 // robot may turn on the spot by the law towards its target, its forward speed held at 0, when

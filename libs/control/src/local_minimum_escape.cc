@@ -104,15 +104,16 @@ FollowingInputs LocalMinimumEscape::BoundaryFollowing(const EscapeInputs& in) {
     follow_stalled_s_ = 0.0;
     if (status_.phase == EscapePhase::kFollow) ++turns_on_side_;
     const Vec2 position{in.pose.x_m, in.pose.y_m};
-    if (params_.switch_side_after_turns > 0 && turns_on_side_ >= params_.switch_side_after_turns &&
-        Norm(position - side_start_m_) < params_.progress_distance_m) {
+    const bool got_on = Norm(position - side_start_m_) >= params_.progress_distance_m;
+    const bool switch_side = !got_on && params_.switch_side_after_turns > 0 &&
+                             turns_on_side_ >= params_.switch_side_after_turns;
+    if (switch_side) {
       // No way round on this side (a corner too close to arc round): the other way.
       status_.side = -status_.side;
-      side_start_m_ = position;
-      turns_on_side_ = 0;
       ++status_.side_switches;
-    } else if (Norm(position - side_start_m_) >= params_.progress_distance_m) {
-      side_start_m_ = position;  // got on along this side: count anew from here
+    }
+    if (got_on || switch_side) {  // count anew from here
+      side_start_m_ = position;
       turns_on_side_ = 0;
     }
     status_.phase = EscapePhase::kTurnAway;
