@@ -86,6 +86,30 @@ TEST(Plant, ConstantTurnFollowsACircleOfRadiusVOverOmega) {
   }
 }
 
+TEST(Plant, DisplacementAlongArcIsWhereTheTurningPlantGoes) {
+  const BodyParams p = Params();
+  for (const WheelVoltages u : {WheelVoltages{1.2, 0.8}, WheelVoltages{0.6, 1.4}, WheelVoltages{-0.5, 0.5}}) {
+    const BodyVelocity ss = Eq5SteadyState(u, p);
+    PlantState s;
+    s.heading_rad = 0.7;  // the start's own frame, not the world's
+    const double R = p.wheel_radius_m, L = p.half_track_m;
+    s.wheel_rate_right_radps = (ss.speed_mps + L * ss.turn_rate_radps) / R;
+    s.wheel_rate_left_radps = (ss.speed_mps - L * ss.turn_rate_radps) / R;
+    const PlantState end = Simulate(s, u, p, 0.3);
+    const Vec2 d = DisplacementAlongArc(ss, 0.3);
+    const double c = std::cos(0.7), sn = std::sin(0.7);
+    EXPECT_NEAR(c * d.x - sn * d.y, end.x_m, 1e-7) << u.right_v << " " << u.left_v;
+    EXPECT_NEAR(sn * d.x + c * d.y, end.y_m, 1e-7) << u.right_v << " " << u.left_v;
+  }
+  // Not turning: straight ahead; turning left (φ̇ > 0) bends it to the left.
+  EXPECT_DOUBLE_EQ(DisplacementAlongArc({0.6, 0.0}, 0.3).x, 0.18);
+  EXPECT_DOUBLE_EQ(DisplacementAlongArc({0.6, 0.0}, 0.3).y, 0.0);
+  const Vec2 left = DisplacementAlongArc({0.6, 1.5}, 0.3);
+  EXPECT_GT(left.y, 0.02);
+  EXPECT_LT(left.x, 0.18);
+  EXPECT_NEAR(std::hypot(left.x, left.y - 0.4), 0.4, 1e-12);  // on the circle of radius v/φ̇
+}
+
 TEST(Rk4, IsFourthOrder) {
   // ẋ = −x: error at t = 1 shrinks 16× when the step halves.
   auto f = [](double x) { return -x; };

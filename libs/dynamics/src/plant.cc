@@ -1,5 +1,7 @@
 #include "swarmcare/dynamics/plant.h"
 
+#include <cmath>
+
 #include "swarmcare/dynamics/rk4.h"
 
 namespace swarmcare::dynamics {
@@ -80,6 +82,14 @@ Eq5Matrices Eq5(const BodyParams& p) {
       0.0, 0.0,                         //
       K * L * R / i_eff, -K * L * R / i_eff;
   return m;
+}
+
+Vec2 DisplacementAlongArc(const BodyVelocity& velocity, double t_s) {
+  const double turn_rad = velocity.turn_rate_radps * t_s;
+  // Below 1e-6 rad the chord and the arc differ by less than 1e-12 of the distance.
+  if (std::abs(turn_rad) < 1e-6) return {velocity.speed_mps * t_s, 0.0};
+  const double radius_m = velocity.speed_mps / velocity.turn_rate_radps;
+  return {radius_m * std::sin(turn_rad), radius_m * (1.0 - std::cos(turn_rad))};
 }
 
 BodyVelocity Eq5SteadyState(const WheelVoltages& u, const BodyParams& p) {

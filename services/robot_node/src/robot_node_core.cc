@@ -17,6 +17,7 @@ namespace swarmcare::robot_node {
 namespace {
 
 using transport::TopicId;
+
 constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::max();
 // A sample stamped further ahead of the node's clock than this is from a broken clock or a
 // forger; accepting it would make every later genuine sample "out of order" until the node's
@@ -658,11 +659,12 @@ double RobotNodeCore::ForwardSpeedLimitForHer(std::int64_t now_ns) const {
 RobotNodeCore::GapAhead RobotNodeCore::RehabiliteeGapAhead(std::int64_t now_ns, double gap_now_m,
                                                            const dynamics::BodyVelocity& own) const {
   if (settings_.person_lookahead_s <= 0.0) return {gap_now_m, gap_now_m};
-  // Both move on as they move now: the robot straight ahead at its wheel speed (a turn only
-  // bends the path a little over 0.3 s), she along her track.
+  // Both move on as they move now: the robot along the arc of its wheel speed and turn rate, she
+  // along her track. (Straight ahead is not enough: turning at 1.5 rad/s the heading changes by
+  // 0.45 rad in 0.3 s, and in setup g at 48.7 s the leader turned into her way so.)
   const double ahead_s = settings_.person_lookahead_s;
   const Pose2D me = pose_filter_.estimate().pose;
-  const Vec2 me_then = RobotToWorld(me, {own.speed_mps * ahead_s, 0.0});
+  const Vec2 me_then = RobotToWorld(me, dynamics::DisplacementAlongArc(own, ahead_s));
   const double radii = settings_.body_radius_m + settings_.person_radius_m;
   GapAhead out{Norm(person_tracker_.PredictedAt(Seconds(now_ns)).position_m - me_then) - radii,
                Norm(person_tracker_.PredictedAt(Seconds(now_ns) + ahead_s).position_m - me_then) - radii};

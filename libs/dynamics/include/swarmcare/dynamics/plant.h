@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "swarmcare/common/types.h"
+
 namespace swarmcare::dynamics {
 
 // Physical parameters of body and motors, paper notation (E10: R is the wheel radius).
@@ -49,6 +51,10 @@ struct BodyVelocity {
   double speed_mps = 0.0;      // v
   double turn_rate_radps = 0.0;  // φ̇
 };
+
+// Where a body moving at `velocity` (held constant) is after t_s, in its own frame at the start
+// (x ahead, y to the left): the arc of radius v/φ̇, or the straight line when it does not turn.
+Vec2 DisplacementAlongArc(const BodyVelocity& velocity, double t_s);
 
 // Eq 3.
 BodyVelocity BodyVelocityFromWheels(double wheel_rate_right_radps, double wheel_rate_left_radps,
