@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 
 #include "swarmcare/config/robot_config.h"
@@ -79,7 +80,11 @@ struct Simulator {
 
   // Publishes tick k's samples (after integrating up to t_k with the last command).
   void PublishTick(std::uint64_t k) {
-    for (int i = 0; i < 10 && k > 1; ++i) plant = dynamics::StepPlant(plant, volts, settings.controller.body, 0.001);
+    if (driven && k > 1) {
+      Drive(*driven, 0.01);
+    } else {
+      for (int i = 0; i < 10 && k > 1; ++i) plant = dynamics::StepPlant(plant, volts, settings.controller.body, 0.001);
+    }
     const std::int64_t t = TickTimeNs(k);
     const std::uint32_t team = settings.team_id, id = settings.robot_id;
     encoders->Write({team, id, t, k, plant.wheel_angle_left_rad, plant.wheel_angle_right_rad,
@@ -128,6 +133,20 @@ struct Simulator {
         got_command = true;
       }
   }
+  // Moves the robot as if it drove at `v` for dt_s whatever it commands (the wheels and the pose
+  // exactly; the node reads the encoders as usual).
+  void Drive(const dynamics::BodyVelocity& v, double dt_s) {
+    const Vec2 d = dynamics::DisplacementAlongArc(v, dt_s);
+    const Vec2 p = RobotToWorld({plant.x_m, plant.y_m, plant.heading_rad}, d);
+    plant.x_m = p.x;
+    plant.y_m = p.y;
+    plant.heading_rad = WrapAngle(plant.heading_rad + v.turn_rate_radps * dt_s);
+    const double R = settings.controller.body.wheel_radius_m, L = settings.controller.body.half_track_m;
+    plant.wheel_rate_right_radps = (v.speed_mps + L * v.turn_rate_radps) / R;
+    plant.wheel_rate_left_radps = (v.speed_mps - L * v.turn_rate_radps) / R;
+    plant.wheel_angle_right_rad += plant.wheel_rate_right_radps * dt_s;
+    plant.wheel_angle_left_rad += plant.wheel_rate_left_radps * dt_s;
+  }
   double Speed() const {
     return dynamics::BodyVelocityFromWheels(plant.wheel_rate_right_radps, plant.wheel_rate_left_radps,
                                             settings.controller.body).speed_mps;
@@ -137,6 +156,7 @@ struct Simulator {
   dynamics::PlantState plant;
   dynamics::WheelVoltages volts;
   bool braking = false, got_command = false, publish_scans = true;
+  std::optional<dynamics::BodyVelocity> driven;  // set: the robot moves so, not by its commands
   bool front_left_blind = false;  // the front-left Kinect sector without a valid pixel
   bool camera_dark = false;       // no valid pixel anywhere
   std::array<double, 4> proximity_range_m{INFINITY, INFINITY, INFINITY, INFINITY};
@@ -560,6 +580,54 @@ TEST(RobotNode, TheStopForTheRehabiliteeLooksAheadWhenSheWalksTowardsTheRobot) {
   EXPECT_GT(now_only.speed_when_inside_mps, 0.2) << "min gap " << now_only.min_gap_m;
   EXPECT_LT(std::abs(ahead.speed_when_inside_mps), 0.05) << "min gap " << ahead.min_gap_m;
   EXPECT_GT(ahead.min_gap_m, now_only.min_gap_m + 0.03);
+}
+
+// The leader is made to drive a left turn at 0.7 m/s and 1.5 rad/s (a radius of 0.47 m; setup g at
+// 48.7 s: 0.6 m/s at 1.5 rad/s) from 1 s on, whatever it commands; the rehabilitee stands ahead
+// on the inside of the turn. Returns the ground-truth gaps at the first step the node stops for
+// her: now, and 0.3 s ahead with the robot driving straight on or along its arc.
+struct TurningTowardsHer {
+  double gap_now_m = NAN, straight_ahead_m = NAN, arc_ahead_m = NAN;
+};
+TurningTowardsHer LeaderTurnsTowardsHer() {
+  transport::InProcessBus bus;
+  const NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 0.0, 0.0});
+  const dynamics::BodyVelocity turn{0.7, 1.5};
+  const Vec2 her{0.066, 0.929};  // on the turn's circle, 3 rad round it from the start
+  sim.person = [her](std::int64_t) { return her; };
+  sim.driven = dynamics::BodyVelocity{0.0, 0.0};
+  RobotNodeCore node(bus, s);
+  TurningTowardsHer out;
+  const double ahead_s = s.person_lookahead_s;
+  const double radii = 0.2 + 0.25;
+  for (std::uint64_t k = 1; k <= 300; ++k) {
+    if (k == 101) sim.driven = turn;
+    RunTicks(sim, node, k, k);
+    if (::testing::Test::HasFatalFailure()) return out;
+    if (node.status().stop_reason != msgs::StopReason::kPersonTooClose) continue;
+    EXPECT_GT(k, 101u) << "stopped for her before it turned";
+    const Pose2D me{sim.plant.x_m, sim.plant.y_m, sim.plant.heading_rad};
+    out.gap_now_m = GapToStandingPerson(sim, her);
+    out.straight_ahead_m = Norm(her - RobotToWorld(me, {turn.speed_mps * ahead_s, 0.0})) - radii;
+    out.arc_ahead_m = Norm(her - RobotToWorld(me, dynamics::DisplacementAlongArc(turn, ahead_s))) - radii;
+    return out;
+  }
+  ADD_FAILURE() << "never stopped for her";
+  return out;
+}
+
+TEST(RobotNode, TheStopForTheRehabiliteeLooksAheadAlongTheTurnTheRobotDrives) {
+  // Taken as driving straight on, the turning robot would stop only ~0.1 s later, 3 cm nearer to
+  // her (the straight-on gap ahead falls below the allowed distance after the arc's).
+  const TurningTowardsHer t = LeaderTurnsTowardsHer();
+  ASSERT_FALSE(::testing::Test::HasFatalFailure());
+  const double allowed = Settings().allowed_person_distance_m;
+  std::printf("stopped with the gap now %.3f m, ahead straight on %.3f m, along the arc %.3f m\n", t.gap_now_m,
+              t.straight_ahead_m, t.arc_ahead_m);
+  EXPECT_GT(t.gap_now_m, allowed);
+  EXPECT_GT(t.straight_ahead_m, allowed) << "a straight-on look-ahead would have stopped it by then";
+  EXPECT_LT(t.arc_ahead_m, allowed + 0.01);
 }
 
 // The follower drives at 0.8 m/s towards its slot behind a leader far ahead; the rehabilitee walks

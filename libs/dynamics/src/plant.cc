@@ -86,7 +86,8 @@ Eq5Matrices Eq5(const BodyParams& p) {
 
 Vec2 DisplacementAlongArc(const BodyVelocity& velocity, double t_s) {
   const double turn_rad = velocity.turn_rate_radps * t_s;
-  // Below 1e-6 rad the chord and the arc differ by less than 1e-12 of the distance.
+  // Below 1e-6 rad of turn, straight along the start's heading: the arc's sideways part is under
+  // 5e-7 of the distance (0.1 µm at 0.18 m).
   if (std::abs(turn_rad) < 1e-6) return {velocity.speed_mps * t_s, 0.0};
   const double radius_m = velocity.speed_mps / velocity.turn_rate_radps;
   return {radius_m * std::sin(turn_rad), radius_m * (1.0 - std::cos(turn_rad))};
