@@ -88,7 +88,7 @@ TEST(Plant, ConstantTurnFollowsACircleOfRadiusVOverOmega) {
 
 TEST(Plant, DisplacementAlongArcIsWhereTheTurningPlantGoes) {
   const BodyParams p = Params();
-  for (const WheelVoltages u : {WheelVoltages{1.2, 0.8}, WheelVoltages{0.6, 1.4}, WheelVoltages{-0.5, 0.5}}) {
+  for (const WheelVoltages u : {WheelVoltages{1.2, 0.8}, WheelVoltages{0.6, 1.4}, WheelVoltages{-1.0, -0.6}}) {  // the last backwards
     const BodyVelocity ss = Eq5SteadyState(u, p);
     PlantState s;
     s.heading_rad = 0.7;  // the start's own frame, not the world's

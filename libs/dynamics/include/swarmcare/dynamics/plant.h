@@ -54,6 +54,8 @@ struct BodyVelocity {
 
 // Where a body moving at `velocity` (held constant) is after t_s, in its own frame at the start
 // (x ahead, y to the left): the arc of radius v/φ̇, or the straight line when it does not turn.
+// Exact, for look-aheads (over 0.3 s at 1.5 rad/s the midpoint form of common's AdvanceAlongArc,
+// made for one odometry step, is 1.5 mm off at 0.6 m/s).
 Vec2 DisplacementAlongArc(const BodyVelocity& velocity, double t_s);
 
 // Eq 3.
