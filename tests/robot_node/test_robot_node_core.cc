@@ -16,6 +16,7 @@
 
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/config/text_config.h"
+#include "swarmcare/control/wheel_pi.h"
 #include "swarmcare/dynamics/plant.h"
 #include "swarmcare/formation/slots.h"
 #include "swarmcare/services/lockstep.h"
@@ -141,9 +142,10 @@ struct Simulator {
     plant.x_m = p.x;
     plant.y_m = p.y;
     plant.heading_rad = WrapAngle(plant.heading_rad + v.turn_rate_radps * dt_s);
-    const double R = settings.controller.body.wheel_radius_m, L = settings.controller.body.half_track_m;
-    plant.wheel_rate_right_radps = (v.speed_mps + L * v.turn_rate_radps) / R;
-    plant.wheel_rate_left_radps = (v.speed_mps - L * v.turn_rate_radps) / R;
+    const control::WheelRates rates =
+        control::WheelReferences(v.speed_mps, v.turn_rate_radps, settings.controller.body);
+    plant.wheel_rate_right_radps = rates.right_radps;
+    plant.wheel_rate_left_radps = rates.left_radps;
     plant.wheel_angle_right_rad += plant.wheel_rate_right_radps * dt_s;
     plant.wheel_angle_left_rad += plant.wheel_rate_left_radps * dt_s;
   }
