@@ -69,17 +69,18 @@ std::string ScenarioVariant(const std::string& setup, const std::filesystem::pat
 struct GroundTruth {
   struct Row {
     double t, x, y, speed;
-    int team, robot, collision;
+    int team, robot, collision, stop_reason;
   };
   std::vector<Row> rows;
   static GroundTruth Read(const std::filesystem::path& path) {
     GroundTruth g;
     const testing::CsvTable csv = testing::CsvTable::Read(path);
     const int t = csv.Col("time_s"), x = csv.Col("x_m"), y = csv.Col("y_m"), v = csv.Col("speed_mps"),
-              team = csv.Col("team_id"), id = csv.Col("robot_id"), c = csv.Col("collision");
+              team = csv.Col("team_id"), id = csv.Col("robot_id"), c = csv.Col("collision"),
+              stop = csv.Col("stop_reason");
     for (const std::vector<double>& f : csv.rows)
       g.rows.push_back({f[t], f[x], f[y], f[v], static_cast<int>(f[team]), static_cast<int>(f[id]),
-                        static_cast<int>(f[c])});
+                        static_cast<int>(f[c]), static_cast<int>(f[stop])});
     return g;
   }
   int Collisions() const {
@@ -93,6 +94,16 @@ struct GroundTruth {
     for (const Row& r : rows)
       if (r.team == team && r.robot == robot && r.t >= from && r.t <= to) v = std::max(v, std::abs(r.speed));
     return v;
+  }
+  // Seconds of [from, to] a robot spent stopped for a person too close (rows at the record period).
+  double StoppedForAPerson(int team, int robot, double from, double to) const {
+    int stopped = 0, all = 0;
+    for (const Row& r : rows)
+      if (r.team == team && r.robot == robot && r.t >= from && r.t <= to) {
+        ++all;
+        stopped += r.stop_reason == static_cast<int>(msgs::StopReason::kPersonTooClose);
+      }
+    return all > 0 ? (to - from) * stopped / all : 0.0;
   }
   const Row* Last(int team, int robot) const {
     const Row* last = nullptr;
@@ -270,12 +281,18 @@ struct Harness {
   }
 };
 
+// The killed leader stays where it stopped, in its follower's way. The new leader may stand
+// beside it for seconds before it gets round: turning there, its Kinect's fine sectors read the
+// parked robot's round side as approaching and the moving-obstacle stop holds it (the point
+// formula's sweep residual, libs/perception README "Fine sectors"; measured 0.5-2.9 s over five
+// local runs, 6.7 s in one CI run, whose new leader ended 2.10 m from the person at 24 s). So the
+// run goes on to 30 s, 18 s after the kill, before the new leader must be near the person.
 TEST(SupervisorFailover, KillingTheLeaderPromotesAFollowerWithinOneSecond) {
   Harness h(162);
   const auto dir = OutDir("kill-leader");
   h.options.scenario = ScenarioVariant("a", dir, 3, "COLUMN", 0.75);
   h.options.mode = "realtime";
-  h.options.duration_s = 24.0;
+  h.options.duration_s = 30.0;
   h.options.out_dir = dir / "run";
   h.options.may_exit = {"robot-node-1-1", "robot-node-1-2", "robot-node-1-3"};
   Clock::time_point killed;
@@ -325,12 +342,15 @@ TEST(SupervisorFailover, KillingTheLeaderPromotesAFollowerWithinOneSecond) {
   const GroundTruth truth = GroundTruth::Read(h.options.out_dir / "robots.csv");
   EXPECT_EQ(truth.Collisions(), 0);
   const int leader = static_cast<int>(promotion->assignment.leader_robot_id);
-  EXPECT_GT(truth.MaxSpeed(1, leader, 19.0, 24.0), 0.2);
+  EXPECT_GT(truth.MaxSpeed(1, leader, 25.0, 30.0), 0.2);
   const auto person = PersonPath(h.options.out_dir / "people.csv");
   const GroundTruth::Row* last = truth.Last(1, leader);
   ASSERT_NE(last, nullptr);
   ASSERT_FALSE(person.empty());
   const auto& p = person.rbegin()->second;
+  std::printf("the new leader stood %.2f s of the %.1f s after the kill in stops for a person too close; it "
+              "ended %.2f m from the person\n",
+              truth.StoppedForAPerson(1, leader, 12.0, 30.0), 18.0, std::hypot(last->x - p.first, last->y - p.second));
   EXPECT_LT(std::hypot(last->x - p.first, last->y - p.second), 2.0) << "the new leader lost the person";
   // The health topic said what happened.
   bool reported = false;

@@ -5,10 +5,12 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "swarmcare/fusion/sector_fusion.h"
 #include "swarmcare/perception/depth_processor.h"
 #include "swarmcare/world/depth_renderer.h"
+#include "swarmcare/world/example_scenes.h"
 #include "swarmcare/world/scene.h"
 #include "swarmcare/world/sensors.h"
 
@@ -243,6 +245,110 @@ TEST(PerceptionOnRenderedScenes, SameSeedSameFramesSameAnswers) {
       EXPECT_EQ(ra.fine_sectors[k].range_m, rb.fine_sectors[k].range_m);
     }
   }
+}
+
+// What the fine sectors read while the robot turns on the spot at `yaw_rate_radps` from
+// `heading0_rad` for `frames` frames at 30 Hz (the simulator's Kinect mount), a person at
+// `person` (a cylinder of the scene) walking at `person_velocity` if given.
+struct TurningRun {
+  int readings = 0;                   // obstacle readings nearer than 0.75 m with a compensated rate
+  double fastest_approach_mps = 0.0;  // the most negative compensated rate among them
+  double fastest_in_stop_band_mps = 0.0;  // of those nearer than 0.55 m (the moving-obstacle stop's)
+};
+TurningRun TurnBeside(world::Scene& scene, double heading0_rad, double yaw_rate_radps, int frames,
+                      bool against_previous_frame, int person = -1, Vec2 person_at = {},
+                      Vec2 person_velocity = {}) {
+  PerceptionSettings settings;
+  settings.fine_rate_against_previous_frame = against_previous_frame;
+  DepthSectorProcessor processor(settings);
+  world::DepthRenderer renderer(world::KinectModel{}, 23);
+  const CameraMount mount = world::PaperKinectMount();
+  const EgoMotion turning{0.0, yaw_rate_radps, true};
+  DepthFrame frame;
+  PerceptionResult result;
+  TurningRun run;
+  for (int k = 0; k < frames; ++k) {
+    const double t = k / 30.0;
+    if (person >= 0) scene.SetCylinderState(person, person_at + t * person_velocity, person_velocity);
+    renderer.Render(scene, Pose2D{0.0, 0.0, heading0_rad + yaw_rate_radps * t}, mount, t, &frame);
+    processor.Process(frame, mount, turning, &result);
+    EXPECT_TRUE(result.ok());
+    if (k < 3) continue;  // the rate filter settles
+    for (const SectorReading& sector : result.fine_sectors) {
+      if (sector.status != SectorStatus::kObstacle || !sector.compensated_rate_valid || sector.range_m > 0.75)
+        continue;
+      ++run.readings;
+      run.fastest_approach_mps = std::min(run.fastest_approach_mps, sector.approach_rate_compensated_mps);
+      if (sector.range_m < 0.55)
+        run.fastest_in_stop_band_mps = std::min(run.fastest_in_stop_band_mps, sector.approach_rate_compensated_mps);
+    }
+  }
+  return run;
+}
+
+// Turning on the spot at 1.5 rad/s beside a parked robot (a 0.2 m disc, 0.3 m from the body): its
+// round side sweeps across the fine sectors at the camera's near limit. The point formula of the
+// ego term reads that as an approach of 1.1 m/s; the robot node's moving-obstacle stop fires at
+// 0.25 m/s within 0.55 m of the camera, and a new leader stood 9 s beside the killed one so.
+// Against the previous frame it reads static there (renderer seeds 1–10: the worst frame within
+// 0.55 m −0.03 to −0.27 m/s, −0.24 or faster in 3 of 10; 0.75 m away, on the parked robot's top,
+// −0.22 to −0.28), at the price of fewer readings with a rate (46 of 84 at this seed): rays that
+// see the parked robot in one frame only have none.
+TEST(PerceptionOnRenderedScenes, TurningBesideAParkedRobotReadsStaticAgainstThePreviousFrame) {
+  world::Scene parked;
+  parked.AddCylinder(world::BodyKind::kRobot, {0.7, 0.0}, 0.2, 0.4);
+  const TurningRun point = TurnBeside(parked, -0.5, 1.5, 21, false);
+  const TurningRun against = TurnBeside(parked, -0.5, 1.5, 21, true);
+  std::printf("turning at 1.5 rad/s beside a parked robot, the fastest approach read within 0.55 / 0.75 m: "
+              "%.3f / %.3f m/s (point formula, %d readings), %.3f / %.3f m/s (against the previous frame, "
+              "%d readings)\n",
+              point.fastest_in_stop_band_mps, point.fastest_approach_mps, point.readings,
+              against.fastest_in_stop_band_mps, against.fastest_approach_mps, against.readings);
+  EXPECT_LT(point.fastest_in_stop_band_mps, -0.5);  // the artefact, without the comparison
+  ASSERT_GE(against.readings, 30);
+  EXPECT_GT(against.fastest_in_stop_band_mps, -0.25);
+  EXPECT_GT(against.fastest_approach_mps, -0.3);
+}
+
+// What does move is still seen: a person walking at 1 m/s at a robot that turns at 1 rad/s, and
+// one walking into a standing robot's stop band (0.5-0.55 m from the camera, where the camera's
+// near limit cuts her off), read at about her speed against the previous frame.
+TEST(PerceptionOnRenderedScenes, APersonWalkingInReadsHerSpeedAgainstThePreviousFrame) {
+  world::Scene walking;
+  const int person = walking.AddCylinder(world::BodyKind::kPasserBy, {1.6, 0.0}, 0.25, 1.7);
+  const TurningRun meeting = TurnBeside(walking, -0.3, 1.0, 21, true, person, {1.6, 0.0}, {-1.0, 0.0});
+  std::printf("turning at 1.0 rad/s while a person walks in at 1 m/s: fastest approach read %.3f m/s\n",
+              meeting.fastest_approach_mps);
+  EXPECT_LT(meeting.fastest_approach_mps, -0.8);
+
+  world::Scene in;
+  const int her = in.AddCylinder(world::BodyKind::kPasserBy, {1.6, 0.05}, 0.25, 1.7);
+  PerceptionSettings settings;
+  settings.fine_rate_against_previous_frame = true;
+  DepthSectorProcessor processor(settings);
+  world::DepthRenderer renderer(world::KinectModel{}, 29);
+  const CameraMount mount = world::PaperKinectMount();
+  DepthFrame frame;
+  PerceptionResult result;
+  std::vector<double> fastest_per_frame;  // of the frames with a sector nearer than 0.55 m
+  for (int k = 0; k < 40; ++k) {
+    const double t = k / 30.0;
+    in.SetCylinderState(her, Vec2{1.6 - 1.0 * t, 0.05}, Vec2{-1.0, 0.0});
+    renderer.Render(in, Pose2D{}, mount, t, &frame);
+    processor.Process(frame, mount, EgoMotion{0.0, 0.0, true}, &result);
+    double fastest = 0.0;
+    bool in_band = false;
+    for (const SectorReading& sector : result.fine_sectors) {
+      if (sector.status != SectorStatus::kObstacle || sector.range_m >= 0.55) continue;
+      in_band = true;
+      if (sector.compensated_rate_valid) fastest = std::min(fastest, sector.approach_rate_compensated_mps);
+    }
+    if (in_band) fastest_per_frame.push_back(fastest);
+  }
+  // She enters the band at her speed: the stop fires on the first frames (it then holds 0.5 s).
+  // Once she is nearer than the camera sees, the last frames may have no rate left.
+  ASSERT_GE(fastest_per_frame.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_LT(fastest_per_frame[i], -0.8) << "band frame " << i;
 }
 
 }  // namespace

@@ -269,6 +269,32 @@ TEST(DepthSectorProcessor, BadFramesGiveTypedErrors) {
 
 // A wall approaching at 1 m/s (a person-sized moving obstacle is in the rendered-scene tests):
 // ḋ ≈ −1 m/s within 0.1 m/s after 0.3 s of 30 Hz frames; robot still, so raw = compensated.
+// A compensated sample measured by other means (the fine sectors' comparison with the previous
+// frame) goes through the same low-pass and clip as one formed from ḋ_ego; the raw rate still
+// comes from the ranges; a NaN sample leaves the compensated twin invalid, the raw one not.
+TEST(ApproachRateFilter, TakesACompensatedSampleMeasuredElsewhere) {
+  RateFilterSettings settings;
+  ApproachRateFilter by_sample(settings), by_ego(settings);
+  EXPECT_FALSE(by_sample.UpdateWithCompensatedSample(0.0, 2.0, -0.4).rate_valid);  // no interval yet
+  by_ego.Update(0.0, 2.0, 0.0, true);
+  const double ranges[] = {1.98, 1.95, 1.93, 1.90};
+  const double samples[] = {-0.4, -0.5, 5.0, -0.3};  // 5 m/s is clipped to 2
+  double previous = 2.0;
+  for (int k = 0; k < 4; ++k) {
+    const double t = (k + 1) / 30.0;
+    const ApproachRateFilter::Output a = by_sample.UpdateWithCompensatedSample(t, ranges[k], samples[k]);
+    const double ego = (ranges[k] - previous) * 30.0 - samples[k];
+    const ApproachRateFilter::Output b = by_ego.Update(t, ranges[k], ego, true);
+    previous = ranges[k];
+    ASSERT_TRUE(a.rate_valid && a.compensated_valid);
+    EXPECT_NEAR(a.raw_mps, b.raw_mps, 1e-12);
+    EXPECT_NEAR(a.compensated_mps, b.compensated_mps, 1e-9) << k;
+  }
+  const ApproachRateFilter::Output none = by_sample.UpdateWithCompensatedSample(5.0 / 30.0, 1.88, std::nan(""));
+  EXPECT_TRUE(none.rate_valid);
+  EXPECT_FALSE(none.compensated_valid);
+}
+
 TEST(DepthSectorProcessor, ApproachRateOfMovingObstacle) {
   AnalyticCamera camera;
   camera.noise_at_1m_m = 0.0015;
@@ -574,38 +600,53 @@ TEST(RealDepth, SequenceStaticSceneHasZeroCompensatedApproachRate) {
     const Eigen::Vector3d forward = pose.block<3, 1>(0, 2);
     return Pose2D{pose(0, 3), -pose(2, 3), std::atan2(-forward.z(), forward.x())};
   };
-  PerceptionSettings settings;
-  settings.rate.time_constant_s = 0.05;
-  DepthSectorProcessor processor(settings);
-  PerceptionResult result;
-  int checked = 0, checked_all = 0;
-  for (int k = 0; k < 5; ++k) {
-    const DepthLoadResult loaded = LoadDepthPng(SequenceFrame(k), kRedwoodIntrinsics, 0.001, k / kFrameRateHz);
-    ASSERT_TRUE(loaded.ok());
-    const Eigen::Matrix4d& pose = trajectory.camera_to_world[static_cast<std::size_t>(k)];
-    const CameraMount mount{0.0, 0.0, pose(1, 3) - floor_world_y, 0.0, TrajectoryPitchDown(pose)};
-    EgoMotion ego;
-    if (k > 0) {
-      const Pose2D before = planar_pose(k - 1), now = planar_pose(k);
-      const Vec2 moved = WorldToRobot(before, {now.x_m, now.y_m});
-      ego = {moved.x * kFrameRateHz, WrapAngle(now.heading_rad - before.heading_rad) * kFrameRateHz, true};
+  // Both ego terms of the fine sectors (PerceptionSettings::fine_rate_against_previous_frame).
+  double rms_mps[2] = {0.0, 0.0};
+  for (const bool against_previous : {false, true}) {
+    PerceptionSettings settings;
+    settings.rate.time_constant_s = 0.05;
+    settings.fine_rate_against_previous_frame = against_previous;
+    DepthSectorProcessor processor(settings);
+    PerceptionResult result;
+    int checked = 0, checked_all = 0;
+    double sum_squares = 0.0;
+    for (int k = 0; k < 5; ++k) {
+      const DepthLoadResult loaded = LoadDepthPng(SequenceFrame(k), kRedwoodIntrinsics, 0.001, k / kFrameRateHz);
+      ASSERT_TRUE(loaded.ok());
+      const Eigen::Matrix4d& pose = trajectory.camera_to_world[static_cast<std::size_t>(k)];
+      const CameraMount mount{0.0, 0.0, pose(1, 3) - floor_world_y, 0.0, TrajectoryPitchDown(pose)};
+      EgoMotion ego;
+      if (k > 0) {
+        const Pose2D before = planar_pose(k - 1), now = planar_pose(k);
+        const Vec2 moved = WorldToRobot(before, {now.x_m, now.y_m});
+        ego = {moved.x * kFrameRateHz, WrapAngle(now.heading_rad - before.heading_rad) * kFrameRateHz, true};
+      }
+      processor.Process(loaded.frame, mount, ego, &result);
+      ASSERT_TRUE(result.ok());
+      if (k < 2) continue;
+      for (const SectorReading& sector : result.fine_sectors) {
+        if (!sector.compensated_rate_valid) continue;
+        // Interior nearest points: the material-point model holds; 0.12 m/s allows for the camera
+        // rising 0.7 m/s (which no planar odometry describes) past furniture that is not vertical.
+        // Edge ones keep the documented sweep residual ω·∂r/∂θ (the camera turns ≈ 0.1 rad/s).
+        const double tolerance_mps = sector.nearest_on_edge ? 0.3 : 0.12;
+        checked += !sector.nearest_on_edge;
+        ++checked_all;
+        sum_squares += sector.approach_rate_compensated_mps * sector.approach_rate_compensated_mps;
+        EXPECT_NEAR(sector.approach_rate_compensated_mps, 0.0, tolerance_mps)
+            << "frame " << k << " bearing " << sector.centre_bearing_rad << " against the previous frame "
+            << against_previous;
+      }
     }
-    processor.Process(loaded.frame, mount, ego, &result);
-    ASSERT_TRUE(result.ok());
-    if (k < 2) continue;
-    for (const SectorReading& sector : result.fine_sectors) {
-      if (!sector.compensated_rate_valid) continue;
-      // Interior nearest points: the material-point model holds; 0.12 m/s allows for the camera
-      // rising 0.7 m/s (which no planar odometry describes) past furniture that is not vertical.
-      // Edge ones keep the documented sweep residual ω·∂r/∂θ (the camera turns ≈ 0.1 rad/s).
-      const double tolerance_mps = sector.nearest_on_edge ? 0.3 : 0.12;
-      checked += !sector.nearest_on_edge;
-      ++checked_all;
-      EXPECT_NEAR(sector.approach_rate_compensated_mps, 0.0, tolerance_mps) << "frame " << k << " bearing " << sector.centre_bearing_rad;
-    }
+    EXPECT_GE(checked, 5);       // interior nearest points, of 24 sector readings (frames 2–4)
+    EXPECT_GE(checked_all, 20);  // readings with a compensated rate
+    rms_mps[against_previous] = std::sqrt(sum_squares / std::max(checked_all, 1));
   }
-  EXPECT_GE(checked, 5);       // interior nearest points, of 24 sector readings (frames 2–4)
-  EXPECT_GE(checked_all, 20);  // readings with a compensated rate
+  // Against the previous frame the sweep residual of the edge readings goes: 0.101 → 0.060 m/s
+  // RMS when written (the camera's rise remains).
+  std::printf("static scene, RMS of the fine sectors' compensated rates: %.3f m/s (point formula), "
+              "%.3f m/s (against the previous frame)\n", rms_mps[0], rms_mps[1]);
+  EXPECT_LT(rms_mps[1], 0.8 * rms_mps[0]);
 }
 
 }  // namespace

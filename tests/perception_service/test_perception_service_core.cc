@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "swarmcare/perception_service/settings.h"
 #include "swarmcare/services/lockstep.h"
 #include "swarmcare/transport/in_process_bus.h"
 #include "swarmcare/world/depth_renderer.h"
@@ -118,6 +119,22 @@ TEST(PerceptionService, OtherRobotsFramesAreIgnored) {
   rig.frames->Write(other);
   EXPECT_EQ(rig.core.Poll(), 0);
   EXPECT_TRUE(rig.scans->Take().empty());
+}
+
+// The configuration file's perception fields reach the processor's settings; the fine sectors'
+// rate against the previous frame is off unless asked for.
+TEST(PerceptionServiceSettings, TheConfigurationsPerceptionFieldsReachTheProcessor) {
+  const config::RobotConfig robot = config::LoadRobotConfig(config::DefaultRobotConfigPath());
+  config::PerceptionServiceConfig c;
+  c.set_team_id(1);
+  c.set_robot_id(2);
+  EXPECT_FALSE(MakeServiceSettings(c, robot, "test").perception.fine_rate_against_previous_frame);
+  c.set_fine_rate_against_previous_frame(true);
+  c.set_processing_width_px(160);
+  const ServiceSettings s = MakeServiceSettings(c, robot, "test");
+  EXPECT_TRUE(s.perception.fine_rate_against_previous_frame);
+  EXPECT_EQ(s.perception.processing_width_px, 160);
+  EXPECT_EQ(s.robot_id, 2u);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 
 namespace swarmcare::perception {
@@ -152,6 +153,7 @@ int DepthSectorProcessor::StrideFor(int width_px) const {
 
 void DepthSectorProcessor::Reset() {
   has_stamp_ = false;
+  has_previous_columns_ = false;
   for (auto& filter : rate_filters_) filter.Reset();
 }
 
@@ -261,7 +263,7 @@ void DepthSectorProcessor::RebuildGeometry(const DepthFrame& frame, const Camera
   geometry_valid_ = true;
 }
 
-template <bool kWithLabels>
+template <bool kWithLabels, bool kTrackColumns>
 void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats,
                                       cv::Mat* labels) {
   // Clear only the bins the previous frame touched (usually a small part of 0..max_range).
@@ -274,6 +276,9 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
   }
   std::fill(sector_valid_.begin(), sector_valid_.end(), 0);
   std::fill(sector_obstacle_.begin(), sector_obstacle_.end(), 0);
+  if constexpr (kTrackColumns)
+    column_nearest_.assign(grid_cols_u_.size() * kColumnRank,
+                           ColumnPoint{std::numeric_limits<float>::infinity(), 0.0f, 0.0f});
 
   const int cols = static_cast<int>(grid_cols_u_.size());
   const int rows = static_cast<int>(grid_rows_v_.size());
@@ -427,7 +432,18 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
         const float dx = x_m - cone_x[k], dy = y_m - cone_y[k];
         add_obstacle(cone_sector[k], std::sqrt(dx * dx + dy * dy), x_m, y_m);
       }
-      if (fine != kSectorNone) add_obstacle(fine, range_row[c], x_m, y_m);
+      if (fine != kSectorNone) {
+        add_obstacle(fine, range_row[c], x_m, y_m);
+        if constexpr (!kTrackColumns) continue;
+        // The column's kColumnRank-th nearest point stands for it: a speckle pixel or two cannot
+        // (as the sector's own range needs min_obstacle_pixels).
+        ColumnPoint* nearest = column_nearest_.data() + static_cast<std::ptrdiff_t>(c) * kColumnRank;
+        if (range_row[c] < nearest[kColumnRank - 1].range_m) {
+          int i = kColumnRank - 1;
+          for (; i > 0 && range_row[c] < nearest[i - 1].range_m; --i) nearest[i] = nearest[i - 1];
+          nearest[i] = {range_row[c], x_m, y_m};
+        }
+      }
     }
     sector_valid[run_sector] += run_count;
   }
@@ -511,7 +527,17 @@ void DepthSectorProcessor::Evaluate(int sector, double stamp_s, const EgoMotion&
     ego_rate_mps = -ego.forward_speed_mps * ux + ego.yaw_rate_radps * (ux * p.y - uy * p.x);
   }
   const bool ego_ok = ego.valid && Finite(ego.forward_speed_mps) && Finite(ego.yaw_rate_radps);
-  const ApproachRateFilter::Output rate = filter.Update(stamp_s, reading->range_m, ego_rate_mps, ego_ok);
+  const double against_previous_mps =
+      sector >= kProximitySectors ? fine_compensated_sample_mps_[s - kProximitySectors] : std::nan("");
+  // Compared with the previous frame but no ray of the sector had both (what it sees came into
+  // the view this frame, or out of the camera's near limit): no compensated sample this frame
+  // rather than the point formula, which that very case misleads (the edge sector turning into a
+  // parked robot read −0.5 m/s).
+  const bool unpaired = sector >= kProximitySectors && compared_with_previous_ && !std::isfinite(against_previous_mps);
+  const ApproachRateFilter::Output rate =
+      std::isfinite(against_previous_mps)
+          ? filter.UpdateWithCompensatedSample(stamp_s, reading->range_m, against_previous_mps)
+          : filter.Update(stamp_s, reading->range_m, ego_rate_mps, ego_ok && !unpaired);
   reading->rate_valid = rate.rate_valid;
   if (rate.rate_valid) reading->approach_rate_raw_mps = rate.raw_mps;
   reading->compensated_rate_valid = rate.compensated_valid;
@@ -536,6 +562,115 @@ void DepthSectorProcessor::RejectFrame(FrameError error, double stamp_s, Percept
     }
     rate_filters_[static_cast<std::size_t>(s)].Reset();
   }
+  has_previous_columns_ = false;
+}
+
+void DepthSectorProcessor::CompareFineSectorsWithPreviousFrame(double stamp_s, const EgoMotion& ego) {
+  const int count = settings_.fine_sector_count;
+  fine_compensated_sample_mps_.assign(static_cast<std::size_t>(count), std::nan(""));
+  compared_with_previous_ = false;
+  const double dt_s = stamp_s - previous_columns_stamp_s_;
+  const std::size_t columns = grid_cols_u_.size();
+  if (!settings_.fine_rate_against_previous_frame || !has_previous_columns_ || !ego.valid ||
+      !Finite(ego.forward_speed_mps) || !Finite(ego.yaw_rate_radps) || !(dt_s > 0.0) ||
+      dt_s > settings_.rate.max_gap_s || previous_column_point_.size() != columns || columns < 2)
+    return;
+  compared_with_previous_ = true;
+  // The robot's motion since the previous frame, at the present speeds: turn dθ, displacement d
+  // (previous frame, along the chord of the arc). A static point p then is R(−dθ)·(p − d) now.
+  const double turn = ego.yaw_rate_radps * dt_s;
+  const double travel = ego.forward_speed_mps * dt_s;
+  const double dx = travel * std::cos(0.5 * turn), dy = travel * std::sin(0.5 * turn);
+  const double c = std::cos(turn), s = std::sin(turn);
+  const Vec2 camera{camera_pos_[0], camera_pos_[1]};
+  auto bearing = [&](Vec2 p) { return Bearing(p.x - camera.x, p.y - camera.y); };
+  const double infinity = std::numeric_limits<double>::infinity();
+
+  // This frame's column rays (each through its column's point) and what each sees now.
+  rays_.assign(columns, Ray{});
+  for (std::size_t j = 0; j < columns; ++j) {
+    const ColumnPoint& p = column_nearest_[j * kColumnRank + kColumnRank - 1];
+    if (!std::isfinite(p.range_m)) continue;
+    const Vec2 offset = Vec2{p.x_m, p.y_m} - camera;
+    const double length = Norm(offset);
+    if (length < 1e-6) continue;
+    rays_[j].bearing_rad = Bearing(offset.x, offset.y);
+    rays_[j].direction = (1.0 / length) * offset;
+    rays_[j].seen_m = p.range_m;
+  }
+  // The previous frame's points, moved as a static scene would move.
+  moved_.resize(columns);
+  for (std::size_t i = 0; i < columns; ++i) {
+    const ColumnPoint& p = previous_column_point_[i];
+    moved_[i] = std::isfinite(p.range_m)
+                    ? Vec2{c * (p.x_m - dx) + s * (p.y_m - dy), -s * (p.x_m - dx) + c * (p.y_m - dy)}
+                    : Vec2{std::nan(""), std::nan("")};
+  }
+  moved_bearing_rad_.resize(columns);
+  for (std::size_t i = 0; i < columns; ++i)
+    moved_bearing_rad_[i] = std::isfinite(moved_[i].x) ? bearing(moved_[i]) : 0.0;
+  auto valid = [&](std::size_t i) { return std::isfinite(moved_[i].x); };
+  auto joined = [&](std::size_t i) {  // the points of columns i and i + 1 lie on one surface
+    if (!valid(i) || !valid(i + 1)) return false;
+    const double a = previous_column_point_[i].range_m, b = previous_column_point_[i + 1].range_m;
+    return std::abs(a - b) <= 0.03 + 0.02 * std::min(a, b);
+  };
+  // Where the ray along unit vector u crosses segment a→b (+inf if it misses).
+  auto crossing = [&](Vec2 a, Vec2 b, Vec2 u) {
+    const Vec2 ab = b - a, ao = a - camera;
+    const double denominator = u.x * ab.y - u.y * ab.x;
+    if (std::abs(denominator) < 1e-12) return infinity;
+    const double t = -(u.x * ao.y - u.y * ao.x) / denominator;
+    if (t < -1e-9 || t > 1.0 + 1e-9) return infinity;
+    const double along = (ao.x + t * ab.x) * u.x + (ao.y + t * ab.y) * u.y;
+    return along > 0.0 ? along : infinity;
+  };
+  // Only rays as far from a point as the scene can move between frames are looked at: the turn,
+  // the parallax of the travel at 0.3 m, and two columns more (1.5 rad/s at 30 Hz is 0.05 rad,
+  // 3.4 columns of the default grid).
+  const double spacing_rad = std::abs(fine_width_rad_) * count / static_cast<double>(columns);
+  const std::size_t reach = static_cast<std::size_t>(
+      std::min(static_cast<double>(columns), std::ceil((std::abs(turn) + std::abs(travel) / 0.3) / spacing_rad) + 2.0));
+  for (std::size_t i = 0; i < columns; ++i) {
+    if (!valid(i)) continue;
+    const std::size_t from = i >= reach ? i - reach : 0, to = std::min(columns, i + reach + 1);
+    if (i + 1 < columns && joined(i)) {  // the surface between the two points
+      const double b0 = moved_bearing_rad_[i], b1 = moved_bearing_rad_[i + 1];
+      const double lo = std::min(b0, b1), hi = std::max(b0, b1);
+      for (std::size_t j = from; j < to; ++j)
+        if (std::isfinite(rays_[j].seen_m) && rays_[j].bearing_rad >= lo && rays_[j].bearing_rad <= hi)
+          rays_[j].predicted_m = std::min(rays_[j].predicted_m, crossing(moved_[i], moved_[i + 1], rays_[j].direction));
+    }
+    // A surface's end point against a farther surface (a silhouette; one alone has two) also
+    // stands for the half column beyond it, as the pixels it was seen in do: an edge moving a
+    // fraction of a column off its ray stays. Not an end at a hole or the edge of the view: the
+    // surface may go on there unseen (nearer than the camera's near limit: a parked robot's side
+    // turning into view comes nearer than the extended end).
+    const bool left_end = i == 0 || !joined(i - 1), right_end = i + 1 == columns || !joined(i);
+    if (!left_end && !right_end) continue;
+    if ((left_end && (i == 0 || !valid(i - 1))) || (right_end && (i + 1 == columns || !valid(i + 1)))) continue;
+    const double b = moved_bearing_rad_[i];
+    for (std::size_t j = from; j < to; ++j)
+      if (std::isfinite(rays_[j].seen_m) && std::abs(rays_[j].bearing_rad - b) <= 0.5 * spacing_rad)
+        rays_[j].predicted_m = std::min(rays_[j].predicted_m, Norm(moved_[i] - camera));
+  }
+  // Per sector, over the rays that see something now and had it predicted: the nearest seen
+  // minus the nearest predicted. Rays with only one of the two (the edge of the view; what the
+  // camera's near limit hides in one frame only) are left out of both.
+  seen_m_.assign(static_cast<std::size_t>(count), infinity);
+  predicted_m_.assign(static_cast<std::size_t>(count), infinity);
+  paired_.assign(static_cast<std::size_t>(count), 0);
+  for (const Ray& ray : rays_) {
+    if (!std::isfinite(ray.seen_m) || !std::isfinite(ray.predicted_m)) continue;
+    const double index = std::floor((ray.bearing_rad - fine_first_bearing_rad_) / fine_width_rad_);
+    if (!(index >= 0.0 && index < count)) continue;
+    const std::size_t k = static_cast<std::size_t>(index);
+    seen_m_[k] = std::min(seen_m_[k], ray.seen_m);
+    predicted_m_[k] = std::min(predicted_m_[k], ray.predicted_m);
+    ++paired_[k];
+  }
+  for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k)
+    if (paired_[k] > 0) fine_compensated_sample_mps_[k] = (seen_m_[k] - predicted_m_[k]) / dt_s;
 }
 
 void DepthSectorProcessor::Process(const DepthFrame& frame, const CameraMount& mount,
@@ -571,10 +706,14 @@ void DepthSectorProcessor::Process(const DepthFrame& frame, const CameraMount& m
   }
 
   if (!GeometryMatches(frame, mount)) RebuildGeometry(frame, mount);
+  // (Four instances: the per-pixel loop pays for neither labels nor column points unless asked.)
+  const bool track_columns = settings_.fine_rate_against_previous_frame;
   if (labels != nullptr) {
-    Accumulate<true>(frame, &result->stats, labels);
+    track_columns ? Accumulate<true, true>(frame, &result->stats, labels)
+                  : Accumulate<true, false>(frame, &result->stats, labels);
   } else {
-    Accumulate<false>(frame, &result->stats, nullptr);
+    track_columns ? Accumulate<false, true>(frame, &result->stats, nullptr)
+                  : Accumulate<false, false>(frame, &result->stats, nullptr);
   }
   if (result->stats.valid_pixels == 0) {
     const FrameStats stats = result->stats;
@@ -585,6 +724,7 @@ void DepthSectorProcessor::Process(const DepthFrame& frame, const CameraMount& m
 
   result->error = FrameError::kNone;
   result->stamp_s = frame.stamp_s;
+  CompareFineSectorsWithPreviousFrame(frame.stamp_s, ego);
   for (int s = 0; s < kProximitySectors; ++s) {
     Evaluate(s, frame.stamp_s, ego, &result->proximity_sectors[static_cast<std::size_t>(s)]);
   }
@@ -592,6 +732,13 @@ void DepthSectorProcessor::Process(const DepthFrame& frame, const CameraMount& m
     Evaluate(kProximitySectors + k, frame.stamp_s, ego,
              &result->fine_sectors[static_cast<std::size_t>(k)]);
   }
+  if (settings_.fine_rate_against_previous_frame) {
+    previous_column_point_.resize(grid_cols_u_.size());
+    for (std::size_t c = 0; c < previous_column_point_.size(); ++c)
+      previous_column_point_[c] = column_nearest_[c * kColumnRank + kColumnRank - 1];
+  }
+  previous_columns_stamp_s_ = frame.stamp_s;
+  has_previous_columns_ = true;
 }
 
 PerceptionResult DepthSectorProcessor::Process(const DepthFrame& frame, const CameraMount& mount,

@@ -47,6 +47,16 @@ ApproachRateFilter::Output ApproachRateFilter::Update(double stamp_s, double ran
   return out;
 }
 
+ApproachRateFilter::Output ApproachRateFilter::UpdateWithCompensatedSample(double stamp_s, double range_m,
+                                                                           double compensated_sample_mps) {
+  // Update() forms the sample as (range − previous)/Δt − ḋ_ego: give it the ḋ_ego that makes it
+  // this one. Without a previous sample there is no interval; Update() then gives no rate.
+  double ego_rate_mps = 0.0;
+  if (has_previous_ && std::isfinite(stamp_s) && stamp_s > previous_stamp_s_)
+    ego_rate_mps = (range_m - previous_range_m_) / (stamp_s - previous_stamp_s_) - compensated_sample_mps;
+  return Update(stamp_s, range_m, ego_rate_mps, std::isfinite(compensated_sample_mps));
+}
+
 void ApproachRateFilter::Reset() {
   has_previous_ = false;
   has_raw_ = false;

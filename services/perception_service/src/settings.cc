@@ -20,6 +20,7 @@ ServiceSettings MakeServiceSettings(const config::PerceptionServiceConfig& c,
   s.perception.fine_sector_count = c.fine_sector_count();
   s.perception.proximity_sector_half_angle_rad = c.proximity_sector_half_angle_deg() * kDeg;
   s.perception.processing_width_px = c.processing_width_px();
+  s.perception.fine_rate_against_previous_frame = c.fine_rate_against_previous_frame();
   if (auto problem = s.perception.Validate())
     throw config::ConfigError({config::Problem(origin, "perception", *problem)});
   if (cam.z_m() > c.robot_height_m())

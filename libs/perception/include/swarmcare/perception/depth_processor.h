@@ -8,7 +8,9 @@
 // multiply-adds per pixel; the tables are rebuilt only when size, intrinsics or mount change.
 // Pipeline: invalid (0) → skip; flying/speckle test on full-resolution neighbours; back-project;
 // floor / above-robot / beyond-range rejection (PerceptionSettings); sector membership; per-sector
-// range histogram → k-th nearest point → nearest-cluster mean (see PerceptionSettings).
+// range histogram → k-th nearest point → nearest-cluster mean (see PerceptionSettings); ḋ per
+// sector (rate_filter.h), for fine sectors against the previous frame's column points moved by
+// the robot's motion (PerceptionSettings::fine_rate_against_previous_frame).
 // Real and simulated frames take exactly this path.
 //
 // Known limits: the Kinect sees nothing nearer than ≈ 0.5 m (those pixels are 0, i.e. holes), so
@@ -21,6 +23,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -64,12 +67,22 @@ class DepthSectorProcessor {
     float sum_y_m;
   };
   static constexpr int kSectorNone = 255;
+  // A fine-sector obstacle point of one grid column (robot frame; range from the camera).
+  struct ColumnPoint {
+    float range_m;
+    float x_m;
+    float y_m;
+  };
 
   bool GeometryMatches(const DepthFrame& frame, const CameraMount& mount) const;
   void RebuildGeometry(const DepthFrame& frame, const CameraMount& mount);
-  template <bool kWithLabels>
+  template <bool kWithLabels, bool kTrackColumns>
   void Accumulate(const DepthFrame& frame, FrameStats* stats, cv::Mat* labels);
   void Evaluate(int sector, double stamp_s, const EgoMotion& ego, SectorReading* reading);
+  // Fills fine_compensated_sample_mps_: per fine sector, how much nearer (−) or farther what its
+  // column rays see now is than what they would see of the previous frame's scene, moved by the
+  // robot's motion as a static scene moves, per second; NaN where no ray has both.
+  void CompareFineSectorsWithPreviousFrame(double stamp_s, const EgoMotion& ego);
   void RejectFrame(FrameError error, double stamp_s, PerceptionResult* result);
 
   PerceptionSettings settings_;
@@ -103,6 +116,26 @@ class DepthSectorProcessor {
   std::vector<int> sector_valid_;       // valid grid pixels per sector (+ a kSectorNone slot)
   std::vector<int> sector_obstacle_;    // obstacle grid pixels per sector
   std::vector<ApproachRateFilter> rate_filters_;
+
+  // The fine sectors' rates against the previous frame (fine_rate_against_previous_frame).
+  static constexpr int kColumnRank = 3;
+  std::vector<ColumnPoint> column_nearest_;  // this frame: the kColumnRank nearest per grid column
+  std::vector<ColumnPoint> previous_column_point_;  // the last accepted frame's kColumnRank-th
+  bool has_previous_columns_ = false;
+  double previous_columns_stamp_s_ = 0.0;
+  bool compared_with_previous_ = false;               // this frame
+  std::vector<double> fine_compensated_sample_mps_;  // per fine sector, m/s or NaN
+  struct Ray {  // a grid column's ray this frame: what it sees, what the moved previous frame predicts
+    double bearing_rad = 0.0;
+    Vec2 direction;  // unit vector from the camera
+    double seen_m = std::numeric_limits<double>::infinity();
+    double predicted_m = std::numeric_limits<double>::infinity();
+  };
+  std::vector<Ray> rays_;                  // scratch, per grid column
+  std::vector<Vec2> moved_;                // scratch: the previous frame's points, moved ...
+  std::vector<double> moved_bearing_rad_;  // ... and their bearings from the camera
+  std::vector<double> seen_m_, predicted_m_;  // scratch, per fine sector
+  std::vector<int> paired_;                // scratch, per fine sector
   std::vector<SectorReading> geometry_readings_;  // origin/bearing/half-angle per sector
 };
 

@@ -24,6 +24,11 @@ class ApproachRateFilter {
   // stamp ≤ the previous one restarts the filter.
   Output Update(double stamp_s, double range_m, double ego_rate_mps, bool ego_valid);
 
+  // The same with the compensated sample (ḋ − ḋ_ego over the last interval) measured by other
+  // means (DepthSectorProcessor: against the previous frame); the raw rate still comes from the
+  // ranges. The sample is clipped like the rest.
+  Output UpdateWithCompensatedSample(double stamp_s, double range_m, double compensated_sample_mps);
+
   // Forget the history (the source lost validity): the next Update gives no rate.
   void Reset();
 

@@ -91,6 +91,21 @@ struct PerceptionSettings {
 
   RateFilterSettings rate;
 
+  // A fine sector's compensated rate (types.h, SectorReading). false (the default): the point
+  // formula, ḋ_ego of the nearest point taken as a fixed material point. true: against the
+  // previous frame. Each grid column's ray is one sample (its 3rd nearest obstacle point: speckle
+  // cannot set it); the previous frame's points are moved as a static scene moves with the
+  // robot's motion since then (EgoMotion), and each ray's crossing with the polyline through them
+  // is what it would see now if nothing moved. The sample is the sector's nearest seen minus its
+  // nearest predicted over the rays that have both, per second. A static surface sliding past the
+  // sector's rays as the robot turns (a table edge, a parked robot's round body) so reads as
+  // static, and rays that see something in one frame only (the edge of the view, the camera's
+  // near limit) count in neither; a sector none of whose rays has both has no compensated rate
+  // that frame. Without a previous frame to compare with (the first, or no valid EgoMotion) the
+  // point formula is used. Measured better as a measurement and shipped off: on the families the
+  // robots stopped less but did not follow or avoid better (libs/perception/README.md).
+  bool fine_rate_against_previous_frame = false;
+
   std::optional<std::string> Validate() const;
 };
 

@@ -64,7 +64,13 @@ struct EgoMotion {
 // nearest point is a local minimum of range inside the sector (a wall or an obstacle ahead, a
 // person). When it lies on the sector's edge (nearest_on_edge) the sector sweeps along a surface
 // oblique to its rays as the robot turns or drives, and the compensated rate keeps a residual
-// ≈ ω·∂r/∂θ + v·(1/cos b − cos b) (edge bearing b); treat it with caution there.
+// ≈ ω·∂r/∂θ + v·(1/cos b − cos b) (edge bearing b); treat it with caution there. Fine sectors
+// can compare with the previous frame instead (PerceptionSettings::fine_rate_against_previous_frame,
+// off by default): their compensated sample is then what their column rays see minus what the
+// previous frame, moved as a static scene moves with the robot, predicts along the same rays.
+// That carries the sweep; a fine sector whose rays see something in one frame only (come into the
+// view, out of the camera's near limit) has no compensated rate for that frame. The eq-8 sectors
+// (proximity_sectors) keep the point formula.
 struct SectorReading {
   SectorStatus status = SectorStatus::kNoData;
   double range_m = std::numeric_limits<double>::quiet_NaN();  // finite only for kObstacle
