@@ -135,6 +135,22 @@ TEST(SweptPath, AStandingRobotForgetsAfterMaxMemoryS) {
   EXPECT_EQ(limiter.remembered(), 0u);
 }
 
+// A robot starting up keeps nothing (ControlInputs::keep_ranges, false until the node has had
+// every input once): what stands at its front then is often whom it is about to follow, and
+// standing it could not age the point, which held it max_memory_s after that body walked off.
+// What the rangers see counts all the same.
+TEST(SweptPath, WhatTheRangersSawWhileNotKeepingIsNotHeld) {
+  const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
+  SweptPathLimiter limiter(On(), layout, 0.01);
+  EXPECT_EQ(limiter.Step({kFar, 0.05, 0.05, kFar}, 0.0, 0.0, false), 0.0);  // counted now
+  EXPECT_EQ(limiter.remembered(), 0u);
+  EXPECT_EQ(limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), kFar);  // walked off: free at once
+  // Kept as before once keeping.
+  EXPECT_EQ(limiter.Step({kFar, 0.05, 0.05, kFar}, 0.0, 0.0), 0.0);
+  EXPECT_EQ(limiter.remembered(), 2u);
+  EXPECT_EQ(limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), 0.0);
+}
+
 // A robot driving at 0.6 m/s towards its slot 3 m ahead; a table leg (5 cm square, 0.7 m tall) lies
 // on the front-right sensor's beam, 1.2 m ahead, so that only that sensor sees it. The printed law
 // brakes with F1 = β1·s1 = 20 N against F_u = C_v·v_cmd ≤ 16 N and turns away with τ1 = α1·s1, too

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <regex>
@@ -94,6 +95,12 @@ struct GroundTruth {
     for (const Row& r : rows)
       if (r.team == team && r.robot == robot && r.t >= from && r.t <= to) v = std::max(v, std::abs(r.speed));
     return v;
+  }
+  // When a robot first drove faster than speed_mps (+inf: never).
+  double FirstDriving(int team, int robot, double speed_mps) const {
+    for (const Row& r : rows)
+      if (r.team == team && r.robot == robot && std::abs(r.speed) > speed_mps) return r.t;
+    return std::numeric_limits<double>::infinity();
   }
   // Seconds of [from, to] a robot spent stopped for a person too close (rows at the record period).
   double StoppedForAPerson(int team, int robot, double from, double to) const {
@@ -341,6 +348,10 @@ TEST(SupervisorFailover, KillingTheLeaderPromotesAFollowerWithinOneSecond) {
   // The team keeps following: the new leader drives and ends near the person; no collision.
   const GroundTruth truth = GroundTruth::Read(h.options.out_dir / "robots.csv");
   EXPECT_EQ(truth.Collisions(), 0);
+  // Every robot sets off soon after she does. (Before ControlInputs::keep_ranges, the leader stood
+  // 5 s in 11 of 12 runs under load: its swept-path memory kept her, seen at its front while it was
+  // starting up, and standing it could not age the point.)
+  for (int robot = 1; robot <= 3; ++robot) EXPECT_LT(truth.FirstDriving(1, robot, 0.1), 3.0) << "robot " << robot;
   const int leader = static_cast<int>(promotion->assignment.leader_robot_id);
   EXPECT_GT(truth.MaxSpeed(1, leader, 25.0, 30.0), 0.2);
   const auto person = PersonPath(h.options.out_dir / "people.csv");

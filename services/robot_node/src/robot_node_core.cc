@@ -836,6 +836,7 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   if (target) in.target = *target;
   in.detour_allowed = !making_room_ && !turn_on_the_spot_only;
   in.max_forward_speed_mps = turn_on_the_spot_only ? 0.0 : ForwardSpeedLimitForHer(now_ns);
+  in.keep_ranges = started_;  // starting up, the swept-path memory keeps nothing (controller.h)
   const control::ControlMode mode = reason == msgs::StopReason::kNone || turn_on_the_spot_only
                                         ? control::ControlMode::kFollow
                                         : control::ControlMode::kProtectiveStop;
