@@ -576,12 +576,11 @@ void DepthSectorProcessor::CompareFineSectorsWithPreviousFrame(double stamp_s, c
       dt_s > settings_.rate.max_gap_s || previous_column_point_.size() != columns || columns < 2)
     return;
   compared_with_previous_ = true;
-  // The robot's motion since the previous frame, at the present speeds: turn dθ, displacement d
-  // (previous frame, along the chord of the arc). A static point p then is R(−dθ)·(p − d) now.
+  // The robot's motion since the previous frame, at the present speeds: where it is now in the
+  // previous frame's robot frame (dead reckoning); a static point p then is there seen from it.
   const double turn = ego.yaw_rate_radps * dt_s;
   const double travel = ego.forward_speed_mps * dt_s;
-  const double dx = travel * std::cos(0.5 * turn), dy = travel * std::sin(0.5 * turn);
-  const double c = std::cos(turn), s = std::sin(turn);
+  const Pose2D now_in_previous = AdvanceAlongArc(Pose2D{}, travel, turn);
   const Vec2 camera{camera_pos_[0], camera_pos_[1]};
   auto bearing = [&](Vec2 p) { return Bearing(p.x - camera.x, p.y - camera.y); };
   const double infinity = std::numeric_limits<double>::infinity();
@@ -598,17 +597,15 @@ void DepthSectorProcessor::CompareFineSectorsWithPreviousFrame(double stamp_s, c
     rays_[j].direction = (1.0 / length) * offset;
     rays_[j].seen_m = p.range_m;
   }
-  // The previous frame's points, moved as a static scene would move.
+  // The previous frame's points, moved as a static scene would move, and their bearings.
   moved_.resize(columns);
+  moved_bearing_rad_.resize(columns);
   for (std::size_t i = 0; i < columns; ++i) {
     const ColumnPoint& p = previous_column_point_[i];
-    moved_[i] = std::isfinite(p.range_m)
-                    ? Vec2{c * (p.x_m - dx) + s * (p.y_m - dy), -s * (p.x_m - dx) + c * (p.y_m - dy)}
-                    : Vec2{std::nan(""), std::nan("")};
+    const bool seen = std::isfinite(p.range_m);
+    moved_[i] = seen ? WorldToRobot(now_in_previous, {p.x_m, p.y_m}) : Vec2{std::nan(""), std::nan("")};
+    moved_bearing_rad_[i] = seen ? bearing(moved_[i]) : 0.0;
   }
-  moved_bearing_rad_.resize(columns);
-  for (std::size_t i = 0; i < columns; ++i)
-    moved_bearing_rad_[i] = std::isfinite(moved_[i].x) ? bearing(moved_[i]) : 0.0;
   auto valid = [&](std::size_t i) { return std::isfinite(moved_[i].x); };
   auto joined = [&](std::size_t i) {  // the points of columns i and i + 1 lie on one surface
     if (!valid(i) || !valid(i + 1)) return false;

@@ -17,6 +17,7 @@ namespace swarmcare::robot_node {
 namespace {
 
 using transport::TopicId;
+
 constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::max();
 // A sample stamped further ahead of the node's clock than this is from a broken clock or a
 // forger; accepting it would make every later genuine sample "out of order" until the node's
