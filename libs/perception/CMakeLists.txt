@@ -12,4 +12,6 @@ target_link_libraries(swarmcare_perception
   PRIVATE opencv_imgcodecs opencv_imgproc)
 swarmcare_target_defaults(swarmcare_perception)
 # The per-pixel classification loop is written to be auto-vectorised; -O2 (GCC 12) does not.
-set_source_files_properties(src/depth_processor.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+# No contraction of a·b + c into an FMA (the AVX-512 target has FMA): every kernel set then does
+# the same IEEE operations and gives the same results to the bit.
+set_source_files_properties(src/depth_processor.cpp PROPERTIES COMPILE_OPTIONS "-O3;-ffp-contract=off")

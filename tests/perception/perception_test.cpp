@@ -13,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "analytic_scene.h"
+#include "same_answers.h"
 #include "swarmcare/perception/depth_processor.h"
 #include "swarmcare/perception/recorded.h"
 
@@ -647,6 +648,69 @@ TEST(RealDepth, SequenceStaticSceneHasZeroCompensatedApproachRate) {
   std::printf("static scene, RMS of the fine sectors' compensated rates: %.3f m/s (point formula), "
               "%.3f m/s (against the previous frame)\n", rms_mps[0], rms_mps[1]);
   EXPECT_LT(rms_mps[1], 0.8 * rms_mps[0]);
+}
+
+// The per-pixel classification runs in the widest instruction set the CPU has; every set must
+// give the same answers to the bit (lockstep runs are then the same on every machine), on the
+// real frames and the analytic ones, with the labels and the column points of
+// fine_rate_against_previous_frame, over a sequence (so the rates too).
+TEST(DepthSectorProcessor, EveryKernelSetGivesTheSameAnswersToTheBit) {
+  using Kernels = DepthSectorProcessor::Kernels;
+  struct Input {
+    DepthFrame frame;
+    CameraMount mount;
+    EgoMotion ego;
+  };
+  std::vector<Input> inputs;
+  const DepthLoadResult tum = LoadDepthPng(kRealDepthDir + "/tum_fr1_depth.png", kTumIntrinsics, 1.0 / 5000.0, 0.0, 640, 480);
+  ASSERT_TRUE(tum.ok());
+  inputs.push_back({tum.frame, RobotKinect(), {0.3, 0.2, true}});
+  const TrajectoryLoadResult trajectory = LoadTrajectoryLog(kRealDepthDir + "/sequence/trajectory.log");
+  ASSERT_TRUE(trajectory.ok());
+  for (int k = 0; k < 5; ++k) {
+    const DepthLoadResult loaded = LoadDepthPng(SequenceFrame(k), kRedwoodIntrinsics, 0.001, 0.0, 640, 480);
+    ASSERT_TRUE(loaded.ok());
+    const Eigen::Matrix4d& pose = trajectory.camera_to_world[static_cast<std::size_t>(k)];
+    inputs.push_back({loaded.frame, CameraMount{0.0, 0.0, 1.2, 0.0, TrajectoryPitchDown(pose)}, {0.4, -0.3, true}});
+  }
+  AnalyticScene room;
+  room.boxes.push_back({2.2, 2.4, -3.0, 3.0, 0.0, 2.5});    // wall
+  room.boxes.push_back({1.5, 2.1, -0.6, 0.6, 0.70, 0.75});  // table top
+  room.boxes.push_back({0.7, 1.0, 0.2, 0.5, 0.0, 1.7});     // person-sized box, near
+  AnalyticCamera noisy;
+  noisy.noise_at_1m_m = 0.0015;
+  noisy.dropout_probability = 0.01;
+  for (int k = 0; k < 4; ++k) inputs.push_back({RenderAnalytic(room, noisy, RobotKinect(), 0.0, 10 + k), RobotKinect(), {0.2, 0.5, true}});
+  AnalyticCamera qvga = noisy;  // another grid stride
+  qvga.width = 320;
+  qvga.height = 240;
+  inputs.push_back({RenderAnalytic(room, qvga, RobotKinect(), 0.0, 20), RobotKinect(), {0.2, 0.5, true}});
+
+  int compared = 0;
+  for (const Kernels wider : test::WiderKernelSetsHere()) {
+    for (const bool against_previous : {false, true}) {
+      PerceptionSettings settings;
+      settings.fine_rate_against_previous_frame = against_previous;
+      DepthSectorProcessor baseline(settings), wide(settings);
+      baseline.set_kernels(Kernels::kBaseline);
+      wide.set_kernels(wider);
+      for (std::size_t i = 0; i < inputs.size(); ++i) {
+        DepthFrame frame = inputs[i].frame;
+        frame.stamp_s = static_cast<double>(i) / 30.0;
+        PerceptionResult a, b;
+        cv::Mat labels_a, labels_b;
+        const bool with_labels = i % 2 == 0;  // both instances of the per-pixel loop
+        wide.Process(frame, inputs[i].mount, inputs[i].ego, &a, with_labels ? &labels_a : nullptr);
+        baseline.Process(frame, inputs[i].mount, inputs[i].ego, &b, with_labels ? &labels_b : nullptr);
+        ASSERT_TRUE(a.ok()) << i;
+        EXPECT_TRUE(test::SameAnswers(a, b, labels_a, labels_b))
+            << "kernel set " << static_cast<int>(wider) << ", input " << i << ", against the previous frame "
+            << against_previous;
+        ++compared;
+      }
+    }
+  }
+  std::printf("%d frames compared with the baseline kernels\n", compared);
 }
 
 }  // namespace

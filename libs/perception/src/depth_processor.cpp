@@ -6,6 +6,10 @@
 #include <limits>
 #include <stdexcept>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace swarmcare::perception {
 namespace {
 
@@ -47,13 +51,13 @@ inline int Flag(bool condition) { return condition ? 1 : 0; }
 // code: low 3 bits the PixelLabel (0 invalid, 1 flying, 2 floor, 3 above, 4 beyond, 5 obstacle),
 // bits 4..7 inside cone slot 0..3 (slots: the visible proximity sectors, in order).
 template <int kCones>
-void ClassifyRow(const RowConstants& constants, float ray_x, float ray_y, float ray_z, int cols,
-                 const std::uint16_t* __restrict depth_in, const std::uint16_t* __restrict left_in,
-                 const std::uint16_t* __restrict right_in, const std::uint16_t* __restrict up_in,
-                 const std::uint16_t* __restrict down_in, const float* __restrict column_term,
-                 const float* __restrict horizontal_scale, int* __restrict code_out,
-                 float* __restrict x_out, float* __restrict y_out, float* __restrict range_out,
-                 RowCounts* counts) {
+[[gnu::always_inline]] inline void ClassifyRowBody(
+    const RowConstants& constants, float ray_x, float ray_y, float ray_z, int cols,
+    const std::uint16_t* __restrict depth_in, const std::uint16_t* __restrict left_in,
+    const std::uint16_t* __restrict right_in, const std::uint16_t* __restrict up_in,
+    const std::uint16_t* __restrict down_in, const float* __restrict column_term,
+    const float* __restrict horizontal_scale, int* __restrict code_out, float* __restrict x_out,
+    float* __restrict y_out, float* __restrict range_out, RowCounts* counts) {
   // Constants in locals and every array a __restrict parameter: the compiler then knows that the
   // stores cannot change any input, which it needs to vectorise.
   const float abs_tolerance = constants.abs_tolerance, rel_tolerance = constants.rel_tolerance;
@@ -129,6 +133,87 @@ void ClassifyRow(const RowConstants& constants, float ray_x, float ray_y, float 
   counts->cone3 += cone3;
 }
 
+// The same body compiled for three instruction sets (4, 8 or 16 lanes; the widest the CPU has is
+// used). The file is built with -ffp-contract=off (no FMA) and the body uses IEEE-exact operations
+// only, so every set classifies every pixel the same to the bit.
+#define SWARMCARE_ROW_PARAMETERS                                                                   \
+  const RowConstants &constants, float ray_x, float ray_y, float ray_z, int cols,                \
+      const std::uint16_t *__restrict depth_in, const std::uint16_t *__restrict left_in,          \
+      const std::uint16_t *__restrict right_in, const std::uint16_t *__restrict up_in,            \
+      const std::uint16_t *__restrict down_in, const float *__restrict column_term,               \
+      const float *__restrict horizontal_scale, int *__restrict code_out,                         \
+      float *__restrict x_out, float *__restrict y_out, float *__restrict range_out,              \
+      RowCounts *counts
+#define SWARMCARE_ROW_ARGUMENTS                                                                    \
+  constants, ray_x, ray_y, ray_z, cols, depth_in, left_in, right_in, up_in, down_in, column_term, \
+      horizontal_scale, code_out, x_out, y_out, range_out, counts
+template <int kCones>
+void ClassifyRowBaseline(SWARMCARE_ROW_PARAMETERS) {
+  ClassifyRowBody<kCones>(SWARMCARE_ROW_ARGUMENTS);
+}
+#if defined(__x86_64__)
+template <int kCones>
+__attribute__((target("avx2"))) void ClassifyRowAvx2(SWARMCARE_ROW_PARAMETERS) {
+  ClassifyRowBody<kCones>(SWARMCARE_ROW_ARGUMENTS);
+}
+template <int kCones>
+__attribute__((target("avx2,avx512f,avx512dq,avx512vl,avx512bw"))) void ClassifyRowAvx512(
+    SWARMCARE_ROW_PARAMETERS) {
+  ClassifyRowBody<kCones>(SWARMCARE_ROW_ARGUMENTS);
+}
+#endif
+using ClassifyRowFunction = void (*)(SWARMCARE_ROW_PARAMETERS);
+#undef SWARMCARE_ROW_PARAMETERS
+#undef SWARMCARE_ROW_ARGUMENTS
+
+// Per kernel set (DepthSectorProcessor::Kernels), per number of visible cones.
+#define SWARMCARE_ROW_TABLE(Kernel) {Kernel<0>, Kernel<1>, Kernel<2>, Kernel<3>, Kernel<4>}
+constexpr ClassifyRowFunction kClassifyRow[3][kProximitySectors + 1] = {
+    SWARMCARE_ROW_TABLE(ClassifyRowBaseline),
+#if defined(__x86_64__)
+    SWARMCARE_ROW_TABLE(ClassifyRowAvx2),
+    SWARMCARE_ROW_TABLE(ClassifyRowAvx512),
+#else
+    SWARMCARE_ROW_TABLE(ClassifyRowBaseline),
+    SWARMCARE_ROW_TABLE(ClassifyRowBaseline),
+#endif
+};
+#undef SWARMCARE_ROW_TABLE
+
+#if defined(__x86_64__)
+// Gathers a grid row 8 columns at a time for a stride of 8 pixels (the default grid of a 640-wide
+// frame; AVX-512 BW): the 64 pixels from u − 1 on, in the row and in the rows above and below,
+// hold 8 grid pixels and their neighbours, and one two-source permute picks them out. Returns
+// how many leading columns it gathered; the caller gathers the rest (whose 64 pixels would run
+// past the end of the row) pixel by pixel.
+__attribute__((target("avx2,avx512f,avx512dq,avx512vl,avx512bw"))) int GatherStride8Avx512(
+    const std::uint16_t* row, int width, int first_u, int cols, std::uint16_t* depth_row,
+    std::uint16_t* left_row, std::uint16_t* right_row, std::uint16_t* up_row, std::uint16_t* down_row) {
+  // Grid pixel i of the 64 lies at 8i + 1; a permute puts the 8 wanted pixels into lanes 0–7.
+  alignas(64) static constexpr std::uint16_t kLeft[32] = {0, 8, 16, 24, 32, 40, 48, 56};
+  alignas(64) static constexpr std::uint16_t kCentre[32] = {1, 9, 17, 25, 33, 41, 49, 57};
+  alignas(64) static constexpr std::uint16_t kRight[32] = {2, 10, 18, 26, 34, 42, 50, 58};
+  const __m512i left = _mm512_load_si512(kLeft), centre = _mm512_load_si512(kCentre),
+                right = _mm512_load_si512(kRight);
+  int c = 0;
+  for (; c + 8 <= cols; c += 8) {
+    const int start = first_u + 8 * c - 1;
+    if (start + 64 > width) break;
+    const std::uint16_t* p = row + start;
+    const __m512i here_a = _mm512_loadu_si512(p), here_b = _mm512_loadu_si512(p + 32);
+    const __m512i up_a = _mm512_loadu_si512(p - width), up_b = _mm512_loadu_si512(p - width + 32);
+    const __m512i down_a = _mm512_loadu_si512(p + width), down_b = _mm512_loadu_si512(p + width + 32);
+    std::uint16_t* const outputs[5] = {left_row + c, depth_row + c, right_row + c, up_row + c, down_row + c};
+    const __m512i picked[5] = {
+        _mm512_permutex2var_epi16(here_a, left, here_b), _mm512_permutex2var_epi16(here_a, centre, here_b),
+        _mm512_permutex2var_epi16(here_a, right, here_b), _mm512_permutex2var_epi16(up_a, centre, up_b),
+        _mm512_permutex2var_epi16(down_a, centre, down_b)};
+    for (int k = 0; k < 5; ++k) _mm512_mask_storeu_epi16(outputs[k], 0xFF, picked[k]);  // lanes 0–7
+  }
+  return c;
+}
+#endif
+
 }  // namespace
 
 DepthSectorProcessor::DepthSectorProcessor(const PerceptionSettings& settings)
@@ -139,12 +224,29 @@ DepthSectorProcessor::DepthSectorProcessor(const PerceptionSettings& settings)
   sector_count_ = kProximitySectors + settings_.fine_sector_count;
   bin_count_ = static_cast<int>(std::ceil(settings_.max_range_m / settings_.range_bin_m)) + 1;
   bins_.assign(static_cast<std::size_t>(sector_count_) * static_cast<std::size_t>(bin_count_),
-               Bin{0, 0.0f, 0.0f, 0.0f});
+               Bin{0.0f, 0.0f, 0.0f, 0.0f});
   sector_valid_.assign(static_cast<std::size_t>(kSectorNone) + 1, 0);
   sector_obstacle_.assign(static_cast<std::size_t>(sector_count_), 0);
   bins_top_.assign(static_cast<std::size_t>(sector_count_), bin_count_ - 1);  // all dirty: clear once
   rate_filters_.assign(static_cast<std::size_t>(sector_count_), ApproachRateFilter(settings_.rate));
   geometry_readings_.assign(static_cast<std::size_t>(sector_count_), SectorReading{});
+  set_kernels(Kernels::kAvx512);
+}
+
+void DepthSectorProcessor::set_kernels(Kernels requested) {
+  kernels_ = Kernels::kBaseline;
+#if defined(__x86_64__)
+  const bool has_avx2 = __builtin_cpu_supports("avx2");
+  const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
+  if (requested == Kernels::kAvx512 && has_avx512) {
+    kernels_ = Kernels::kAvx512;
+  } else if (requested != Kernels::kBaseline && has_avx2) {
+    kernels_ = Kernels::kAvx2;
+  }
+#else
+  (void)requested;
+#endif
 }
 
 int DepthSectorProcessor::StrideFor(int width_px) const {
@@ -271,7 +373,7 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
     int& top = bins_top_[static_cast<std::size_t>(sector)];
     if (top < 0) continue;
     Bin* first = bins_.data() + static_cast<std::ptrdiff_t>(sector) * bin_count_;
-    std::fill(first, first + top + 1, Bin{0, 0.0f, 0.0f, 0.0f});
+    std::fill(first, first + top + 1, Bin{0.0f, 0.0f, 0.0f, 0.0f});
     top = -1;
   }
   std::fill(sector_valid_.begin(), sector_valid_.end(), 0);
@@ -326,16 +428,36 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
   const float* column_term = column_term_.data();
 
   int* bins_top = bins_top_.data();
-  auto add_obstacle = [&](int sector, float range_m, float x_m, float y_m) {
+  // Each stream of additions (one per cone slot, one for the fine sectors; no two share a sector)
+  // keeps its latest bin open in a register and writes it back when a pixel of the stream falls
+  // into another: neighbouring pixels mostly share a bin, and adding to it in memory would wait
+  // for the previous pixel's store every time. The same additions in the same order: the sums are
+  // the same to the bit.
+  struct OpenBin {
+    int index = -1, sector = 0;  // into bins; its sector
+    int added = 0;               // pixels added since it was opened
+    Bin sum{0.0f, 0.0f, 0.0f, 0.0f};
+  };
+  OpenBin open_cone[kProximitySectors], open_fine;
+  auto close = [&](OpenBin& stream) {
+    if (stream.index < 0) return;
+    bins[stream.index] = stream.sum;
+    sector_obstacle[stream.sector] += stream.added;
+  };
+  auto add_obstacle = [&](OpenBin& stream, int sector, float range_m, float x_m, float y_m) {
     const int bin = static_cast<int>(range_m * inv_bin);
     if (bin >= bin_count) return;
-    bins_top[sector] = std::max(bins_top[sector], bin);
-    Bin& b = bins[sector * bin_count + bin];
-    ++b.count;
-    b.sum_range_m += range_m;
-    b.sum_x_m += x_m;
-    b.sum_y_m += y_m;
-    ++sector_obstacle[sector];
+    const int index = sector * bin_count + bin;
+    if (index != stream.index) {
+      close(stream);
+      bins_top[sector] = std::max(bins_top[sector], bin);
+      stream.index = index;
+      stream.sector = sector;
+      stream.added = 0;
+      stream.sum = bins[index];
+    }
+    stream.sum += Bin{1.0f, range_m, x_m, y_m};
+    ++stream.added;
   };
 
   // Flying-pixel tolerance abs + rel·d in raw units. A missing (0) neighbour never agrees: that
@@ -381,35 +503,29 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
     constants.cone_s[k] = cone_s[k];
     constants.cone_tan[k] = cone_tan[k];
   }
+  const ClassifyRowFunction classify_row =
+      kClassifyRow[static_cast<int>(kernels_)][std::min(cone_count, kProximitySectors)];
   RowCounts counts;
   for (int r = 0; r < rows; ++r) {
     const std::uint16_t* row = data + static_cast<std::ptrdiff_t>(grid_rows_v_[static_cast<std::size_t>(r)]) * width;
-    for (int c = 0, u = first_u; c < cols; ++c, u += stride) {
+    const float ray_x = row_ray_[static_cast<std::size_t>(r) * 3 + 0];
+    const float ray_y = row_ray_[static_cast<std::size_t>(r) * 3 + 1];
+    const float ray_z = row_ray_[static_cast<std::size_t>(r) * 3 + 2];
+    const float* horizontal_row = horizontal_scale_.data() + static_cast<std::ptrdiff_t>(r) * cols;
+    int gathered = 0;
+#if defined(__x86_64__)
+    if (stride == 8 && kernels_ == Kernels::kAvx512)
+      gathered = GatherStride8Avx512(row, width, first_u, cols, depth_row, left_row, right_row, up_row, down_row);
+#endif
+    for (int c = gathered, u = first_u + gathered * stride; c < cols; ++c, u += stride) {
       depth_row[c] = row[u];
       left_row[c] = row[u - 1];
       right_row[c] = row[u + 1];
       up_row[c] = row[u - width];
       down_row[c] = row[u + width];
     }
-    const float ray_x = row_ray_[static_cast<std::size_t>(r) * 3 + 0];
-    const float ray_y = row_ray_[static_cast<std::size_t>(r) * 3 + 1];
-    const float ray_z = row_ray_[static_cast<std::size_t>(r) * 3 + 2];
-    const float* horizontal_row = horizontal_scale_.data() + static_cast<std::ptrdiff_t>(r) * cols;
-    switch (cone_count) {
-#define SWARMCARE_CLASSIFY_ROW(n)                                                                  \
-  case n:                                                                                          \
-    ClassifyRow<n>(constants, ray_x, ray_y, ray_z, cols, depth_row, left_row, right_row, up_row,   \
-                   down_row, column_term, horizontal_row, code_row, x_row, y_row, range_row,       \
-                   &counts);                                                                       \
-    break;
-      SWARMCARE_CLASSIFY_ROW(0)
-      SWARMCARE_CLASSIFY_ROW(1)
-      SWARMCARE_CLASSIFY_ROW(2)
-      SWARMCARE_CLASSIFY_ROW(3)
-      default:
-      SWARMCARE_CLASSIFY_ROW(4)
-#undef SWARMCARE_CLASSIFY_ROW
-    }
+    classify_row(constants, ray_x, ray_y, ray_z, cols, depth_row, left_row, right_row, up_row, down_row,
+                 column_term, horizontal_row, code_row, x_row, y_row, range_row, &counts);
     const std::uint8_t* fine_row = fine_sector_of_pixel_.data() + static_cast<std::ptrdiff_t>(r) * cols;
     std::uint8_t* label_row = nullptr;
     if constexpr (kWithLabels) label_row = labels->ptr<std::uint8_t>(r);
@@ -427,13 +543,14 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
       run_count += label >= static_cast<int>(PixelLabel::kFloor);
       if (label != static_cast<int>(PixelLabel::kObstacle)) continue;
       const float x_m = x_row[c], y_m = y_row[c];
-      for (int k = 0; k < cone_count; ++k) {
+      for (int k = 0; k < kProximitySectors; ++k) {  // (a fixed count: unrolled, streams in registers)
+        if (k >= cone_count) break;
         if (((code >> (4 + k)) & 1) == 0) continue;
         const float dx = x_m - cone_x[k], dy = y_m - cone_y[k];
-        add_obstacle(cone_sector[k], std::sqrt(dx * dx + dy * dy), x_m, y_m);
+        add_obstacle(open_cone[k], cone_sector[k], std::sqrt(dx * dx + dy * dy), x_m, y_m);
       }
       if (fine != kSectorNone) {
-        add_obstacle(fine, range_row[c], x_m, y_m);
+        add_obstacle(open_fine, fine, range_row[c], x_m, y_m);
         if constexpr (!kTrackColumns) continue;
         // The column's kColumnRank-th nearest point stands for it: a speckle pixel or two cannot
         // (as the sector's own range needs min_obstacle_pixels).
@@ -447,6 +564,8 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
     }
     sector_valid[run_sector] += run_count;
   }
+  for (OpenBin& stream : open_cone) close(stream);
+  close(open_fine);
   const int cone_valid[kProximitySectors] = {counts.cone0, counts.cone1, counts.cone2, counts.cone3};
   for (int k = 0; k < cone_count; ++k) sector_valid[cone_sector[k]] += cone_valid[k];
   const int valid = counts.valid, kept = counts.kept, floor = counts.floor, above = counts.above,
@@ -484,7 +603,7 @@ void DepthSectorProcessor::Evaluate(int sector, double stamp_s, const EgoMotion&
   std::uint32_t cumulative = 0;
   int first_bin = -1;
   for (int b = 0; b < bin_count_; ++b) {
-    cumulative += bins[b].count;
+    cumulative += static_cast<std::uint32_t>(bins[b][0]);
     if (cumulative >= k) {
       first_bin = b;
       break;
@@ -505,10 +624,10 @@ void DepthSectorProcessor::Evaluate(int sector, double stamp_s, const EgoMotion&
   const int last_bin = std::min(bin_count_ - 1, static_cast<int>(end_m / bin_m));
   double count = 0.0, sum_range = 0.0, sum_x = 0.0, sum_y = 0.0;
   for (int b = first_bin; b <= last_bin; ++b) {
-    count += bins[b].count;
-    sum_range += bins[b].sum_range_m;
-    sum_x += bins[b].sum_x_m;
-    sum_y += bins[b].sum_y_m;
+    count += bins[b][0];
+    sum_range += bins[b][1];
+    sum_x += bins[b][2];
+    sum_y += bins[b][3];
   }
   reading->status = SectorStatus::kObstacle;
   reading->range_m = sum_range / count;

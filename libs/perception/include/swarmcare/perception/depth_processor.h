@@ -58,14 +58,19 @@ class DepthSectorProcessor {
   // Grid stride used for a frame of this width.
   int StrideFor(int width_px) const;
 
+  // Instruction set of the per-pixel classification: SSE2, AVX2, or AVX-512 (F, DQ, VL, BW).
+  // Default: the widest the CPU has; a set it lacks falls back to the next narrower one. Results
+  // are the same to the bit with every set (tests switch between them to check that).
+  enum class Kernels : std::uint8_t { kBaseline, kAvx2, kAvx512 };
+  void set_kernels(Kernels requested);
+  Kernels kernels() const { return kernels_; }
+
  private:
   struct Geometry;
-  struct Bin {
-    std::uint32_t count;
-    float sum_range_m;
-    float sum_x_m;
-    float sum_y_m;
-  };
+  // One range bin of a sector: {pixel count, Σ range, Σ x, Σ y} [m]. A GCC vector of four floats,
+  // so that a pixel adds to it in one vector addition; the count is exact in a float (a frame's
+  // grid has far fewer than 2^24 pixels).
+  using Bin = float __attribute__((vector_size(16)));
   static constexpr int kSectorNone = 255;
   // A fine-sector obstacle point of one grid column (robot frame; range from the camera).
   struct ColumnPoint {
@@ -86,6 +91,7 @@ class DepthSectorProcessor {
   void RejectFrame(FrameError error, double stamp_s, PerceptionResult* result);
 
   PerceptionSettings settings_;
+  Kernels kernels_ = Kernels::kBaseline;
   bool has_stamp_ = false;
   double last_stamp_s_ = 0.0;
 
