@@ -366,9 +366,8 @@ TEST(PerceptionOnRenderedScenes, EveryKernelSetGivesTheSameAnswersToTheBit) {
       for (const bool against_previous : {false, true}) {
         PerceptionSettings settings;
         settings.fine_rate_against_previous_frame = against_previous;
-        DepthSectorProcessor baseline(settings), wide(settings);
-        baseline.set_kernels(Kernels::kBaseline);
-        wide.set_kernels(wider);
+        test::BaselineAndWide processors(settings, wider);
+        DepthSectorProcessor &baseline = processors.baseline, &wide = processors.wide;
         world::DepthRenderer renderer(model, 7);
         std::mt19937_64 rng(20261215);
         std::uniform_real_distribution<double> unit(0.0, 1.0);

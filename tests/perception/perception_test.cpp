@@ -691,9 +691,8 @@ TEST(DepthSectorProcessor, EveryKernelSetGivesTheSameAnswersToTheBit) {
     for (const bool against_previous : {false, true}) {
       PerceptionSettings settings;
       settings.fine_rate_against_previous_frame = against_previous;
-      DepthSectorProcessor baseline(settings), wide(settings);
-      baseline.set_kernels(Kernels::kBaseline);
-      wide.set_kernels(wider);
+      test::BaselineAndWide processors(settings, wider);
+      DepthSectorProcessor &baseline = processors.baseline, &wide = processors.wide;
       for (std::size_t i = 0; i < inputs.size(); ++i) {
         DepthFrame frame = inputs[i].frame;
         frame.stamp_s = static_cast<double>(i) / 30.0;

@@ -65,6 +65,16 @@ inline ::testing::AssertionResult SameAnswers(const PerceptionResult& a, const P
   return ::testing::AssertionSuccess();
 }
 
+// Two processors with the same settings, one on the baseline kernels and one on `wider`.
+struct BaselineAndWide {
+  BaselineAndWide(const perception::PerceptionSettings& settings, DepthSectorProcessor::Kernels wider)
+      : baseline(settings), wide(settings) {
+    baseline.set_kernels(DepthSectorProcessor::Kernels::kBaseline);
+    wide.set_kernels(wider);
+  }
+  DepthSectorProcessor baseline, wide;
+};
+
 // The kernel sets wider than the baseline that this CPU has (printing the ones it lacks).
 inline std::vector<DepthSectorProcessor::Kernels> WiderKernelSetsHere() {
   using Kernels = DepthSectorProcessor::Kernels;

@@ -234,18 +234,11 @@ DepthSectorProcessor::DepthSectorProcessor(const PerceptionSettings& settings)
 }
 
 void DepthSectorProcessor::set_kernels(Kernels requested) {
-  kernels_ = Kernels::kBaseline;
 #if defined(__x86_64__)
-  const bool has_avx2 = __builtin_cpu_supports("avx2");
-  const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-                          __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw");
-  if (requested == Kernels::kAvx512 && has_avx512) {
-    kernels_ = Kernels::kAvx512;
-  } else if (requested != Kernels::kBaseline && has_avx2) {
-    kernels_ = Kernels::kAvx2;
-  }
+  kernels_ = AvailableKernels(requested);
 #else
   (void)requested;
+  kernels_ = Kernels::kBaseline;
 #endif
 }
 

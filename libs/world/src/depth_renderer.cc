@@ -791,18 +791,11 @@ DepthRenderer::DepthRenderer(const KinectModel& model, std::uint64_t seed)
 }
 
 void DepthRenderer::set_kernels(Kernels requested) {
-  kernels_ = Kernels::kBaseline;
 #if defined(SWARMCARE_WORLD_AVX2)
-  const bool has_avx2 = __builtin_cpu_supports("avx2");
-  const bool has_avx512 = has_avx2 && __builtin_cpu_supports("avx512f") &&
-                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl");
-  if (requested == Kernels::kAvx512 && has_avx512) {
-    kernels_ = Kernels::kAvx512;
-  } else if (requested != Kernels::kBaseline && has_avx2) {
-    kernels_ = Kernels::kAvx2;
-  }
+  kernels_ = AvailableKernels(requested);
 #else
   (void)requested;
+  kernels_ = Kernels::kBaseline;
 #endif
 }
 

@@ -28,6 +28,7 @@
 
 #include <opencv2/core/mat.hpp>
 
+#include "swarmcare/common/simd.h"
 #include "swarmcare/common/types.h"
 #include "swarmcare/perception/rate_filter.h"
 #include "swarmcare/perception/settings.h"
@@ -58,10 +59,10 @@ class DepthSectorProcessor {
   // Grid stride used for a frame of this width.
   int StrideFor(int width_px) const;
 
-  // Instruction set of the per-pixel classification: SSE2, AVX2, or AVX-512 (F, DQ, VL, BW).
-  // Default: the widest the CPU has; a set it lacks falls back to the next narrower one. Results
-  // are the same to the bit with every set (tests switch between them to check that).
-  enum class Kernels : std::uint8_t { kBaseline, kAvx2, kAvx512 };
+  // Instruction set of the per-pixel classification: SSE2, AVX2, or AVX-512. Default: the widest
+  // the CPU has; a set it lacks falls back to the next narrower one. Results are the same to the
+  // bit with every set (tests switch between them to check that).
+  using Kernels = SimdKernels;
   void set_kernels(Kernels requested);
   Kernels kernels() const { return kernels_; }
 

@@ -41,6 +41,7 @@
 #include <random>
 #include <vector>
 
+#include "swarmcare/common/simd.h"
 #include "swarmcare/common/types.h"
 #include "swarmcare/world/scene.h"
 
@@ -118,11 +119,11 @@ class DepthRenderer {
   void RenderNoiseless(const Scene& scene, const Pose2D& robot_pose, const CameraMount& mount,
                        double stamp_s, DepthFrame* out);
 
-  // Instruction set of the inner loops: SSE2/scalar, AVX2, or AVX-512 (F, DQ, VL) for the
-  // cylinders and the row pass. Default: the widest the CPU has; a set it lacks falls back to the
-  // next narrower one. Frames are byte-identical with every set (the same IEEE operations per
-  // pixel, no FMA); tests switch between them to check that.
-  enum class Kernels : std::uint8_t { kBaseline, kAvx2, kAvx512 };
+  // Instruction set of the inner loops: SSE2/scalar, AVX2, or AVX-512 for the cylinders and the
+  // row pass. Default: the widest the CPU has; a set it lacks falls back to the next narrower one.
+  // Frames are byte-identical with every set (the same IEEE operations per pixel, no FMA); tests
+  // switch between them to check that.
+  using Kernels = SimdKernels;
   void set_kernels(Kernels requested);
   Kernels kernels() const { return kernels_; }
 
