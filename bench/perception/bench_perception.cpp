@@ -29,7 +29,7 @@ DepthFrame RealFrame() {
   return loaded.frame;
 }
 
-DepthFrame RoomFrame() {
+DepthFrame RoomFrame(int width = 640, int height = 480) {
   swarmcare::test::AnalyticScene scene;
   scene.boxes.push_back({2.2, 2.4, -3.0, 3.0, 0.0, 2.5});     // wall
   scene.boxes.push_back({1.5, 2.1, -0.6, 0.6, 0.70, 0.75});   // table top
@@ -37,6 +37,8 @@ DepthFrame RoomFrame() {
   swarmcare::test::AnalyticCamera camera;
   camera.noise_at_1m_m = 0.0015;
   camera.dropout_probability = 0.01;
+  camera.width = width;
+  camera.height = height;
   return swarmcare::test::RenderAnalytic(scene, camera, kMount, 0.0, 3);
 }
 
@@ -134,6 +136,11 @@ BENCHMARK(BM_PerceptionRealFrame)->Unit(benchmark::kMicrosecond);
 
 void BM_PerceptionRoomFrame(benchmark::State& state) { RunPerception(state, RoomFrame(), perception::PerceptionSettings{}.processing_width_px); }
 BENCHMARK(BM_PerceptionRoomFrame)->Unit(benchmark::kMicrosecond);
+
+// The same room at 320×240 (the perception services of bench_scale; the same 80×60 grid, stride 4),
+// against a copy of its own 154 KB frame.
+void BM_PerceptionRoomFrameQvga(benchmark::State& state) { RunPerception(state, RoomFrame(320, 240), perception::PerceptionSettings{}.processing_width_px); }
+BENCHMARK(BM_PerceptionRoomFrameQvga)->Unit(benchmark::kMicrosecond);
 
 // Finer grids, for the record (the default is 80 columns); their min pixel counts stay at the
 // defaults, so only the time is meaningful.

@@ -181,23 +181,34 @@ constexpr ClassifyRowFunction kClassifyRow[3][kProximitySectors + 1] = {
 #undef SWARMCARE_ROW_TABLE
 
 #if defined(__x86_64__)
-// Gathers a grid row 8 columns at a time for a stride of 8 pixels (the default grid of a 640-wide
-// frame; AVX-512 BW): the 64 pixels from u − 1 on, in the row and in the rows above and below,
-// hold 8 grid pixels and their neighbours, and one two-source permute picks them out. Returns
-// how many leading columns it gathered; the caller gathers the rest (whose 64 pixels would run
-// past the end of the row) pixel by pixel.
-__attribute__((target("avx2,avx512f,avx512dq,avx512vl,avx512bw"))) int GatherStride8Avx512(
+// Gathers a grid row for a stride of 4 or 8 pixels (the default grid of a 320- or 640-wide frame;
+// AVX-512 BW), 64 / stride columns at a time: the 64 pixels from u − 1 on, in the row and in the
+// rows above and below, hold them and their neighbours, and one two-source permute per output
+// picks them out. Returns how many leading columns it gathered; the caller gathers the rest
+// (whose 64 pixels would run past the end of the row) pixel by pixel.
+template <int kStride>
+__attribute__((target("avx2,avx512f,avx512dq,avx512vl,avx512bw"))) int GatherRowAvx512(
     const std::uint16_t* row, int width, int first_u, int cols, std::uint16_t* depth_row,
     std::uint16_t* left_row, std::uint16_t* right_row, std::uint16_t* up_row, std::uint16_t* down_row) {
-  // Grid pixel i of the 64 lies at 8i + 1; a permute puts the 8 wanted pixels into lanes 0–7.
-  alignas(64) static constexpr std::uint16_t kLeft[32] = {0, 8, 16, 24, 32, 40, 48, 56};
-  alignas(64) static constexpr std::uint16_t kCentre[32] = {1, 9, 17, 25, 33, 41, 49, 57};
-  alignas(64) static constexpr std::uint16_t kRight[32] = {2, 10, 18, 26, 34, 42, 50, 58};
-  const __m512i left = _mm512_load_si512(kLeft), centre = _mm512_load_si512(kCentre),
-                right = _mm512_load_si512(kRight);
+  static_assert(kStride == 4 || kStride == 8, "64 pixels hold 16 or 8 grid columns");
+  constexpr int kColumns = 64 / kStride;
+  // Grid column i of the 64 pixels lies at kStride·i + 1; lane i of a permute picks it (or its
+  // left or right neighbour).
+  struct Lanes {
+    alignas(64) std::uint16_t of[3][32];  // left neighbour, pixel, right neighbour
+  };
+  static constexpr Lanes kLanes = [] {
+    Lanes lanes{};
+    for (int i = 0; i < kColumns; ++i)
+      for (int k = 0; k < 3; ++k) lanes.of[k][i] = static_cast<std::uint16_t>(kStride * i + k);
+    return lanes;
+  }();
+  const __m512i left = _mm512_load_si512(kLanes.of[0]), centre = _mm512_load_si512(kLanes.of[1]),
+                right = _mm512_load_si512(kLanes.of[2]);
+  constexpr __mmask32 kFirstColumns = (__mmask32{1} << kColumns) - 1;
   int c = 0;
-  for (; c + 8 <= cols; c += 8) {
-    const int start = first_u + 8 * c - 1;
+  for (; c + kColumns <= cols; c += kColumns) {
+    const int start = first_u + kStride * c - 1;
     if (start + 64 > width) break;
     const std::uint16_t* p = row + start;
     const __m512i here_a = _mm512_loadu_si512(p), here_b = _mm512_loadu_si512(p + 32);
@@ -208,7 +219,7 @@ __attribute__((target("avx2,avx512f,avx512dq,avx512vl,avx512bw"))) int GatherStr
         _mm512_permutex2var_epi16(here_a, left, here_b), _mm512_permutex2var_epi16(here_a, centre, here_b),
         _mm512_permutex2var_epi16(here_a, right, here_b), _mm512_permutex2var_epi16(up_a, centre, up_b),
         _mm512_permutex2var_epi16(down_a, centre, down_b)};
-    for (int k = 0; k < 5; ++k) _mm512_mask_storeu_epi16(outputs[k], 0xFF, picked[k]);  // lanes 0–7
+    for (int k = 0; k < 5; ++k) _mm512_mask_storeu_epi16(outputs[k], kFirstColumns, picked[k]);
   }
   return c;
 }
@@ -507,8 +518,10 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
     const float* horizontal_row = horizontal_scale_.data() + static_cast<std::ptrdiff_t>(r) * cols;
     int gathered = 0;
 #if defined(__x86_64__)
-    if (stride == 8 && kernels_ == Kernels::kAvx512)
-      gathered = GatherStride8Avx512(row, width, first_u, cols, depth_row, left_row, right_row, up_row, down_row);
+    if (kernels_ == Kernels::kAvx512 && stride == 8)
+      gathered = GatherRowAvx512<8>(row, width, first_u, cols, depth_row, left_row, right_row, up_row, down_row);
+    else if (kernels_ == Kernels::kAvx512 && stride == 4)
+      gathered = GatherRowAvx512<4>(row, width, first_u, cols, depth_row, left_row, right_row, up_row, down_row);
 #endif
     for (int c = gathered, u = first_u + gathered * stride; c < cols; ++c, u += stride) {
       depth_row[c] = row[u];
