@@ -244,14 +244,7 @@ DepthSectorProcessor::DepthSectorProcessor(const PerceptionSettings& settings)
   set_kernels(Kernels::kAvx512);
 }
 
-void DepthSectorProcessor::set_kernels(Kernels requested) {
-#if defined(__x86_64__)
-  kernels_ = AvailableKernels(requested);
-#else
-  (void)requested;
-  kernels_ = Kernels::kBaseline;
-#endif
-}
+void DepthSectorProcessor::set_kernels(Kernels requested) { kernels_ = AvailableKernels(requested); }
 
 int DepthSectorProcessor::StrideFor(int width_px) const {
   return std::max(1, width_px / settings_.processing_width_px);

@@ -790,14 +790,7 @@ DepthRenderer::DepthRenderer(const KinectModel& model, std::uint64_t seed)
   set_kernels(Kernels::kAvx512);
 }
 
-void DepthRenderer::set_kernels(Kernels requested) {
-#if defined(SWARMCARE_WORLD_AVX2)
-  kernels_ = AvailableKernels(requested);
-#else
-  (void)requested;
-  kernels_ = Kernels::kBaseline;
-#endif
-}
+void DepthRenderer::set_kernels(Kernels requested) { kernels_ = AvailableKernels(requested); }
 
 void DepthRenderer::Render(const Scene& scene, const Pose2D& robot_pose, const CameraMount& mount,
                            double stamp_s, DepthFrame* out) {

@@ -13,7 +13,9 @@ enum class SimdKernels : std::uint8_t {
   kAvx512,  // F, DQ, VL and BW
 };
 
-// The widest set this CPU has that is no wider than `requested`.
+// The widest set this CPU has that is no wider than `requested` (the baseline on every CPU but an
+// x86-64, and with compilers other than GCC and Clang, whose per-function target attributes the
+// wide loops are built with).
 inline SimdKernels AvailableKernels(SimdKernels requested) {
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
   const bool has_avx2 = __builtin_cpu_supports("avx2");
