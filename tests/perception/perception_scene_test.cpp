@@ -358,41 +358,33 @@ TEST(PerceptionOnRenderedScenes, APersonWalkingInReadsHerSpeedAgainstThePrevious
 // viewpoints (people, robots, tables, walls; 640×480 and 320×240), as a sequence so that the rates
 // are compared too, with and without the fine sectors' comparison with the previous frame.
 TEST(PerceptionOnRenderedScenes, EveryKernelSetGivesTheSameAnswersToTheBit) {
-  using Kernels = DepthSectorProcessor::Kernels;
   world::SetupHSnapshot h = world::BuildSetupHSnapshot();
   int compared = 0;
   for (const world::KinectModel& model : {world::KinectModel{}, world::KinectQvgaModel()}) {
-    for (const Kernels wider : test::WiderKernelSetsHere()) {
-      for (const bool against_previous : {false, true}) {
-        PerceptionSettings settings;
-        settings.fine_rate_against_previous_frame = against_previous;
-        test::BaselineAndWide processors(settings, wider);
-        DepthSectorProcessor &baseline = processors.baseline, &wide = processors.wide;
-        world::DepthRenderer renderer(model, 7);
-        std::mt19937_64 rng(20261215);
-        std::uniform_real_distribution<double> unit(0.0, 1.0);
-        const CameraMount mount = world::PaperKinectMount();
-        for (int i = 0; i < 12; ++i) {
-          // Half the frames a robot driving on from the follower's pose, half random viewpoints.
-          Pose2D pose = h.follower_pose;
-          pose.x_m += 0.02 * i * std::cos(pose.heading_rad);
-          pose.y_m += 0.02 * i * std::sin(pose.heading_rad);
-          pose.heading_rad += 0.03 * i;
-          if (i >= 6) pose = {0.3 + 9.4 * unit(rng), 0.3 + 5.4 * unit(rng), -kPi + 2 * kPi * unit(rng)};
-          DepthFrame frame;
-          renderer.Render(h.scene, pose, mount, i / 30.0, &frame);
-          const EgoMotion ego{0.6, 0.9, true};
-          PerceptionResult a, b;
-          cv::Mat labels_a, labels_b;
-          wide.Process(frame, mount, ego, &a, &labels_a);
-          baseline.Process(frame, mount, ego, &b, &labels_b);
-          EXPECT_TRUE(test::SameAnswers(a, b, labels_a, labels_b))
-              << "kernel set " << static_cast<int>(wider) << ", " << frame.width << " px wide, frame " << i
-              << ", against the previous frame " << against_previous;
-          compared += a.ok();  // (a viewpoint against a wall sees nothing valid)
-        }
+    test::ForEachKernelPair([&](DepthSectorProcessor& baseline, DepthSectorProcessor& wide, const std::string& what) {
+      world::DepthRenderer renderer(model, 7);
+      std::mt19937_64 rng(20261215);
+      std::uniform_real_distribution<double> unit(0.0, 1.0);
+      const CameraMount mount = world::PaperKinectMount();
+      for (int i = 0; i < 12; ++i) {
+        // Half the frames a robot driving on from the follower's pose, half random viewpoints.
+        Pose2D pose = h.follower_pose;
+        pose.x_m += 0.02 * i * std::cos(pose.heading_rad);
+        pose.y_m += 0.02 * i * std::sin(pose.heading_rad);
+        pose.heading_rad += 0.03 * i;
+        if (i >= 6) pose = {0.3 + 9.4 * unit(rng), 0.3 + 5.4 * unit(rng), -kPi + 2 * kPi * unit(rng)};
+        DepthFrame frame;
+        renderer.Render(h.scene, pose, mount, i / 30.0, &frame);
+        const EgoMotion ego{0.6, 0.9, true};
+        PerceptionResult a, b;
+        cv::Mat labels_a, labels_b;
+        wide.Process(frame, mount, ego, &a, &labels_a);
+        baseline.Process(frame, mount, ego, &b, &labels_b);
+        EXPECT_TRUE(test::SameAnswers(a, b, labels_a, labels_b))
+            << what << ", " << frame.width << " px wide, frame " << i;
+        compared += a.ok();  // (a viewpoint against a wall sees nothing valid)
       }
-    }
+    });
   }
   std::printf("%d rendered frames with valid pixels compared with the baseline kernels\n", compared);
   EXPECT_GE(compared, 8 * static_cast<int>(test::WiderKernelSetsHere().size()) * 2 * 2);

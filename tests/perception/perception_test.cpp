@@ -655,7 +655,6 @@ TEST(RealDepth, SequenceStaticSceneHasZeroCompensatedApproachRate) {
 // real frames and the analytic ones, with the labels and the column points of
 // fine_rate_against_previous_frame, over a sequence (so the rates too).
 TEST(DepthSectorProcessor, EveryKernelSetGivesTheSameAnswersToTheBit) {
-  using Kernels = DepthSectorProcessor::Kernels;
   struct Input {
     DepthFrame frame;
     CameraMount mount;
@@ -687,28 +686,20 @@ TEST(DepthSectorProcessor, EveryKernelSetGivesTheSameAnswersToTheBit) {
   inputs.push_back({RenderAnalytic(room, qvga, RobotKinect(), 0.0, 20), RobotKinect(), {0.2, 0.5, true}});
 
   int compared = 0;
-  for (const Kernels wider : test::WiderKernelSetsHere()) {
-    for (const bool against_previous : {false, true}) {
-      PerceptionSettings settings;
-      settings.fine_rate_against_previous_frame = against_previous;
-      test::BaselineAndWide processors(settings, wider);
-      DepthSectorProcessor &baseline = processors.baseline, &wide = processors.wide;
-      for (std::size_t i = 0; i < inputs.size(); ++i) {
-        DepthFrame frame = inputs[i].frame;
-        frame.stamp_s = static_cast<double>(i) / 30.0;
-        PerceptionResult a, b;
-        cv::Mat labels_a, labels_b;
-        const bool with_labels = i % 2 == 0;  // both instances of the per-pixel loop
-        wide.Process(frame, inputs[i].mount, inputs[i].ego, &a, with_labels ? &labels_a : nullptr);
-        baseline.Process(frame, inputs[i].mount, inputs[i].ego, &b, with_labels ? &labels_b : nullptr);
-        ASSERT_TRUE(a.ok()) << i;
-        EXPECT_TRUE(test::SameAnswers(a, b, labels_a, labels_b))
-            << "kernel set " << static_cast<int>(wider) << ", input " << i << ", against the previous frame "
-            << against_previous;
-        ++compared;
-      }
+  test::ForEachKernelPair([&](DepthSectorProcessor& baseline, DepthSectorProcessor& wide, const std::string& what) {
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      DepthFrame frame = inputs[i].frame;
+      frame.stamp_s = static_cast<double>(i) / 30.0;
+      PerceptionResult a, b;
+      cv::Mat labels_a, labels_b;
+      const bool with_labels = i % 2 == 0;  // both instances of the per-pixel loop
+      wide.Process(frame, inputs[i].mount, inputs[i].ego, &a, with_labels ? &labels_a : nullptr);
+      baseline.Process(frame, inputs[i].mount, inputs[i].ego, &b, with_labels ? &labels_b : nullptr);
+      ASSERT_TRUE(a.ok()) << i;
+      EXPECT_TRUE(test::SameAnswers(a, b, labels_a, labels_b)) << what << ", input " << i;
+      ++compared;
     }
-  }
+  });
   std::printf("%d frames compared with the baseline kernels\n", compared);
 }
 

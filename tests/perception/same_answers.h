@@ -67,16 +67,6 @@ inline ::testing::AssertionResult SameAnswers(const PerceptionResult& a, const P
   return ::testing::AssertionSuccess();
 }
 
-// Two processors with the same settings, one on the baseline kernels and one on `wider`.
-struct BaselineAndWide {
-  BaselineAndWide(const perception::PerceptionSettings& settings, DepthSectorProcessor::Kernels wider)
-      : baseline(settings), wide(settings) {
-    baseline.set_kernels(DepthSectorProcessor::Kernels::kBaseline);
-    wide.set_kernels(wider);
-  }
-  DepthSectorProcessor baseline, wide;
-};
-
 // The kernel sets wider than the baseline that this CPU has (printing the ones it lacks).
 inline std::vector<DepthSectorProcessor::Kernels> WiderKernelSetsHere() {
   using Kernels = DepthSectorProcessor::Kernels;
@@ -91,6 +81,25 @@ inline std::vector<DepthSectorProcessor::Kernels> WiderKernelSetsHere() {
     }
   }
   return sets;
+}
+
+// Calls compare(baseline, wide, what) once per wider kernel set this CPU has and per setting of
+// fine_rate_against_previous_frame, each time with a fresh pair of processors (their rate filters
+// and previous frames are state): `baseline` on the baseline kernels, `wide` on the wider set.
+template <typename Compare>
+void ForEachKernelPair(Compare compare) {
+  for (const DepthSectorProcessor::Kernels wider : WiderKernelSetsHere()) {
+    for (const bool against_previous : {false, true}) {
+      perception::PerceptionSettings settings;
+      settings.fine_rate_against_previous_frame = against_previous;
+      DepthSectorProcessor baseline(settings), wide(settings);
+      baseline.set_kernels(DepthSectorProcessor::Kernels::kBaseline);
+      wide.set_kernels(wider);
+      const std::string what = "kernel set " + std::to_string(static_cast<int>(wider)) +
+                               ", against the previous frame " + (against_previous ? "on" : "off");
+      compare(baseline, wide, what);
+    }
+  }
 }
 
 }  // namespace swarmcare::test
