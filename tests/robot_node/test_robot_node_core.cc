@@ -113,6 +113,7 @@ struct Simulator {
       s.eq8_status = {msgs::SectorStatus::kOutsideFieldOfView, msgs::SectorStatus::kClear,
                       msgs::SectorStatus::kClear, msgs::SectorStatus::kOutsideFieldOfView};
       s.max_range_m = 4.5;
+      s.first_sector_start_rad = scan_sector_start_rad;
       s.sector_width_rad = 0.1;
       s.range_m = {scan_range_m};
       s.approach_rate_raw_mps = {scan_rate_mps};
@@ -163,6 +164,7 @@ struct Simulator {
   bool camera_dark = false;       // no valid pixel anywhere
   std::array<double, 4> proximity_range_m{INFINITY, INFINITY, INFINITY, INFINITY};
   double scan_range_m = INFINITY, scan_rate_mps = 0.0;
+  double scan_sector_start_rad = 0.0;  // the one fine sector spans this + [0, 0.1] rad
   std::function<Vec2(std::int64_t)> person = [](std::int64_t t) {
     return Vec2{2.0 + 0.5 * static_cast<double>(t) * 1e-9, 1.0};
   };
@@ -249,6 +251,52 @@ TEST(RobotNode, StopsWhileAPasserByApproachesInsideTheAllowedDistance) {
   ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1061, 1300));
   EXPECT_NE(node.status().mode, msgs::RobotMode::kStopped);
   EXPECT_GT(sim.Speed(), 0.2);
+}
+
+// A passer-by's allowed distance is its own setting (moving_obstacle_distance_m), not the
+// rehabilitee's: the scenarios' reaction criterion counts a passer-by within 0.5 m of the body
+// edge (scenario.proto passer_by_allowed_distance_m). One moving in 0.45 m from the edge stops the
+// robot when the setting is 0.5 m, and not when it is 0.35 m (the rehabilitee's).
+TEST(RobotNode, APasserByStopsTheRobotAtItsOwnAllowedDistanceNotTheRehabilitees) {
+  auto speed_after_passer_by_at = [](double distance_setting_m) {
+    transport::InProcessBus bus;
+    NodeSettings s = Settings();
+    s.moving_obstacle_distance_m = distance_setting_m;
+    Simulator sim(bus, s, {0.0, 1.0, 0.0});
+    RobotNodeCore node(bus, s);
+    RunTicks(sim, node, 1, 1000);
+    EXPECT_GT(sim.Speed(), 0.3);
+    // From the camera on the centre line: 0.45 m from the body edge, 0.75 rad to the left (not
+    // on the rehabilitee, who walks ahead: what lies on her counts at her own distance).
+    sim.scan_range_m = 0.65;
+    sim.scan_rate_mps = -1.0;
+    sim.scan_sector_start_rad = 0.7;
+    RunTicks(sim, node, 1001, 1060);
+    return std::pair{std::abs(sim.Speed()), node.status().stop_reason};
+  };
+  const auto [speed_at_05, reason_at_05] = speed_after_passer_by_at(0.5);
+  EXPECT_LT(speed_at_05, 0.01);
+  EXPECT_EQ(reason_at_05, msgs::StopReason::kPersonTooClose);
+  const auto [speed_at_035, reason_at_035] = speed_after_passer_by_at(0.35);
+  EXPECT_GT(speed_at_035, 0.3);
+  EXPECT_EQ(reason_at_035, msgs::StopReason::kNone);
+}
+
+TEST(RobotNode, ThePasserByDistanceIsConfiguredAndCheckedAtStartUp) {
+  config::RobotNodeConfig node;
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER", "node.pbtxt", &node);
+  const config::RobotConfig robot = config::LoadRobotConfig(config::DefaultRobotConfigPath());
+  // The schema's default is the settings' default, and the same as the scenarios' criterion.
+  EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").moving_obstacle_distance_m,
+                   NodeSettings{}.moving_obstacle_distance_m);
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER moving_obstacle_distance_m: 0.4", "node.pbtxt", &node);
+  EXPECT_TRUE(config::CheckFieldRules(node, "node.pbtxt").empty());
+  EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").moving_obstacle_distance_m, 0.4);
+  config::RobotNodeConfig broken;
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER moving_obstacle_distance_m: -0.1", "broken.pbtxt", &broken);
+  const std::vector<std::string> problems = config::CheckFieldRules(broken, "broken.pbtxt");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("moving_obstacle_distance_m"), std::string::npos) << problems[0];
 }
 
 // A front sector the camera cannot see into, its beam without an echo (f_family seed 35: a table
@@ -1182,6 +1230,71 @@ TEST(ObstacleInputs, ASideSensorSeesSomeoneWalkingInButNotAWallAlongside) {
   EXPECT_FALSE(run(0.45, 1.0, 1.5)) << "turning at 1.5 rad/s sweeps up to 0.75 m/s";
 }
 
+
+// A passer-by's band (beyond the rehabilitee's 0.35 m, within 0.5 m of the edge): a side beam
+// counts an approach over its last 0.2 s of echoes, not its instantaneous rate, whose 3 % range
+// noise at 0.45 m reads as approaching every few samples (setup d's low table); inside 0.35 m the
+// beam's own rate still counts.
+TEST(ObstacleInputs, BeyondHerDistanceASideBeamCountsOnlyASustainedApproach) {
+  ObstacleInputs::MovingObstacleTest test;
+  test.distance_m = 0.5;
+  test.known_body_distance_m = 0.35;
+  test.body_radius_m = 0.2;
+  // 50 Hz for `seconds`; the right beam's range starts at range_start_m and closes at approach_mps,
+  // with Gaussian noise of 3 % of range. Counts the steps the test fires.
+  auto fired = [&](double range_start_m, double approach_mps, double seconds, unsigned seed) {
+    ObstacleInputs inputs{fusion::SectorFusionSettings{}};
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    int count = 0;
+    const std::int64_t t0 = 1'000'000'000;
+    const int steps = static_cast<int>(seconds * 50.0);
+    for (int k = 0; k <= steps; ++k) {
+      const std::int64_t t = t0 + k * 20'000'000;
+      const double truth = range_start_m - approach_mps * 0.02 * k;
+      const double range = truth * (1.0 + 0.03 * unit(rng));
+      inputs.OnProximity({3, 1, t, 0, {range, 0.8, 0.8, 0.8}, {true, false, false, false}, 0.8});
+      inputs.OnScan(FineScan(t, {}));
+      inputs.Fuse(t, 0.0, 0.0);
+      count += inputs.MovingObstacleWithin(t, 0.1, test) ? 1 : 0;
+    }
+    return count;
+  };
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    EXPECT_EQ(fired(0.45, 0.0, 60.0, seed), 0) << "a wall 0.45 m beside the standing robot, seed " << seed;
+    EXPECT_GT(fired(0.50, 1.0, 0.12, seed), 0) << "someone closing at 1 m/s from 0.5 m, seed " << seed;
+  }
+  // The beam's instantaneous rate, as the test used it at 0.5 m before the band had its own rule:
+  // the wall would fire.
+  test.known_body_distance_m = 0.5;
+  EXPECT_GT(fired(0.45, 0.0, 60.0, 1), 0);
+}
+
+// What lies on a body the robot tracks (the rehabilitee; a follower's leader) counts only within
+// known_body_distance_m: she has her own rule, and a leader 0.45 m ahead that slows is no passer-by.
+TEST(ObstacleInputs, AReadingOnABodyTheRobotTracksCountsOnlyAtItsOwnDistance) {
+  ObstacleInputs inputs{fusion::SectorFusionSettings{}};
+  const std::int64_t t = 1'000'000'000;
+  ObstacleInputs::MovingObstacleTest test;
+  test.distance_m = 0.5;
+  test.known_body_distance_m = 0.35;
+  test.body_radius_m = 0.2;
+  test.camera_x_m = 0.1;
+  // Sector 5 looks along 0.05 rad; a reading 0.65 m from the camera (0.45 m from the edge).
+  msgs::ObstacleScan scan = FineScan(t, {{5, 0.65}});
+  scan.approach_rate_compensated_mps[5] = -1.0;
+  inputs.OnScan(scan);
+  EXPECT_TRUE(inputs.MovingObstacleWithin(t, 0.1, test)) << "nobody known there: a passer-by";
+  test.known_bodies[0] = ObstacleInputs::MovingObstacleTest::KnownBody{{1.0, 0.0}, 0.45};  // her, 0.75 m ahead
+  EXPECT_FALSE(inputs.MovingObstacleWithin(t, 0.1, test)) << "the reading lies on her";
+  scan.range_m[5] = 0.5;  // 0.3 m from the edge: inside her distance it counts again
+  inputs.OnScan(scan);
+  EXPECT_TRUE(inputs.MovingObstacleWithin(t, 0.1, test));
+  test.known_bodies[0]->centre_m = {0.0, 2.0};  // she is elsewhere
+  scan.range_m[5] = 0.65;
+  inputs.OnScan(scan);
+  EXPECT_TRUE(inputs.MovingObstacleWithin(t, 0.1, test));
+}
 
 // A front sector without a valid pixel while the other front sector has data, and its beam
 // without an echo: something nearer than the camera ranges that the beam misses. The Kinect does

@@ -89,6 +89,7 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   const fusion::FusedRanges fused =
       fusion_.Fuse(static_cast<double>(now_ns) * 1e-9, proximity_, kinect_ ? &*kinect_ : nullptr, ego);
   last_fused_ = fused;
+  RecordSideEchoes();
   FusedObstacles out;
   out.all_valid = true;
   for (std::size_t i = 0; i < 4; ++i) {
@@ -118,6 +119,61 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   return out;
 }
 
+void ObstacleInputs::RecordSideEchoes() {
+  for (std::size_t k = 0; k < 2; ++k) {
+    const fusion::FusedRange& sector = last_fused_[k == 0 ? 0 : 3];
+    std::vector<SideEcho>& echoes = side_echoes_[k];
+    if (!sector.valid || sector.source != fusion::RangeSource::kProximity || !std::isfinite(sector.range_m)) {
+      echoes.clear();  // no echo: a new one starts a new window
+      continue;
+    }
+    if (!echoes.empty() && echoes.back().stamp_s >= sector.stamp_s) continue;  // the same sample again
+    const bool rates = std::isfinite(sector.approach_rate_raw_mps) && std::isfinite(sector.approach_rate_compensated_mps);
+    echoes.push_back({sector.stamp_s, sector.range_m,
+                      rates ? sector.approach_rate_raw_mps - sector.approach_rate_compensated_mps : 0.0});
+    while (echoes.size() > 1 && sector.stamp_s - echoes[1].stamp_s >= kSideWindowS) echoes.erase(echoes.begin());
+  }
+}
+
+double ObstacleInputs::SideWindowRate(std::size_t side) const {
+  const std::vector<SideEcho>& echoes = side_echoes_[side == 0 ? 0 : 1];
+  if (echoes.size() < 2) return std::nan("");
+  const double span_s = echoes.back().stamp_s - echoes.front().stamp_s;
+  if (span_s < kSideMinWindowS) return std::nan("");
+  // The least-squares slope of range over time (negative when closing), less the mean ego part.
+  const double n = static_cast<double>(echoes.size());
+  double mean_t = 0.0, mean_r = 0.0, ego = 0.0;
+  for (const SideEcho& e : echoes) {
+    mean_t += e.stamp_s - echoes.front().stamp_s;
+    mean_r += e.range_m;
+    ego += e.ego_rate_mps;
+  }
+  mean_t /= n;
+  mean_r /= n;
+  double stt = 0.0, str = 0.0;
+  for (const SideEcho& e : echoes) {
+    const double dt = e.stamp_s - echoes.front().stamp_s - mean_t;
+    stt += dt * dt;
+    str += dt * (e.range_m - mean_r);
+  }
+  return str / stt - ego / n;
+}
+
+namespace {
+
+bool OnKnownBody(const ObstacleInputs::MovingObstacleTest& test, Vec2 point) {
+  for (const auto& body : test.known_bodies)
+    if (body && Norm(point - body->centre_m) <= body->radius_m) return true;
+  return false;
+}
+
+// Where a reading `range_m` along a beam from `origin` at `bearing_rad` lies (robot frame).
+Vec2 PointAlong(Vec2 origin, double bearing_rad, double range_m) {
+  return origin + range_m * Vec2{std::cos(bearing_rad), std::sin(bearing_rad)};
+}
+
+}  // namespace
+
 bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
                                           const MovingObstacleTest& test) const {
   // What only the side sensors see (sectors 0 and 3, outside the camera's view): someone walking in
@@ -131,22 +187,41 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
         !std::isfinite(sector.approach_rate_compensated_mps) || sector.range_m >= test.distance_m)
       continue;
     const double sweep = std::abs(test.yaw_rate_radps) * (sector.range_m + test.body_radius_m);
-    if (sector.approach_rate_compensated_mps < -(2.0 * test.speed_mps + sweep)) return true;
+    const double threshold = -(2.0 * test.speed_mps + sweep);
+    if (sector.range_m < test.known_body_distance_m) {
+      if (sector.approach_rate_compensated_mps < threshold) return true;
+      continue;
+    }
+    // Beyond the rehabilitee's distance (a passer-by's band): not on a body the robot tracks, and
+    // an approach over the last 0.2 s of echoes. The beam's own rate, a 20 ms low-pass
+    // derivative, keeps σ ≈ 0.6 m/s of its 3 % range noise at 0.45 m and would fire on any wall
+    // or table beside the robot (setup d: the right beam at 0.44-0.47 m read -0.5 to -1.5 m/s
+    // every 50-100 ms along the low table); over 0.2 s σ ≈ 0.1 m/s.
+    const ProximityMount& mount = layout_[i];
+    if (OnKnownBody(test, PointAlong({mount.x_m, mount.y_m}, mount.heading_rad, sector.range_m))) continue;
+    // Turning, the beam sweeps along a surface, and seen obliquely (incidence φ) its range changes
+    // by r·tan φ·ω, beyond the sweep allowed above once φ > 45° (setup d, the follower turning at
+    // 1.2 rad/s: -1.48 m/s at 0.497 m off the low table): twice it covers up to 63°.
+    const double window_rate = SideWindowRate(i);
+    if (std::isfinite(window_rate) && window_rate < threshold - sweep) return true;
   }
   if (!ScanFresh(now_ns, max_age_s)) return false;
-  auto moving_close = [&](msgs::SectorStatus status, double range, double rate, double from_edge) {
+  auto moving_close = [&](msgs::SectorStatus status, double range, double rate, double from_edge, Vec2 point) {
     if (status != msgs::SectorStatus::kObstacle || !std::isfinite(rate) || range - from_edge >= test.distance_m)
       return false;
+    if (range - from_edge >= test.known_body_distance_m && OnKnownBody(test, point)) return false;
     const double own_turning = std::abs(test.yaw_rate_radps) * range;
     return rate < -(test.speed_mps + test.ego_motion_share * own_turning);
   };
-  for (std::size_t i = 1; i <= 2; ++i)  // sensor sectors start at the front corners: ranges from the edge
-    if (moving_close(scan_.eq8_status[i], scan_.eq8_range_m[i],
-                     scan_.eq8_approach_rate_compensated_mps[i], 0.0))
+  for (std::size_t i = 1; i <= 2; ++i) {  // sensor sectors start at the front corners: ranges from the edge
+    const ProximityMount& mount = layout_[i];
+    if (moving_close(scan_.eq8_status[i], scan_.eq8_range_m[i], scan_.eq8_approach_rate_compensated_mps[i], 0.0,
+                     PointAlong({mount.x_m, mount.y_m}, mount.heading_rad, scan_.eq8_range_m[i])))
       return true;
+  }
   for (std::size_t s = 0; s < scan_.range_m.size(); ++s)  // fine sectors start at the camera
-    if (moving_close(scan_.status[s], scan_.range_m[s], scan_.approach_rate_compensated_mps[s],
-                     test.body_radius_m))
+    if (moving_close(scan_.status[s], scan_.range_m[s], scan_.approach_rate_compensated_mps[s], test.body_radius_m,
+                     PointAlong({test.camera_x_m, 0.0}, SectorCentreRad(scan_, s), scan_.range_m[s])))
       return true;
   return false;
 }

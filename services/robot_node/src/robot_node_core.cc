@@ -25,6 +25,9 @@ constexpr std::uint64_t kNoLimit = std::numeric_limits<std::uint64_t>::max();
 constexpr double kMaxFutureS = 0.02;
 // The leader's slot stays this far outside the allowed distance of her (RobotNodeCore::Target).
 constexpr double kSlotMarginFromHerM = 0.1;
+// In a detour the moving-obstacle test counts only this far inside the distance the detour keeps
+// from its boundary (PersonTooClose).
+constexpr double kDetourBoundaryBandM = 0.05;
 // Per encoder sample the wheels may turn at most this much more than kMaxWheelRateRadps allows
 // over the elapsed time (a jump in the cumulative angle would teleport the pose estimate).
 constexpr double kWheelAngleSlackRad = 0.1;
@@ -744,7 +747,29 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelo
   if (last_control_.escape.phase == control::EscapePhase::kTurnAway && std::abs(own.speed_mps) < kOnTheSpotMps)
     return false;
   ObstacleInputs::MovingObstacleTest test;
-  test.distance_m = settings_.allowed_person_distance_m;
+  // A passer-by's allowed distance (robot_node.proto moving_obstacle_distance_m; by default her
+  // 0.35 m, and then the two rules below change nothing).
+  test.distance_m = settings_.moving_obstacle_distance_m;
+  // A detour holds the body wall_distance_m (0.4 m) off the boundary it drives along, and its
+  // beams and sectors keep seeing that boundary there: its noise and its nearest point sliding by
+  // read as approaching, and a beam cannot tell a passer-by from it. With a passer-by's distance
+  // of 0.5 m the test stopped the robot again and again where the detour puts it (setup d: 7.8 s
+  // at the low table, tests/local_minimum), so during a detour only what comes nearer than that
+  // boundary counts.
+  if (last_control_.escape.detouring())
+    test.distance_m = std::min(test.distance_m, settings_.controller.escape.wall_distance_m - kDetourBoundaryBandM);
+  // What lies on a body the robot tracks counts only within the rehabilitee's allowed distance:
+  // she has her own rule above, and a follower keeps 0.6 m behind its leader.
+  const Pose2D me = pose_filter_.estimate().pose;
+  test.known_body_distance_m = std::min(test.distance_m, settings_.allowed_person_distance_m);
+  test.camera_x_m = settings_.kinect_origin_x_m;
+  if (role_ != Role::kUnassigned && Fresh(person_fix_stamp_ns_, now_ns, settings_.max_person_fix_age_s))
+    test.known_bodies[0] = ObstacleInputs::MovingObstacleTest::KnownBody{
+        WorldToRobot(me, person_tracker_.PredictedAt(Seconds(now_ns)).position_m),
+        settings_.person_radius_m + kFollowedMarginM};
+  if (role_ == Role::kFollower && Fresh(leader_stamp_ns_, now_ns, settings_.max_leader_pose_age_s))
+    test.known_bodies[1] = ObstacleInputs::MovingObstacleTest::KnownBody{
+        WorldToRobot(me, {leader_.x_m, leader_.y_m}), settings_.body_radius_m + kFollowedMarginM};
   test.body_radius_m = settings_.body_radius_m;
   test.speed_mps = settings_.moving_obstacle_speed_mps;
   // Turning on the spot to make room, the robot sweeps its view past the rehabilitee standing

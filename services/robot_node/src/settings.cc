@@ -45,6 +45,7 @@ NodeSettings MakeNodeSettings(const config::RobotNodeConfig& n, const config::Ro
   s.person_lookahead_s = n.person_lookahead_s();
   s.person_approach_deceleration_mps2 = n.person_approach_deceleration_mps2();
   s.person_approach_margin_m = n.person_approach_margin_m();
+  s.moving_obstacle_distance_m = n.moving_obstacle_distance_m();
   s.moving_obstacle_speed_mps = n.moving_obstacle_speed_mps();
   s.moving_obstacle_ego_motion_share = n.moving_obstacle_ego_motion_share();
   s.stop_hold_s = n.stop_hold_s();

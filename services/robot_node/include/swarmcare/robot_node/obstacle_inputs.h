@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <numbers>
 #include <optional>
+#include <vector>
 
 #include "swarmcare/fusion/obstacle_memory.h"
 #include "swarmcare/fusion/sector_fusion.h"
@@ -75,6 +76,17 @@ class ObstacleInputs {
     // 0 (the default): the bare threshold.
     double ego_motion_share = 0.0;
     double yaw_rate_radps = 0.0;  // the robot's own turning now
+    // Bodies the robot knows by their own track (robot frame, radius with a margin): the
+    // rehabilitee, and for a follower its leader. A reading whose point lies on one counts only
+    // within known_body_distance_m: each has its own rule (her allowed distance and look-ahead),
+    // and the leader is followed at a gap inside a passer-by's allowed distance.
+    struct KnownBody {
+      Vec2 centre_m;
+      double radius_m = 0.0;
+    };
+    std::array<std::optional<KnownBody>, 2> known_bodies{};
+    double known_body_distance_m = 0.35;
+    double camera_x_m = 0.1;  // the fine sectors' origin ahead of the axle centre (robot frame)
   };
   // Something moving in on the robot within the test's distance: a Kinect sector (the scan no
   // older than max_age_s) that sees an approach on its own faster than the test's speed (plus the
@@ -97,6 +109,19 @@ class ObstacleInputs {
 
  private:
   bool ScanFresh(std::int64_t now_ns, double max_age_s) const;
+  // A side beam's ego-compensated approach over its last kSideWindowS of unbroken echoes (at least
+  // kSideMinWindowS of them): the least-squares slope of its range, less the mean of what the
+  // robot's own motion explains. NaN without such a window. (RecordSideEchoes keeps them, from
+  // Fuse.)
+  double SideWindowRate(std::size_t side) const;
+  void RecordSideEchoes();
+  struct SideEcho {
+    double stamp_s;
+    double range_m;
+    double ego_rate_mps;  // raw − compensated: the approach a fixed point would show
+  };
+  static constexpr double kSideWindowS = 0.2;
+  static constexpr double kSideMinWindowS = 0.1;
 
   fusion::SectorFusion fusion_;
   ProximityLayout layout_;  // the eq-8 sensor mounts (where remembered distances are taken from)
@@ -107,6 +132,7 @@ class ObstacleInputs {
   msgs::ObstacleScan scan_;  // for the fine sectors
   fusion::FusedRanges last_fused_{};  // of the last Fuse()
   std::int64_t scan_stamp_ns_ = -1;
+  std::array<std::vector<SideEcho>, 2> side_echoes_;  // sensors 0 and 3, oldest first
 };
 
 }  // namespace swarmcare::robot_node

@@ -33,11 +33,12 @@ struct NodeSettings {
   double max_person_fix_age_s = 0.35;
   bool require_kinect = true;
 
-  double allowed_person_distance_m = 0.35;  // from the body edge
+  double allowed_person_distance_m = 0.35;  // the rehabilitee's, from the body edge
   double person_lookahead_s = 0.3;          // the gap predicted this far ahead counts too; 0: now only
   double person_approach_deceleration_mps2 = 0.0;  // forward speed towards her; 0: not limited (3.0 measured)
   double person_approach_margin_m = 0.08;          // ... to stop this far outside the allowed distance
   double person_radius_m = 0.25;
+  double moving_obstacle_distance_m = 0.35;  // a passer-by's allowed distance (Figure 6), from the body edge
   double moving_obstacle_speed_mps = 0.25;
   double moving_obstacle_ego_motion_share = 0.0;
   double stop_hold_s = 0.5;
