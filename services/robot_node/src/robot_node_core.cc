@@ -747,8 +747,9 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelo
   if (last_control_.escape.phase == control::EscapePhase::kTurnAway && std::abs(own.speed_mps) < kOnTheSpotMps)
     return false;
   ObstacleInputs::MovingObstacleTest test;
-  // A passer-by's allowed distance (robot_node.proto moving_obstacle_distance_m; by default her
-  // 0.35 m, and then the two rules below change nothing).
+  // A passer-by's allowed distance (robot_node.proto moving_obstacle_distance_m). By default it is
+  // her 0.35 m, and then the rules for the band beyond hers (the two below, and the side beams' in
+  // ObstacleInputs::MovingObstacleWithin) change nothing.
   test.distance_m = settings_.moving_obstacle_distance_m;
   // A detour holds the body wall_distance_m (0.4 m) off the boundary it drives along, and its
   // beams and sectors keep seeing that boundary there: its noise and its nearest point sliding by
@@ -767,9 +768,9 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelo
     test.known_bodies[0] = ObstacleInputs::MovingObstacleTest::KnownBody{
         WorldToRobot(me, person_tracker_.PredictedAt(Seconds(now_ns)).position_m),
         settings_.person_radius_m + kFollowedMarginM};
-  if (role_ == Role::kFollower && Fresh(leader_stamp_ns_, now_ns, settings_.max_leader_pose_age_s))
-    test.known_bodies[1] = ObstacleInputs::MovingObstacleTest::KnownBody{
-        WorldToRobot(me, {leader_.x_m, leader_.y_m}), settings_.body_radius_m + kFollowedMarginM};
+  if (const std::optional<FollowedBody> followed = FollowedBodyAt(now_ns); followed && role_ == Role::kFollower)
+    test.known_bodies[1] =
+        ObstacleInputs::MovingObstacleTest::KnownBody{WorldToRobot(me, followed->centre_m), followed->radius_m};
   test.body_radius_m = settings_.body_radius_m;
   test.speed_mps = settings_.moving_obstacle_speed_mps;
   // Turning on the spot to make room, the robot sweeps its view past the rehabilitee standing
