@@ -187,6 +187,16 @@ void RunTicks(Simulator& sim, RobotNodeCore& node, std::uint64_t first, std::uin
   }
 }
 
+// A leader's node configuration with `field: value` appended breaks exactly one field rule, and
+// the problem names the field.
+void ExpectOneProblemNaming(const std::string& field_and_value) {
+  config::RobotNodeConfig broken;
+  config::ParseText("team_id: 3 robot_id: 1 role: LEADER " + field_and_value, "broken.pbtxt", &broken);
+  const std::vector<std::string> problems = config::CheckFieldRules(broken, "broken.pbtxt");
+  ASSERT_EQ(problems.size(), 1u) << field_and_value;
+  EXPECT_NE(problems[0].find(field_and_value.substr(0, field_and_value.find(':'))), std::string::npos) << problems[0];
+}
+
 TEST(RobotNode, LeaderFollowsTheWalkingPersonAtItsFollowingDistance) {
   transport::InProcessBus bus;
   const NodeSettings s = Settings();
@@ -286,17 +296,13 @@ TEST(RobotNode, ThePasserByDistanceIsConfiguredAndCheckedAtStartUp) {
   config::RobotNodeConfig node;
   config::ParseText("team_id: 3 robot_id: 1 role: LEADER", "node.pbtxt", &node);
   const config::RobotConfig robot = config::LoadRobotConfig(config::DefaultRobotConfigPath());
-  // The schema's default is the settings' default, and the same as the scenarios' criterion.
+  // The schema's default is the settings' default (0.35 m; the scenarios' criterion counts 0.5 m).
   EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").moving_obstacle_distance_m,
                    NodeSettings{}.moving_obstacle_distance_m);
   config::ParseText("team_id: 3 robot_id: 1 role: LEADER moving_obstacle_distance_m: 0.4", "node.pbtxt", &node);
   EXPECT_TRUE(config::CheckFieldRules(node, "node.pbtxt").empty());
   EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").moving_obstacle_distance_m, 0.4);
-  config::RobotNodeConfig broken;
-  config::ParseText("team_id: 3 robot_id: 1 role: LEADER moving_obstacle_distance_m: -0.1", "broken.pbtxt", &broken);
-  const std::vector<std::string> problems = config::CheckFieldRules(broken, "broken.pbtxt");
-  ASSERT_EQ(problems.size(), 1u);
-  EXPECT_NE(problems[0].find("moving_obstacle_distance_m"), std::string::npos) << problems[0];
+  ExpectOneProblemNaming("moving_obstacle_distance_m: -0.1");
 }
 
 // A front sector the camera cannot see into, its beam without an echo (f_family seed 35: a table
@@ -776,11 +782,7 @@ TEST(RobotNode, ThePersonLookAheadIsConfiguredAndCheckedAtStartUp) {
   node.set_person_lookahead_s(0.0);  // the paper's Figure 6: the gap now only
   EXPECT_TRUE(config::CheckFieldRules(node, "node.pbtxt").empty());
   EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").person_lookahead_s, 0.0);
-  config::RobotNodeConfig broken;
-  config::ParseText("team_id: 3 robot_id: 1 role: LEADER person_lookahead_s: 2.5", "broken.pbtxt", &broken);
-  const std::vector<std::string> problems = config::CheckFieldRules(broken, "broken.pbtxt");
-  ASSERT_EQ(problems.size(), 1u);
-  EXPECT_NE(problems[0].find("person_lookahead_s"), std::string::npos) << problems[0];
+  ExpectOneProblemNaming("person_lookahead_s: 2.5");
 }
 
 TEST(RobotNode, TheApproachSpeedLimitIsOffByDefaultConfiguredAndCheckedAtStartUp) {
@@ -797,12 +799,7 @@ TEST(RobotNode, TheApproachSpeedLimitIsOffByDefaultConfiguredAndCheckedAtStartUp
   EXPECT_TRUE(config::CheckFieldRules(node, "node.pbtxt").empty());
   EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").person_approach_deceleration_mps2, 3.0);
   EXPECT_DOUBLE_EQ(MakeNodeSettings(node, robot, "node.pbtxt").person_approach_margin_m, 0.1);
-  config::RobotNodeConfig broken;
-  config::ParseText("team_id: 3 robot_id: 1 role: LEADER person_approach_deceleration_mps2: -1", "broken.pbtxt",
-                    &broken);
-  const std::vector<std::string> problems = config::CheckFieldRules(broken, "broken.pbtxt");
-  ASSERT_EQ(problems.size(), 1u);
-  EXPECT_NE(problems[0].find("person_approach_deceleration_mps2"), std::string::npos) << problems[0];
+  ExpectOneProblemNaming("person_approach_deceleration_mps2: -1");
 }
 
 TEST(RobotNode, TheLocalisationSectionReachesThePoseFilter) {
