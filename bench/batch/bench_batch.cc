@@ -1,10 +1,13 @@
 // Batch-runner speed (issue 6): simulated seconds per wall second of in-process lockstep runs of
 // setup h with full sensing (640x480 Kinect at 33.3 Hz per robot, proximity, RFID, encoders, the
 // perception service and the robot nodes), on one worker thread and on --jobs threads. Target:
-// at least 100x real time aggregated over the machine's two cores. A plain program (not a ctest
+// at least 100x real time aggregated over the machine's two cores. Measured twice in the same run:
+// as `swarmcare batch` runs (each Kinect renders the pixels its perception reads,
+// launcher::InProcessOptions) and with full frames (every pixel rendered, `--full-frames`), which
+// give the same runs to the bit; the ratio of the two is printed. A plain program (not a ctest
 // test): bench/batch/README.md has the figures and how they were measured.
 //
-//   bench_batch [--scenario built-in:h] [--seeds 4] [--duration 20] [--jobs 2]
+//   bench_batch [--scenario built-in:h] [--seeds 4] [--duration 20] [--jobs 2] [--skip-single]
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -25,10 +28,12 @@ struct Measured {
 };
 
 Measured Measure(const swarmcare::cli::ScenarioSource& source, const std::vector<std::uint64_t>& seeds,
-                 unsigned jobs, double duration_s) {
+                 unsigned jobs, double duration_s, bool full_frames) {
+  swarmcare::launcher::InProcessOptions in_process;
+  in_process.render_only_perceived_pixels = !full_frames;
   const auto start = std::chrono::steady_clock::now();
   const std::vector<swarmcare::cli::SeedRun> runs =
-      swarmcare::cli::RunSeeds(source, seeds, jobs, duration_s);
+      swarmcare::cli::RunSeeds(source, seeds, jobs, duration_s, {}, {}, in_process);
   Measured m;
   m.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const auto& r : runs) {
@@ -69,18 +74,24 @@ int main(int argc, char** argv) {
   for (std::uint32_t i = 0; i < seed_count; ++i) seeds.push_back(1 + i);
 
   int failed = 0;
-  if (!skip_single) {
-    const Measured one = Measure(source, seeds, 1, duration_s);
-    failed += one.failed;
-    std::printf("jobs 1: %.1f s simulated in %.2f s wall = %.1fx real time (per core)\n", one.simulated_s,
-                one.wall_s, one.simulated_s / one.wall_s);
+  double aggregate[2] = {0.0, 0.0};  // [full frames, perceived pixels]
+  for (const bool full_frames : {false, true}) {
+    const char* how = full_frames ? "full frames" : "perceived pixels (as swarmcare batch)";
+    if (!skip_single) {
+      const Measured one = Measure(source, seeds, 1, duration_s, full_frames);
+      failed += one.failed;
+      std::printf("%s, jobs 1: %.1f s simulated in %.2f s wall = %.1fx real time (per core)\n", how,
+                  one.simulated_s, one.wall_s, one.simulated_s / one.wall_s);
+    }
+    const Measured all = Measure(source, seeds, jobs, duration_s, full_frames);
+    failed += all.failed;
+    aggregate[full_frames ? 0 : 1] = all.simulated_s / all.wall_s;
+    std::printf("%s, jobs %u: %.1f s simulated in %.2f s wall = %.1fx real time aggregate, %.1fx per worker thread\n",
+                how, jobs, all.simulated_s, all.wall_s, all.simulated_s / all.wall_s,
+                all.simulated_s / all.busy_thread_s);
   }
-  const Measured all = Measure(source, seeds, jobs, duration_s);
-  failed += all.failed;
-  std::printf("jobs %u: %.1f s simulated in %.2f s wall = %.1fx real time aggregate, %.1fx per worker thread\n",
-              jobs, all.simulated_s, all.wall_s, all.simulated_s / all.wall_s,
-              all.simulated_s / all.busy_thread_s);
-  std::printf("target: >= 100x real time aggregate: %s\n",
-              all.simulated_s / all.wall_s >= 100.0 ? "met" : "MISSED");
+  std::printf("perceived pixels / full frames: %.2fx\n", aggregate[1] / aggregate[0]);
+  std::printf("target: >= 100x real time aggregate (as swarmcare batch runs): %s\n",
+              aggregate[1] >= 100.0 ? "met" : "MISSED");
   return failed == 0 ? 0 : 1;
 }

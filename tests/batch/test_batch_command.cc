@@ -106,6 +106,27 @@ TEST(BatchCommand, SummaryIsIdenticalBetweenRunsAndBetweenOneAndTwoJobs) {
   EXPECT_NE(runs[0]["metrics"]["robots"], runs[1]["metrics"]["robots"]);
 }
 
+// Rendering only the pixels the perception reads (the default) changes no run: the same seeds of
+// the busiest family give the same per-run metrics with full frames. 6 s: past the first robot
+// stops and passers-by in view (seed 11, 2 s, already differs from seed 12).
+TEST(BatchCommand, PerceivedPixelsAndFullFramesGiveTheSameRuns) {
+  BatchOptions options;
+  options.scenario = "built-in:h_family";
+  options.seeds = 2;
+  options.first_seed = 11;
+  options.duration_s = 6.0;
+  options.jobs = 2;
+  const BatchOutput perceived = RunCommand(options, "perceived-pixels");
+  options.full_frames = true;
+  const BatchOutput full = RunCommand(options, "full-frames");
+  ASSERT_FALSE(perceived.json.is_null());
+  ASSERT_FALSE(full.json.is_null());
+  ASSERT_EQ(perceived.json["runs"].size(), 2u);
+  for (const auto& r : perceived.json["runs"]) EXPECT_TRUE(r["ok"].get<bool>()) << r.dump();
+  EXPECT_EQ(perceived.json["runs"], full.json["runs"]);
+  EXPECT_EQ(perceived.json["summary"], full.json["summary"]);
+}
+
 TEST(BatchCommand, WorstSeedsComeWithAReplayableScenarioFile) {
   BatchOptions options;
   options.scenario = "built-in:g_family";

@@ -654,6 +654,56 @@ TEST(RealDepth, SequenceStaticSceneHasZeroCompensatedApproachRate) {
 // give the same answers to the bit (lockstep runs are then the same on every machine), on the
 // real frames and the analytic ones, with the labels and the column points of
 // fine_rate_against_previous_frame, over a sequence (so the rates too).
+// The processor reads only its footprint: a frame whose other pixels are garbage gives the same
+// answers to the bit, on the real TUM frame, a real sequence frame and an analytic room, with every
+// kernel set (what lets an in-process run render only those pixels, launcher::InProcessOptions).
+TEST(DepthSectorProcessor, ReadsNoPixelOutsideItsFootprint) {
+  std::vector<std::pair<DepthFrame, CameraMount>> frames;
+  const DepthLoadResult tum = LoadDepthPng(kRealDepthDir + "/tum_fr1_depth.png", kTumIntrinsics, 1.0 / 5000.0, 0.0);
+  ASSERT_TRUE(tum.ok()) << tum.message;
+  frames.push_back({tum.frame, CameraMount{0.0, 0.0, 1.2, 0.0, 0.0}});
+  const DepthLoadResult redwood = LoadDepthPng(SequenceFrame(3), kRedwoodIntrinsics, 0.001, 0.0);
+  ASSERT_TRUE(redwood.ok()) << redwood.message;
+  frames.push_back({redwood.frame, CameraMount{0.0, 0.0, 1.0, 0.0, 0.3}});
+  AnalyticScene scene;
+  scene.boxes.push_back(WallAhead(1.5));
+  frames.push_back({RenderAnalytic(scene, {}, RobotKinect(), 1.0), RobotKinect()});
+  std::mt19937 rng(15);
+  for (const auto& [frame, mount] : frames) {
+    for (const DepthSectorProcessor::Kernels kernels :
+         {DepthSectorProcessor::Kernels::kBaseline, DepthSectorProcessor::Kernels::kAvx2,
+          DepthSectorProcessor::Kernels::kAvx512}) {
+      PerceptionSettings settings;
+      settings.robot_height_m = 1.5;
+      DepthSectorProcessor full(settings), part(settings);
+      full.set_kernels(kernels);
+      part.set_kernels(kernels);
+      const DepthSectorProcessor::GridFootprint footprint = part.FootprintFor(frame.width, frame.height);
+      ASSERT_FALSE(footprint.rows.empty());
+      ASSERT_FALSE(footprint.columns.empty());
+      // About 3/8 of the rows and of the columns at the default grid (every 8th ± 1).
+      EXPECT_LT(footprint.rows.size() * 2, static_cast<std::size_t>(frame.height));
+      DepthFrame garbled = frame;
+      std::vector<std::uint8_t> in_rows(static_cast<std::size_t>(frame.height)), in_cols(static_cast<std::size_t>(frame.width));
+      for (const int v : footprint.rows) in_rows[static_cast<std::size_t>(v)] = 1;
+      for (const int u : footprint.columns) in_cols[static_cast<std::size_t>(u)] = 1;
+      for (int v = 0; v < frame.height; ++v)
+        for (int u = 0; u < frame.width; ++u)
+          if (!in_rows[static_cast<std::size_t>(v)] || !in_cols[static_cast<std::size_t>(u)])
+            garbled.data[static_cast<std::size_t>(v * frame.width + u)] = static_cast<std::uint16_t>(rng());
+      ASSERT_NE(garbled.data, frame.data);
+      const EgoMotion ego{0.2, 0.1, true};
+      for (int k = 0; k < 2; ++k) {  // twice: the rates too
+        DepthFrame a = frame, b = garbled;
+        a.stamp_s = b.stamp_s = 1.0 + 0.033 * k;
+        const PerceptionResult ra = full.Process(a, mount, ego), rb = part.Process(b, mount, ego);
+        ASSERT_TRUE(ra.ok()) << ToString(ra.error);
+        EXPECT_TRUE(test::SameAnswers(ra, rb, cv::Mat(), cv::Mat())) << "kernels " << static_cast<int>(kernels);
+      }
+    }
+  }
+}
+
 TEST(DepthSectorProcessor, EveryKernelSetGivesTheSameAnswersToTheBit) {
   struct Input {
     DepthFrame frame;

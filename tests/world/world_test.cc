@@ -11,6 +11,7 @@
 #include <numbers>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "swarmcare/world/contacts.h"
@@ -337,6 +338,110 @@ TEST(DepthRenderer, WideKernelsRenderTheSameFramesAsTheBaselineKernels) {
       }
     }
   }
+}
+
+// A pixel subset renders its pixels exactly as a full frame does (noise keyed by the pixel), with
+// every kernel set, and 0 everywhere else: random views of the setup-h snapshot, the perception's
+// footprint (rows and columns around every 8th) and random sparse subsets.
+TEST(DepthRenderer, APixelSubsetRendersThosePixelsExactlyAndZeroElsewhere) {
+  using Kernels = DepthRenderer::Kernels;
+  SetupHSnapshot h = BuildSetupHSnapshot();
+  std::mt19937_64 rng(20261215);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const KinectModel& model : {KinectModel{}, KinectQvgaModel()}) {
+    auto random_subset = [&](double share) {
+      DepthRenderer::PixelSubset subset;
+      for (int v = 0; v < model.height; ++v)
+        if (unit(rng) < share) subset.rows.push_back(v);
+      for (int u = 0; u < model.width; ++u)
+        if (unit(rng) < share) subset.columns.push_back(u);
+      if (subset.rows.empty()) subset.rows.push_back(model.height - 1);
+      if (subset.columns.empty()) subset.columns.push_back(0);
+      return subset;
+    };
+    DepthRenderer::PixelSubset grid;  // as perception reads a frame: every 8th (or 4th) ± 1
+    const int stride = model.width / 80;
+    for (int v = stride / 2; v <= model.height - 2; v += stride)
+      for (int k = v - 1; k <= v + 1; ++k) grid.rows.push_back(k);
+    for (int u = stride / 2; u <= model.width - 2; u += stride)
+      for (int k = u - 1; k <= u + 1; ++k) grid.columns.push_back(k);
+    const std::vector<DepthRenderer::PixelSubset> subsets = {grid, random_subset(0.1), random_subset(0.5),
+                                                             random_subset(0.02)};
+    for (const Kernels kernels : {Kernels::kBaseline, Kernels::kAvx2, Kernels::kAvx512}) {
+      DepthRenderer full(model, 9), part(model, 9);
+      full.set_kernels(kernels);
+      part.set_kernels(kernels);
+      if (part.kernels() != kernels) {
+        std::printf("kernel set %d not on this CPU: not compared\n", static_cast<int>(kernels));
+        continue;
+      }
+      for (int i = 0; i < 8; ++i) {
+        Pose2D pose = h.follower_pose;
+        CameraMount mount = PaperKinectMount();
+        if (i > 0) {
+          pose = {0.3 + 9.4 * unit(rng), 0.3 + 5.4 * unit(rng), -kPi + 2 * kPi * unit(rng)};
+          mount.z_m = 0.1 + 1.6 * unit(rng);
+          mount.pitch_down_rad = -0.5 + 1.8 * unit(rng);
+        }
+        const DepthRenderer::PixelSubset& subset = subsets[static_cast<std::size_t>(i) % subsets.size()];
+        part.set_pixel_subset(subset);
+        std::vector<std::uint8_t> in_rows(static_cast<std::size_t>(model.height)), in_cols(static_cast<std::size_t>(model.width));
+        for (const int v : subset.rows) in_rows[static_cast<std::size_t>(v)] = 1;
+        for (const int u : subset.columns) in_cols[static_cast<std::size_t>(u)] = 1;
+        for (const bool noisy : {true, false}) {
+          DepthFrame a, b;
+          b.data.assign(static_cast<std::size_t>(model.width * model.height), 777);  // stale values must go
+          if (noisy) {
+            full.Render(h.scene, pose, mount, 0.0, &a);
+            part.Render(h.scene, pose, mount, 0.0, &b);
+          } else {
+            full.RenderNoiseless(h.scene, pose, mount, 0.0, &a);
+            part.RenderNoiseless(h.scene, pose, mount, 0.0, &b);
+          }
+          int wrong = 0, nonzero_outside = 0, valid_inside = 0;
+          for (int v = 0; v < model.height; ++v)
+            for (int u = 0; u < model.width; ++u) {
+              const std::size_t k = static_cast<std::size_t>(v * model.width + u);
+              if (in_rows[static_cast<std::size_t>(v)] && in_cols[static_cast<std::size_t>(u)]) {
+                wrong += a.data[k] != b.data[k];
+                valid_inside += b.data[k] != 0;
+              } else {
+                nonzero_outside += b.data[k] != 0;
+              }
+            }
+          EXPECT_EQ(wrong, 0) << "set " << static_cast<int>(kernels) << ", view " << i << (noisy ? ", noisy" : "");
+          EXPECT_EQ(nonzero_outside, 0) << "set " << static_cast<int>(kernels) << ", view " << i;
+          if (i == 0) {
+            EXPECT_GT(valid_inside, 100) << "the snapshot view sees something";
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(DepthRenderer, RejectsAPixelSubsetThatDoesNotFitTheImage) {
+  DepthRenderer renderer(KinectModel{}, 1);
+  auto rejects = [&](std::vector<int> rows, std::vector<int> columns, const char* expected) {
+    try {
+      renderer.set_pixel_subset(DepthRenderer::PixelSubset{std::move(rows), std::move(columns)});
+      ADD_FAILURE() << "accepted; expected an error naming " << expected;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  rejects({}, {1}, "no rows");
+  rejects({1}, {}, "no columns");
+  rejects({1, 480}, {1}, "rows");
+  rejects({-1}, {1}, "rows");
+  rejects({1}, {3, 2}, "columns");
+  rejects({1}, {2, 2}, "columns");
+  rejects({1}, {640}, "columns");
+  EXPECT_FALSE(renderer.pixel_subset().has_value()) << "a rejected subset is not kept";
+  renderer.set_pixel_subset(DepthRenderer::PixelSubset{{0, 479}, {0, 639}});
+  EXPECT_TRUE(renderer.pixel_subset().has_value());
+  renderer.set_pixel_subset(std::nullopt);
+  EXPECT_FALSE(renderer.pixel_subset().has_value());
 }
 
 // The busy view really contains every kind of body (so the comparison above means something).

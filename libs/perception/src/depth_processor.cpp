@@ -250,6 +250,29 @@ int DepthSectorProcessor::StrideFor(int width_px) const {
   return std::max(1, width_px / settings_.processing_width_px);
 }
 
+namespace {
+// Every stride-th position from stride/2 (at least 1), keeping one pixel of border for the
+// neighbour test.
+std::vector<int> GridPositions(int stride, int size) {
+  std::vector<int> positions;
+  for (int p = std::max(1, stride / 2); p <= size - 2; p += stride) positions.push_back(p);
+  return positions;
+}
+// The positions and their neighbours on both sides, increasing and without repeats.
+std::vector<int> WithNeighbours(const std::vector<int>& positions) {
+  std::vector<int> out;
+  for (const int p : positions)
+    for (int q = p - 1; q <= p + 1; ++q)
+      if (out.empty() || q > out.back()) out.push_back(q);
+  return out;
+}
+}  // namespace
+
+DepthSectorProcessor::GridFootprint DepthSectorProcessor::FootprintFor(int width_px, int height_px) const {
+  const int stride = StrideFor(width_px);
+  return {WithNeighbours(GridPositions(stride, height_px)), WithNeighbours(GridPositions(stride, width_px))};
+}
+
 void DepthSectorProcessor::Reset() {
   has_stamp_ = false;
   has_previous_columns_ = false;
@@ -270,11 +293,8 @@ void DepthSectorProcessor::RebuildGeometry(const DepthFrame& frame, const Camera
   stride_ = StrideFor(width_);
 
   // Grid: every stride-th pixel, keeping one pixel of border for the neighbour test.
-  const int first = std::max(1, stride_ / 2);
-  grid_cols_u_.clear();
-  for (int u = first; u <= width_ - 2; u += stride_) grid_cols_u_.push_back(u);
-  grid_rows_v_.clear();
-  for (int v = first; v <= height_ - 2; v += stride_) grid_rows_v_.push_back(v);
+  grid_cols_u_ = GridPositions(stride_, width_);
+  grid_rows_v_ = GridPositions(stride_, height_);
 
   // Camera-to-robot rotation columns (optical x right, y down, z forward), yaw then pitch-down.
   const double cy = std::cos(mount.yaw_rad), sy = std::sin(mount.yaw_rad);

@@ -556,7 +556,8 @@ SWARMCARE_TARGET_AVX2 inline __m128i NoisyMillimetresX4(__m256d z, __m256d keep,
 SWARMCARE_TARGET_AVX2 void WriteTileRowsAvx2(const double* tile, int H, int rows4, int W, int u0,
                                              bool noisy, std::uint64_t key,
                                              std::uint32_t drop_threshold, double sigma_coeff,
-                                             const float* gauss, std::uint16_t* data) {
+                                             const float* gauss, const int* image_row_of,
+                                             std::uint16_t* data) {
   static_assert(kTileColumns == 8, "the AVX2 row pass handles 8-column tiles");
   constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
   const __m256d zero = _mm256_setzero_pd();
@@ -580,11 +581,12 @@ SWARMCARE_TARGET_AVX2 void WriteTileRowsAvx2(const double* tile, int H, int rows
       rows[3][half_index] = _mm256_permute2f128_pd(t1, t3, 0x31);
     }
     for (int r = 0; r < 4; ++r) {
-      std::uint16_t* out = data + static_cast<std::size_t>(v + r) * W + u0;
+      const int image_row = image_row_of[v + r];
+      std::uint16_t* out = data + static_cast<std::size_t>(image_row) * W + u0;
       __m256d keep_lo = zero, keep_hi = zero, g_lo = zero, g_hi = zero;
       if (noisy) {
-        // Counter of pixel pair (u0 + 2j, u0 + 2j + 1) of row v + r: (v + r)·W + u0 + 2j + 1.
-        const std::uint64_t counter0 = static_cast<std::uint64_t>(v + r) * W + u0 + 1;
+        // Counter of pixel pair (u0 + 2j, u0 + 2j + 1) of image row y: y·W + u0 + 2j + 1.
+        const std::uint64_t counter0 = static_cast<std::uint64_t>(image_row) * W + u0 + 1;
         const __m256i bits = SplitMix64x4(_mm256_add_epi64(
             _mm256_set1_epi64x(static_cast<long long>(key + counter0 * kGolden)), pair_offsets));
         // As eight 32-bit lanes the hashes are the draws of pixels 0..7 in order (low half first).
@@ -673,7 +675,8 @@ SWARMCARE_TARGET_AVX512 void FillCylinderRowsAvx512(const CylinderRecord& c, dou
 SWARMCARE_TARGET_AVX512 void WriteTileRowsAvx512(const double* tile, int H, int rows8, int W,
                                                  int u0, bool noisy, std::uint64_t key,
                                                  std::uint32_t drop_threshold, double sigma_coeff,
-                                                 const float* gauss, std::uint16_t* data) {
+                                                 const float* gauss, const int* image_row_of,
+                                                 std::uint16_t* data) {
   static_assert(kTileColumns == 8, "the AVX-512 row pass handles 8-column tiles");
   constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
   const __m512d zero = _mm512_setzero_pd(), sigma = _mm512_set1_pd(sigma_coeff);
@@ -710,11 +713,12 @@ SWARMCARE_TARGET_AVX512 void WriteTileRowsAvx512(const double* tile, int H, int 
       rows[row_of[k] + 4] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0xEE);
     }
     for (int r = 0; r < 8; ++r) {
-      std::uint16_t* out = data + static_cast<std::size_t>(v + r) * W + u0;
+      const int image_row = image_row_of[v + r];
+      std::uint16_t* out = data + static_cast<std::size_t>(image_row) * W + u0;
       const __m512d z = rows[r];
       __m512d mm;
       if (noisy) {
-        const std::uint64_t counter0 = static_cast<std::uint64_t>(v + r) * W + u0 + 1;
+        const std::uint64_t counter0 = static_cast<std::uint64_t>(image_row) * W + u0 + 1;
         __m256i bits = _mm256_add_epi64(
             _mm256_set1_epi64x(static_cast<long long>(key + counter0 * kGolden)), pair_offsets);
         bits = _mm256_mullo_epi64(_mm256_xor_si256(bits, _mm256_srli_epi64(bits, 30)), mix1);
@@ -792,6 +796,24 @@ DepthRenderer::DepthRenderer(const KinectModel& model, std::uint64_t seed)
 
 void DepthRenderer::set_kernels(Kernels requested) { kernels_ = AvailableKernels(requested); }
 
+void DepthRenderer::set_pixel_subset(std::optional<PixelSubset> subset) {
+  if (subset) {
+    auto check = [](const std::vector<int>& v, int size, const char* what) {
+      if (v.empty()) throw std::invalid_argument(std::string("DepthRenderer::set_pixel_subset: no ") + what);
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (v[i] < 0 || v[i] >= size || (i > 0 && v[i] <= v[i - 1]))
+          throw std::invalid_argument(std::string("DepthRenderer::set_pixel_subset: ") + what +
+                                      " must be increasing and inside the image (0 to " +
+                                      std::to_string(size - 1) + "); entry " + std::to_string(i) + " is " +
+                                      std::to_string(v[i]));
+      }
+    };
+    check(subset->rows, model_.height, "rows");
+    check(subset->columns, model_.width, "columns");
+  }
+  subset_ = std::move(subset);
+}
+
 void DepthRenderer::Render(const Scene& scene, const Pose2D& robot_pose, const CameraMount& mount,
                            double stamp_s, DepthFrame* out) {
   RenderInternal(scene, robot_pose, mount, stamp_s, true, out);
@@ -819,19 +841,41 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   const double fx = intrinsics_.fx_px, fy = intrinsics_.fy_px;
   const double cx = intrinsics_.cx_px, cy = intrinsics_.cy_px;
 
+  // The rows rendered (every row, or the subset's) and, per image row, the first rendered row at
+  // or after it: a span of image rows [v_lo, v_hi] is the rendered rows
+  // [first(v_lo), first(v_hi + 1) − 1]. Everything per row below is indexed by rendered row.
+  rendered_rows_.clear();
+  if (subset_) {
+    rendered_rows_ = subset_->rows;
+  } else {
+    for (int v = 0; v < H; ++v) rendered_rows_.push_back(v);
+  }
+  const int R = static_cast<int>(rendered_rows_.size());
+  first_rendered_at_or_after_.resize(static_cast<std::size_t>(H) + 1);
+  for (int v = 0, k = 0; v <= H; ++v) {
+    while (k < R && rendered_rows_[k] < v) ++k;
+    first_rendered_at_or_after_[v] = k;
+  }
+  column_rendered_.assign(static_cast<std::size_t>(W), subset_ ? 0 : 1);
+  if (subset_)
+    for (const int u : subset_->columns) column_rendered_[u] = 1;
+  const int* first_at = first_rendered_at_or_after_.data();
+
   // Per-row quantities: the ray's component along the horizontal heading (Df), its vertical
   // component (Dz), and the floor's inverse depth.
-  row_yn_.resize(H);
-  row_df_.resize(H);
-  row_dz_.resize(H);
-  row_floor_inv_depth_.resize(H);
-  column_inv_depth_.resize(H);
-  for (int v = 0; v < H; ++v) {
+  row_yn_.resize(R);
+  row_df_.resize(R);
+  row_dz_.resize(R);
+  row_floor_inv_depth_.resize(R);
+  column_inv_depth_.resize(R);
+  auto row_df_of = [&](int v) { return cp - ((v - cy) / fy) * sp; };
+  for (int k = 0; k < R; ++k) {
+    const int v = rendered_rows_[k];
     const double yn = (v - cy) / fy;
-    row_yn_[v] = yn;
-    row_df_[v] = cp - yn * sp;
-    row_dz_[v] = -sp - yn * cp;
-    row_floor_inv_depth_[v] = (h > 0.0 && row_dz_[v] < 0.0) ? -row_dz_[v] / h : 0.0;
+    row_yn_[k] = yn;
+    row_df_[k] = cp - yn * sp;
+    row_dz_[k] = -sp - yn * cp;
+    row_floor_inv_depth_[k] = (h > 0.0 && row_dz_[k] < 0.0) ? -row_dz_[k] / h : 0.0;
   }
 
   FrameGeometry geo;
@@ -839,13 +883,14 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   geo.fx = fx;
   geo.width = W;
   geo.height = H;
-  geo.df_min = std::min(row_df_.front(), row_df_.back());
-  geo.df_max = std::max(row_df_.front(), row_df_.back());
+  // The frame's geometry (culling bounds) is the whole image's whatever is rendered.
+  const double df_top = row_df_of(0), df_bottom = row_df_of(H - 1);
+  geo.df_min = std::min(df_top, df_bottom);
+  geo.df_max = std::max(df_top, df_bottom);
   geo.azimuth_culling = geo.df_min > 1e-6;
   const double xn_extreme = std::max(std::abs((0 - cx) / fx), std::abs((W - 1 - cx) / fx));
   // Horizontal distance of a point at depth ≤ max range: t·|D_h| ≤ max_range·max|D_h|.
-  const double dh_max = std::hypot(std::max(std::abs(row_df_.front()), std::abs(row_df_.back())),
-                                   xn_extreme);
+  const double dh_max = std::hypot(std::max(std::abs(df_top), std::abs(df_bottom)), xn_extreme);
   geo.max_horizontal_reach_m = model_.max_range_m * dh_max + 1e-9;
 
   faces_.clear();
@@ -865,14 +910,27 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   const double* row_df = row_df_.data();
   const double* row_dz = row_dz_.data();
   const double* row_floor = row_floor_inv_depth_.data();
-  tile_depth_.resize(static_cast<std::size_t>(kTileColumns) * H);
+  const int* image_row_of = rendered_rows_.data();
+  // A column that is not rendered keeps zeros in its tile slot (depth 0 writes 0); a slot is
+  // zeroed once when it changes from rendered to not.
+  tile_depth_.assign(static_cast<std::size_t>(kTileColumns) * R, 0.0);
+  bool slot_dirty[kTileColumns] = {};
   double* tile = tile_depth_.data();
   std::uint16_t* data = out->data.data();
+  if (subset_) {
+    // Rows outside the subset are not written below: they read 0.
+    int next = 0;
+    for (const int v : rendered_rows_) {
+      std::fill(data + static_cast<std::size_t>(next) * W, data + static_cast<std::size_t>(v) * W, std::uint16_t{0});
+      next = v + 1;
+    }
+    std::fill(data + static_cast<std::size_t>(next) * W, data + static_cast<std::size_t>(H) * W, std::uint16_t{0});
+  }
 
   // The floor's depth per row (range-gated): a column's rows that no primitive can reach keep it,
   // so only the rows a primitive may cover need the division. Bit-identical to dividing them.
-  row_floor_depth_.resize(H);
-  DepthFromInverse(row_floor, H, inv_min_range, inv_max_range, row_floor_depth_.data());
+  row_floor_depth_.resize(R);
+  DepthFromInverse(row_floor, R, inv_min_range, inv_max_range, row_floor_depth_.data());
   const double* row_floor_depth = row_floor_depth_.data();
   const bool wide = kernels_ != Kernels::kBaseline;
   const bool widest = kernels_ == Kernels::kAvx512;
@@ -880,118 +938,130 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   (void)widest;
 
   for (int u = 0; u < W; ++u) {
-    const double xn = (u - cx) / fx;
-    // First the row span of every face and cylinder in this column, then the floor only over the
-    // rows [touched_lo, touched_hi] that some span covers (the rest keeps the floor depth below),
-    // then the spans in the same order as before.
-    int touched_lo = H, touched_hi = -1;
-    column_spans_.clear();
-    for (int i = 0; i < static_cast<int>(faces_.size()); ++i) {
-      const FaceRecord& f = faces_[i];
-      if (u < f.column_lo || u > f.column_hi) continue;
-      int v_lo = 0, v_hi = -1;
-      RowInterval(f.bounds, f.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
-      if (v_lo > v_hi) continue;
-      column_spans_.push_back({i, v_lo, v_hi});
-    }
-    const std::size_t face_span_count = column_spans_.size();
-    for (int i = 0; i < static_cast<int>(cylinders_.size()); ++i) {
-      const CylinderRecord& c = cylinders_[i];
-      if (u < c.column_lo || u > c.column_hi) continue;
-      int v_lo = 0, v_hi = H - 1;
-      if (c.bound_count > 0) {
-        RowInterval(c.bounds, c.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
-        if (c.slope_bounded) {
-          // Dz(yn) = −sin θ − yn·cos θ must lie in [slope_lo, slope_hi]·|D_h|, and |D_h| lies in
-          // [dh_lo, dh_hi] along the column; keep the loosest products.
-          const double dh_lo = std::hypot(geo.df_min, xn), dh_hi = std::hypot(geo.df_max, xn);
-          const double dz_min = c.slope_lo * (c.slope_lo < 0.0 ? dh_hi : dh_lo);
-          const double dz_max = c.slope_hi * (c.slope_hi > 0.0 ? dh_hi : dh_lo);
-          // Dz ≥ dz_min ⇔ yn ≤ (−sin θ − dz_min)/cos θ, Dz ≤ dz_max ⇔ yn ≥ (−sin θ − dz_max)/cos θ.
-          const double yn_hi = (-sp - dz_min) / cp, yn_lo = (-sp - dz_max) / cp;
-          v_hi = std::min(v_hi, static_cast<int>(std::floor(std::min(cy + fy * yn_hi, 1e7))));
-          v_lo = std::max(v_lo, static_cast<int>(std::ceil(std::max(cy + fy * yn_lo, -1e7))));
-        }
-        v_lo = std::max(0, v_lo - 1);
-        v_hi = std::min(H - 1, v_hi + 1);
-      }
-      if (v_lo > v_hi) continue;
-      column_spans_.push_back({i, v_lo, v_hi});
-    }
-    for (const detail::RowSpan& span : column_spans_) {
-      touched_lo = std::min(touched_lo, span.v_lo);
-      touched_hi = std::max(touched_hi, span.v_hi);
-    }
-    if (touched_lo <= touched_hi) {
-      std::copy(row_floor + touched_lo, row_floor + touched_hi + 1, buf + touched_lo);
-    }
-    for (std::size_t k = 0; k < face_span_count; ++k) {
-      const detail::RowSpan& span = column_spans_[k];
-      const FaceRecord& f = faces_[span.index];
-#if defined(SWARMCARE_WORLD_AVX2)
-      if (wide) {
-        FillFaceRowsAvx2(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
-        continue;
-      }
-#endif
-      FillFaceRows(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
-    }
-    for (std::size_t k = face_span_count; k < column_spans_.size(); ++k) {
-      const detail::RowSpan& span = column_spans_[k];
-      const CylinderRecord& c = cylinders_[span.index];
-#if defined(SWARMCARE_WORLD_AVX2)
-      if (widest) {
-        FillCylinderRowsAvx512(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
-        continue;
-      }
-      if (wide) {
-        FillCylinderRowsAvx2(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
-        continue;
-      }
-#endif
-      FillCylinderRows(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
-    }
-
-    // Inverse depth → depth (0 outside the range gate) into this column's slot of the tile.
     const int slot = u % kTileColumns;
-    double* column_depth = tile + static_cast<std::size_t>(slot) * H;
-    if (touched_lo > touched_hi) {
-      std::copy(row_floor_depth, row_floor_depth + H, column_depth);
+    double* column_depth = tile + static_cast<std::size_t>(slot) * R;
+    if (!column_rendered_[u]) {
+      if (slot_dirty[slot]) std::fill(column_depth, column_depth + R, 0.0);
+      slot_dirty[slot] = false;
     } else {
-      std::copy(row_floor_depth, row_floor_depth + touched_lo, column_depth);
-      const int count = touched_hi - touched_lo + 1;
-#if defined(SWARMCARE_WORLD_AVX2)
-      if (wide) {
-        DepthFromInverseAvx2(buf + touched_lo, count, inv_min_range, inv_max_range,
-                             column_depth + touched_lo);
-      } else
-#endif
-      {
-        DepthFromInverse(buf + touched_lo, count, inv_min_range, inv_max_range,
-                         column_depth + touched_lo);
+      slot_dirty[slot] = true;
+      const double xn = (u - cx) / fx;
+      // First the row span of every face and cylinder in this column, then the floor only over the
+      // rows [touched_lo, touched_hi] that some span covers (the rest keeps the floor depth below),
+      // then the spans in the same order as before. Spans are found in image rows and used in
+      // rendered rows.
+      int touched_lo = R, touched_hi = -1;
+      column_spans_.clear();
+      auto add_span = [&](int index, int v_lo, int v_hi) {
+        const int k_lo = first_at[v_lo], k_hi = first_at[v_hi + 1] - 1;
+        if (k_lo <= k_hi) column_spans_.push_back({index, k_lo, k_hi});
+      };
+      for (int i = 0; i < static_cast<int>(faces_.size()); ++i) {
+        const FaceRecord& f = faces_[i];
+        if (u < f.column_lo || u > f.column_hi) continue;
+        int v_lo = 0, v_hi = -1;
+        RowInterval(f.bounds, f.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
+        if (v_lo > v_hi) continue;
+        add_span(i, v_lo, v_hi);
       }
-      std::copy(row_floor_depth + touched_hi + 1, row_floor_depth + H, column_depth + touched_hi + 1);
+      const std::size_t face_span_count = column_spans_.size();
+      for (int i = 0; i < static_cast<int>(cylinders_.size()); ++i) {
+        const CylinderRecord& c = cylinders_[i];
+        if (u < c.column_lo || u > c.column_hi) continue;
+        int v_lo = 0, v_hi = H - 1;
+        if (c.bound_count > 0) {
+          RowInterval(c.bounds, c.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
+          if (c.slope_bounded) {
+            // Dz(yn) = −sin θ − yn·cos θ must lie in [slope_lo, slope_hi]·|D_h|, and |D_h| lies in
+            // [dh_lo, dh_hi] along the column; keep the loosest products.
+            const double dh_lo = std::hypot(geo.df_min, xn), dh_hi = std::hypot(geo.df_max, xn);
+            const double dz_min = c.slope_lo * (c.slope_lo < 0.0 ? dh_hi : dh_lo);
+            const double dz_max = c.slope_hi * (c.slope_hi > 0.0 ? dh_hi : dh_lo);
+            // Dz ≥ dz_min ⇔ yn ≤ (−sin θ − dz_min)/cos θ, Dz ≤ dz_max ⇔ yn ≥ (−sin θ − dz_max)/cos θ.
+            const double yn_hi = (-sp - dz_min) / cp, yn_lo = (-sp - dz_max) / cp;
+            v_hi = std::min(v_hi, static_cast<int>(std::floor(std::min(cy + fy * yn_hi, 1e7))));
+            v_lo = std::max(v_lo, static_cast<int>(std::ceil(std::max(cy + fy * yn_lo, -1e7))));
+          }
+          v_lo = std::max(0, v_lo - 1);
+          v_hi = std::min(H - 1, v_hi + 1);
+        }
+        if (v_lo > v_hi) continue;
+        add_span(i, v_lo, v_hi);
+      }
+      for (const detail::RowSpan& span : column_spans_) {
+        touched_lo = std::min(touched_lo, span.v_lo);
+        touched_hi = std::max(touched_hi, span.v_hi);
+      }
+      if (touched_lo <= touched_hi) {
+        std::copy(row_floor + touched_lo, row_floor + touched_hi + 1, buf + touched_lo);
+      }
+      for (std::size_t k = 0; k < face_span_count; ++k) {
+        const detail::RowSpan& span = column_spans_[k];
+        const FaceRecord& f = faces_[span.index];
+#if defined(SWARMCARE_WORLD_AVX2)
+        if (wide) {
+          FillFaceRowsAvx2(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
+          continue;
+        }
+#endif
+        FillFaceRows(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
+      }
+      for (std::size_t k = face_span_count; k < column_spans_.size(); ++k) {
+        const detail::RowSpan& span = column_spans_[k];
+        const CylinderRecord& c = cylinders_[span.index];
+#if defined(SWARMCARE_WORLD_AVX2)
+        if (widest) {
+          FillCylinderRowsAvx512(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
+          continue;
+        }
+        if (wide) {
+          FillCylinderRowsAvx2(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
+          continue;
+        }
+#endif
+        FillCylinderRows(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
+      }
+
+      // Inverse depth → depth (0 outside the range gate) into this column's slot of the tile.
+      if (touched_lo > touched_hi) {
+        std::copy(row_floor_depth, row_floor_depth + R, column_depth);
+      } else {
+        std::copy(row_floor_depth, row_floor_depth + touched_lo, column_depth);
+        const int count = touched_hi - touched_lo + 1;
+#if defined(SWARMCARE_WORLD_AVX2)
+        if (wide) {
+          DepthFromInverseAvx2(buf + touched_lo, count, inv_min_range, inv_max_range,
+                               column_depth + touched_lo);
+        } else
+#endif
+        {
+          DepthFromInverse(buf + touched_lo, count, inv_min_range, inv_max_range,
+                           column_depth + touched_lo);
+        }
+        std::copy(row_floor_depth + touched_hi + 1, row_floor_depth + R, column_depth + touched_hi + 1);
+      }
     }
     if (slot == kTileColumns - 1 || u == W - 1) {
       // Write the tile's columns row by row (contiguous stores), with noise and dropouts.
       const int u0 = u - slot, n = slot + 1;
-      int v_first = 0;  // rows below it are done by the AVX2 row pass
+      int k_first = 0;  // rendered rows below it are done by the AVX2 row pass
 #if defined(SWARMCARE_WORLD_AVX2)
       if (widest && n == kTileColumns) {
-        v_first = H - H % 8;
-        WriteTileRowsAvx512(tile, H, v_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
-                            gauss.data(), data);
+        k_first = R - R % 8;
+        WriteTileRowsAvx512(tile, R, k_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
+                            gauss.data(), image_row_of, data);
       } else if (wide && n == kTileColumns) {
-        v_first = H - H % 4;
-        WriteTileRowsAvx2(tile, H, v_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
-                          gauss.data(), data);
+        k_first = R - R % 4;
+        WriteTileRowsAvx2(tile, R, k_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
+                          gauss.data(), image_row_of, data);
       }
 #endif
-      for (int v = v_first; v < H; ++v) {
+      for (int k_row = k_first; k_row < R; ++k_row) {
+        const int v = image_row_of[k_row];
         std::uint16_t* row = data + static_cast<std::size_t>(v) * W + u0;
-        const double* z_of = tile + v;
+        const double* z_of = tile + k_row;
         if (!noisy) {
-          for (int k = 0; k < n; ++k) row[k] = ToMillimetres(z_of[k * H]);
+          for (int k = 0; k < n; ++k) row[k] = ToMillimetres(z_of[k * R]);
           continue;
         }
         // One 64-bit hash per pixel pair (u even, u + 1) of row v, counter v·W + u + 1; each pixel
@@ -1011,7 +1081,7 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
         for (; k + 1 < n; k += 2) {
           const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
           const auto r0 = static_cast<std::uint32_t>(bits), r1 = static_cast<std::uint32_t>(bits >> 32);
-          const __m128d z = _mm_set_pd(z_of[(k + 1) * H], z_of[k * H]);
+          const __m128d z = _mm_set_pd(z_of[(k + 1) * R], z_of[k * R]);
           const __m128d g = _mm_set_pd(gauss[r1 >> 20], gauss[r0 >> 20]);
           const __m128i kept = _mm_set_epi64x(-static_cast<long long>((r1 & 0xFFFFFu) >= drop_threshold),
                                               -static_cast<long long>((r0 & 0xFFFFFu) >= drop_threshold));
@@ -1026,12 +1096,12 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
 #endif
         for (; k + 1 < n; k += 2) {
           const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
-          row[k] = noisy_value(z_of[k * H], static_cast<std::uint32_t>(bits));
-          row[k + 1] = noisy_value(z_of[(k + 1) * H], static_cast<std::uint32_t>(bits >> 32));
+          row[k] = noisy_value(z_of[k * R], static_cast<std::uint32_t>(bits));
+          row[k + 1] = noisy_value(z_of[(k + 1) * R], static_cast<std::uint32_t>(bits >> 32));
         }
         if (k < n) {
           const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
-          row[k] = noisy_value(z_of[k * H], static_cast<std::uint32_t>(bits));
+          row[k] = noisy_value(z_of[k * R], static_cast<std::uint32_t>(bits));
         }
       }
     }

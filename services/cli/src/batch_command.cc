@@ -196,7 +196,8 @@ scenario::LoadedScenario ScenarioSource::ForSeed(std::uint64_t seed) const {
 
 // ---- running ------------------------------------------------------------------------------------
 
-SeedRun RunSeed(const ScenarioSource& source, std::uint64_t seed, std::optional<double> duration_s) {
+SeedRun RunSeed(const ScenarioSource& source, std::uint64_t seed, std::optional<double> duration_s,
+                const launcher::InProcessOptions& in_process_options) {
   SeedRun run;
   run.seed = seed;
   const Clock::time_point start = Clock::now();
@@ -207,7 +208,7 @@ SeedRun RunSeed(const ScenarioSource& source, std::uint64_t seed, std::optional<
     setup.seed = seed;
     if (duration_s) setup.duration_s = *duration_s;
     setup.mode = simulator::SimulationMode::kLockstep;
-    launcher::InProcessRun in_process(setup);
+    launcher::InProcessRun in_process(setup, in_process_options);
     const simulator::RunResult result = in_process.Run();
     run.simulated_s = result.simulated_s;
     if (result.outcome != simulator::RunResult::Outcome::kCompleted) {
@@ -228,7 +229,8 @@ SeedRun RunSeed(const ScenarioSource& source, std::uint64_t seed, std::optional<
 std::vector<SeedRun> RunSeeds(const ScenarioSource& source, std::span<const std::uint64_t> seeds,
                               unsigned jobs, std::optional<double> duration_s,
                               const std::function<void(const BatchProgress&)>& on_progress,
-                              const std::function<bool()>& stop_requested) {
+                              const std::function<bool()>& stop_requested,
+                              const launcher::InProcessOptions& in_process) {
   std::vector<SeedRun> runs(seeds.size());
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     runs[i].seed = seeds[i];
@@ -247,7 +249,7 @@ std::vector<SeedRun> RunSeeds(const ScenarioSource& source, std::span<const std:
       if (stop_requested && stop_requested()) return;
       const std::size_t i = next.fetch_add(1);
       if (i >= seeds.size()) return;
-      SeedRun run = RunSeed(source, seeds[i], duration_s);
+      SeedRun run = RunSeed(source, seeds[i], duration_s, in_process);
       std::lock_guard<std::mutex> lock(mutex);
       simulated_s += run.simulated_s;
       runs[i] = std::move(run);
@@ -292,6 +294,8 @@ void AddBatchOptions(CLI::App* app, BatchOptions* o) {
   app->add_option("--progress", o->progress, "Progress on stderr: auto (a bar on a terminal, else a line every 10 s), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}))
       ->capture_default_str();
+  app->add_flag("--full-frames", o->full_frames,
+                "Render every Kinect pixel (default: only those the perception reads; the results are the same)");
 }
 
 int RunBatch(const BatchOptions& o, std::ostream& out, std::ostream& err) {
@@ -321,8 +325,10 @@ int RunBatch(const BatchOptions& o, std::ostream& out, std::ostream& err) {
   ProgressPrinter progress(err, in_place, o.progress != "none");
   services::InstallStopSignals();
   const Clock::time_point start = Clock::now();
+  launcher::InProcessOptions in_process;
+  in_process.render_only_perceived_pixels = !o.full_frames;
   const std::vector<SeedRun> runs = RunSeeds(*source, seeds, jobs, o.duration_s, std::ref(progress),
-                                             services::StopRequested);
+                                             services::StopRequested, in_process);
   const double wall_s = SecondsSince(start);
   const bool interrupted = services::StopRequested();
 

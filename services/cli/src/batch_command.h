@@ -31,6 +31,7 @@
 #include <variant>
 #include <vector>
 
+#include "swarmcare/launcher/run.h"
 #include "swarmcare/metrics/metrics.h"
 #include "swarmcare/scenario/family.h"
 #include "swarmcare/scenario/scenario.h"
@@ -46,6 +47,7 @@ struct BatchOptions {
   std::string out_dir;               // default: out/batch-<time>
   int worst = 5;                     // worst seeds listed
   std::string progress = "auto";     // auto (bar on a terminal, else lines) | bar | lines | none
+  bool full_frames = false;          // render every Kinect pixel (launcher::InProcessOptions)
 };
 
 void AddBatchOptions(CLI::App* app, BatchOptions* options);
@@ -96,9 +98,11 @@ struct BatchProgress {
 std::vector<SeedRun> RunSeeds(const ScenarioSource& source, std::span<const std::uint64_t> seeds,
                               unsigned jobs, std::optional<double> duration_s,
                               const std::function<void(const BatchProgress&)>& on_progress = {},
-                              const std::function<bool()>& stop_requested = {});
+                              const std::function<bool()>& stop_requested = {},
+                              const launcher::InProcessOptions& in_process = {});
 
 // One seed, on the calling thread.
-SeedRun RunSeed(const ScenarioSource& source, std::uint64_t seed, std::optional<double> duration_s);
+SeedRun RunSeed(const ScenarioSource& source, std::uint64_t seed, std::optional<double> duration_s,
+                const launcher::InProcessOptions& in_process = {});
 
 }  // namespace swarmcare::cli

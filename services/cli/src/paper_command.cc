@@ -73,7 +73,9 @@ bool RunSetup(const PaperOptions& o, std::uint32_t domain_id, SetupRun* run, std
     if (o.duration_s) setup.duration_s = *o.duration_s;
     setup.mode = simulator::SimulationMode::kLockstep;
     const scenario::SimulationSetup evaluation = simulator::EvaluationScenario(scenario);
-    launcher::InProcessRun in_process(setup);
+    launcher::InProcessOptions in_process_options;
+      in_process_options.render_only_perceived_pixels = !o.full_frames;
+      launcher::InProcessRun in_process(setup, in_process_options);
     const simulator::RunResult result = in_process.Run();
     in_process.simulator().WriteResults(run->dir, result);
     run->completed = result.outcome == simulator::RunResult::Outcome::kCompleted;
@@ -130,6 +132,9 @@ void AddPaperOptions(CLI::App* app, PaperOptions* o) {
   app->add_flag("--in-process", o->in_process,
                 "Run each setup in this process (lockstep, in-process bus) instead of as separate "
                 "processes over DDS");
+  app->add_flag("--full-frames", o->full_frames,
+                "With --in-process: render every Kinect pixel (default: only those the perception "
+                "reads; the runs are the same to the bit)");
   app->add_option("--domain", o->domain_id,
                   "DDS domain id of the first setup; setup i of the list runs on domain + i")
       ->check(CLI::Range(0u, 223u));

@@ -27,6 +27,7 @@ struct PaperOptions {
   std::string out_dir;               // default: out/paper-<UTC time>
   std::vector<std::string> setups;   // default: a … h
   bool in_process = false;
+  bool full_frames = false;  // with in_process: render every Kinect pixel (launcher::InProcessOptions)
   std::uint32_t domain_id = 0;       // multi-process: setup i of the list runs on domain_id + i
   std::string dds_config;
   std::string log_level = "warn";

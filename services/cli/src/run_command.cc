@@ -105,6 +105,9 @@ void AddRunOptions(CLI::App* app, RunOptions* o) {
       ->check(CLI::IsMember({"640x480", "320x240"}));
   app->add_flag("--in-process", o->in_process,
                 "Run in this process (lockstep, in-process bus) instead of as separate processes");
+  app->add_flag("--full-frames", o->full_frames,
+                "With --in-process: render every Kinect pixel (default: only those the perception "
+                "reads; the run is the same to the bit)");
   app->add_flag("--no-realtime-priority", o->no_realtime_priority,
                 "Real-time mode: run every child at normal scheduling (default, where permitted: "
                 "simulator SCHED_FIFO 30 on the last CPU, robot nodes SCHED_FIFO 20 on the others, "
@@ -140,7 +143,9 @@ int RunRun(const RunOptions& o, std::ostream& out, std::ostream& err) {
       }
       setup.mode = simulator::SimulationMode::kLockstep;
       const scenario::SimulationSetup evaluation = simulator::EvaluationScenario(o.scenario);
-      launcher::InProcessRun run(setup);
+      launcher::InProcessOptions in_process_options;
+      in_process_options.render_only_perceived_pixels = !o.full_frames;
+      launcher::InProcessRun run(setup, in_process_options);
       const simulator::RunResult result = run.Run();
       run.simulator().WriteResults(out_dir, result);
       const bool completed = result.outcome == simulator::RunResult::Outcome::kCompleted;

@@ -58,6 +58,7 @@ struct RunOptions {
   std::string log_level = "warn";
   std::string kinect = "640x480";
   bool in_process = false;
+  bool full_frames = false;  // with in_process: render every Kinect pixel (launcher::InProcessOptions)
   bool no_realtime_priority = false;  // real-time runs: children at normal scheduling
   bool time_series = false;           // also write each team's time_series.csv
 };

@@ -1,4 +1,7 @@
+#include <algorithm>
+#include <iterator>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #if defined(__GLIBC__)
@@ -7,6 +10,7 @@
 
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/launcher/run.h"
+#include "swarmcare/perception/depth_processor.h"
 #include "swarmcare/perception_service/settings.h"
 #include "swarmcare/robot_node/robot_node_core.h"
 #include "swarmcare/services/lockstep.h"
@@ -35,7 +39,7 @@ void KeepFreedFramesInHeap() {
 }  // namespace
 
 struct InProcessRun::Impl {
-  explicit Impl(const simulator::SimulationSetup& s) : setup(s) {
+  Impl(const simulator::SimulationSetup& s, const InProcessOptions& options) : setup(s) {
     if (setup.mode != simulator::SimulationMode::kLockstep)
       throw std::invalid_argument("an in-process run is lockstep only");
     KeepFreedFramesInHeap();
@@ -61,8 +65,25 @@ struct InProcessRun::Impl {
             perception_service::MakeServiceSettings(plan.perception, robot, "plan");
         p.lockstep = true;
         perceptions.push_back(std::make_unique<perception_service::PerceptionServiceCore>(*bus, p));
+        if (options.render_only_perceived_pixels && setup.kinect_enabled)
+          AddFootprint(perception::DepthSectorProcessor(p.perception)
+                           .FootprintFor(setup.kinect.width, setup.kinect.height));
       }
     }
+    if (footprint) sim->SetDepthPixelSubset(footprint);
+  }
+
+  // The union of the perception services' footprints: every robot's frame is exact wherever any
+  // of them reads (the services' settings may differ by robot configuration).
+  void AddFootprint(const perception::DepthSectorProcessor::GridFootprint& f) {
+    auto merge = [](std::vector<int>& into, const std::vector<int>& more) {
+      std::vector<int> merged;
+      std::set_union(into.begin(), into.end(), more.begin(), more.end(), std::back_inserter(merged));
+      into = std::move(merged);
+    };
+    if (!footprint) footprint.emplace();
+    merge(footprint->rows, f.rows);
+    merge(footprint->columns, f.columns);
   }
 
   simulator::RunResult Run() {
@@ -94,10 +115,11 @@ struct InProcessRun::Impl {
   std::vector<std::unique_ptr<robot_node::RobotNodeCore>> nodes;
   std::vector<std::unique_ptr<perception_service::PerceptionServiceCore>> perceptions;
   std::vector<std::unique_ptr<supervisor::SupervisorCore>> supervisors;
+  std::optional<world::DepthRenderer::PixelSubset> footprint;
 };
 
-InProcessRun::InProcessRun(const simulator::SimulationSetup& setup)
-    : impl_(std::make_unique<Impl>(setup)) {}
+InProcessRun::InProcessRun(const simulator::SimulationSetup& setup, const InProcessOptions& options)
+    : impl_(std::make_unique<Impl>(setup, options)) {}
 InProcessRun::~InProcessRun() {
   // Endpoints before their bus.
   if (impl_) {

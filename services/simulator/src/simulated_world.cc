@@ -109,6 +109,11 @@ int SimulatedWorld::RobotIndex(std::uint32_t team_id, std::uint32_t robot_id) co
   return -1;
 }
 
+void SimulatedWorld::SetDepthPixelSubset(const std::optional<world::DepthRenderer::PixelSubset>& subset) {
+  for (SimulatedRobot& robot : robots_)
+    if (robot.kinect) robot.kinect->set_pixel_subset(subset);
+}
+
 void SimulatedWorld::SetVoltages(std::size_t index, const dynamics::WheelVoltages& voltages) {
   robots_.at(index).held_voltages = voltages;
 }

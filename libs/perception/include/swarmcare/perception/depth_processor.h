@@ -59,6 +59,17 @@ class DepthSectorProcessor {
   // Grid stride used for a frame of this width.
   int StrideFor(int width_px) const;
 
+  // The pixels Process reads of a width × height frame (width, height ≥ 3): the rows v − 1, v,
+  // v + 1 of every grid row v and the columns u − 1, u, u + 1 of every grid column u, increasing.
+  // Process reads no pixel outside rows × columns (the grid pixels and their four neighbours for
+  // the flying-pixel test), so a frame that is exact there gives the same result as a full one
+  // (world::DepthRenderer::set_pixel_subset; tests/perception checks it).
+  struct GridFootprint {
+    std::vector<int> rows;
+    std::vector<int> columns;
+  };
+  GridFootprint FootprintFor(int width_px, int height_px) const;
+
   // Instruction set of the per-pixel classification: SSE2, AVX2, or AVX-512. Default: the widest
   // the CPU has; a set it lacks falls back to the next narrower one. Results are the same to the
   // bit with every set (tests switch between them to check that).

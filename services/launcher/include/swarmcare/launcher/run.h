@@ -111,10 +111,19 @@ simulator::SimulationSetup LoadSetup(const std::string& scenario, std::uint32_t 
 ProcessRunResult RunAsProcesses(const ProcessRunOptions& options,
                                 const std::function<bool()>& stop_requested = {});
 
+struct InProcessOptions {
+  // Each Kinect renders only the pixels its perception service reads (the grid and its
+  // neighbours, perception::DepthSectorProcessor::FootprintFor; about 14 % of a 640×480 frame);
+  // nothing else sees the frames of an in-process run. Perception outputs, and so the whole run,
+  // are the same to the bit as with full frames (tests/integration compares the in-process run
+  // with the multi-process one, whose frames are full). false: render every pixel.
+  bool render_only_perceived_pixels = true;
+};
+
 // The same setup in one process, lockstep, the same service cores over the in-process bus.
 class InProcessRun {
  public:
-  explicit InProcessRun(const simulator::SimulationSetup& setup);
+  explicit InProcessRun(const simulator::SimulationSetup& setup, const InProcessOptions& options = {});
   ~InProcessRun();
   simulator::RunResult Run();
   const simulator::Simulator& simulator() const;

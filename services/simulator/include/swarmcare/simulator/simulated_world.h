@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "swarmcare/common/types.h"
@@ -61,6 +62,11 @@ class SimulatedWorld {
   // no such robot.
   int RobotIndex(std::uint32_t team_id, std::uint32_t robot_id) const;
   std::size_t team_count() const { return setup_.teams.size(); }
+
+  // Every robot's Kinect renders only these pixels from now on (world::DepthRenderer::
+  // set_pixel_subset; std::nullopt: every pixel). Throws std::invalid_argument if the subset does
+  // not fit the Kinect model.
+  void SetDepthPixelSubset(const std::optional<world::DepthRenderer::PixelSubset>& subset);
 
   // Sets the voltages held from now on (callers check them first).
   void SetVoltages(std::size_t index, const dynamics::WheelVoltages& voltages);

@@ -135,6 +135,11 @@ class Simulator {
   const CommandCounters& command_counters() const { return counters_; }
   const GroundTruthRecord& ground_truth() const { return ground_truth_; }
   const SimulatedWorld& world() const { return world_; }
+  // Before the first tick: every Kinect renders only the pixels its perception reads (an
+  // in-process run, where nothing else sees the frames; SimulatedWorld::SetDepthPixelSubset).
+  void SetDepthPixelSubset(const std::optional<world::DepthRenderer::PixelSubset>& subset) {
+    world_.SetDepthPixelSubset(subset);
+  }
   const SimulationSetup& setup() const { return world_.setup(); }
 
   // The ground truth of team `team_index` (setup order) as libs/metrics' Recording: poses,
