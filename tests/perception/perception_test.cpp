@@ -248,6 +248,31 @@ TEST(DepthSectorProcessor, BadFramesGiveTypedErrors) {
   bad_mount.pitch_down_rad = std::nan("");
   expect_error(good, FrameError::kBadMount, bad_mount);
 
+  // Finite but beyond any camera (found by fuzzing; they used to crash the processor or give
+  // infinite points): a focal length and unit that the float arithmetic overflows and underflows,
+  // a camera 2.2e7 m off the robot, an upside-down camera.
+  f = good;
+  f.intrinsics.fx_px = f.intrinsics.fy_px = 1e-37;
+  f.metres_per_unit = 1e-50;
+  expect_error(f, FrameError::kBadIntrinsics);
+  f = good;
+  f.intrinsics.fx_px = 5e-324;
+  expect_error(f, FrameError::kBadIntrinsics);
+  f = good;
+  f.intrinsics.cx_px = 1e300;
+  expect_error(f, FrameError::kBadIntrinsics);
+  f = good;
+  f.metres_per_unit = 1e-50;
+  expect_error(f, FrameError::kBadScale);
+  f = good;
+  f.metres_per_unit = 1e6;
+  expect_error(f, FrameError::kBadScale);
+  for (const CameraMount mount : {CameraMount{2.2e7, 0.0, 0.8, std::numbers::pi, 0.0},
+                                  CameraMount{0.1, 1e38, 0.8, 0.0, 0.2}, CameraMount{0.1, 0.0, -1e3, 0.0, 0.2},
+                                  CameraMount{0.1, 0.0, 0.8, 0.0, std::numbers::pi}}) {
+    expect_error(good, FrameError::kBadMount, mount);
+  }
+
   // Non-monotonic stamps: rejected, and the rate history is not reused afterwards.
   DepthSectorProcessor processor;
   EgoMotion still{0.0, 0.0, true};
@@ -654,6 +679,31 @@ TEST(RealDepth, SequenceStaticSceneHasZeroCompensatedApproachRate) {
 // give the same answers to the bit (lockstep runs are then the same on every machine), on the
 // real frames and the analytic ones, with the labels and the column points of
 // fine_rate_against_previous_frame, over a sequence (so the rates too).
+// A camera facing backwards (yaw π): its fine sectors span the rear, across the ±π cut (their
+// width used to come out negative, and no pixel found a sector).
+TEST(DepthSectorProcessor, ARearFacingCameraSeesTheWallBehind) {
+  AnalyticScene scene;
+  scene.boxes.push_back(WallAhead(2.0));
+  CameraMount forward = RobotKinect();
+  const DepthFrame frame = RenderAnalytic(scene, {}, forward, 1.0);
+  for (const double yaw : {std::numbers::pi, -2.8, 2.8}) {
+    CameraMount mount = forward;
+    mount.yaw_rad = yaw;
+    DepthSectorProcessor processor;
+    const PerceptionResult result = processor.Process(frame, mount);
+    ASSERT_TRUE(result.ok()) << ToString(result.error);
+    int obstacles = 0;
+    for (const SectorReading& sector : result.fine_sectors) {
+      EXPECT_GT(sector.half_angle_rad, 0.0) << "yaw " << yaw;
+      obstacles += sector.status == SectorStatus::kObstacle;
+    }
+    EXPECT_EQ(obstacles, static_cast<int>(result.fine_sectors.size())) << "yaw " << yaw << ": the wall fills the view";
+    // The sectors run right to left round the camera's heading.
+    const double centre = result.fine_sectors[result.fine_sectors.size() / 2].centre_bearing_rad;
+    EXPECT_LT(std::abs(std::remainder(centre - yaw, 2.0 * std::numbers::pi)), 0.1) << "yaw " << yaw;
+  }
+}
+
 // The processor reads only its footprint: a frame whose other pixels are garbage gives the same
 // answers to the bit, on the real TUM frame, a real sequence frame and an analytic room, with every
 // kernel set (what lets an in-process run render only those pixels, launcher::InProcessOptions).

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
@@ -28,6 +29,14 @@ bool SameIntrinsics(const CameraIntrinsics& a, const CameraIntrinsics& b) {
 double Bearing(double x, double y) { return std::atan2(y, x); }
 
 constexpr int kProximitySectors = kProximitySensorCount;
+
+// What Process accepts of a frame and its mount (FrameError kBadIntrinsics, kBadScale, kBadMount):
+// any real depth camera lies well inside, and the float arithmetic of the per-pixel loop stays
+// finite within them.
+constexpr double kMinFocalPx = 1.0, kMaxFocalPx = 1e6;
+constexpr double kMaxPrincipalPointPx = 1e6;               // |cx|, |cy|
+constexpr double kMinMetresPerUnit = 1e-6, kMaxMetresPerUnit = 1.0;  // a micrometre to a metre
+constexpr double kMaxMountOffsetM = 100.0;                  // |x|, |y|, |z| of the camera on the robot
 
 // ---- The per-pixel arithmetic of one grid row, written for auto-vectorisation -----------------
 
@@ -331,7 +340,13 @@ void DepthSectorProcessor::RebuildGeometry(const DepthFrame& frame, const Camera
   const double left_edge_rad = bearing_of_column(-0.5);
   fine_first_bearing_rad_ = right_edge_rad;
   const int fine_count = settings_.fine_sector_count;
-  fine_width_rad_ = fine_count > 0 ? (left_edge_rad - right_edge_rad) / fine_count : 0.0;
+  // Counter-clockwise from the right edge to the left one, across ±π for a camera facing
+  // backwards (yaw near π: the plain difference was negative and no pixel found a sector).
+  auto ccw_from_right_edge = [&](double bearing_rad) {
+    const double d = bearing_rad - right_edge_rad;
+    return d - 2.0 * std::numbers::pi * std::floor(d / (2.0 * std::numbers::pi));
+  };
+  fine_width_rad_ = fine_count > 0 ? ccw_from_right_edge(left_edge_rad) / fine_count : 0.0;
   fine_sector_of_pixel_.assign(grid_cols_u_.size() * grid_rows_v_.size(),
                                static_cast<std::uint8_t>(kSectorNone));
   horizontal_scale_.assign(grid_cols_u_.size() * grid_rows_v_.size(), 0.0f);
@@ -344,7 +359,7 @@ void DepthSectorProcessor::RebuildGeometry(const DepthFrame& frame, const Camera
       // Horizontal range from the camera per metre of depth.
       horizontal_scale_[r * grid_cols_u_.size() + c] = static_cast<float>(std::hypot(hx, hy));
       if (fine_count == 0 || std::hypot(hx, hy) < 1e-6) continue;  // straight down: no bearing
-      const double index = std::floor((Bearing(hx, hy) - right_edge_rad) / fine_width_rad_);
+      const double index = std::floor(ccw_from_right_edge(Bearing(hx, hy)) / fine_width_rad_);
       if (index >= 0.0 && index < fine_count) {
         fine_sector_of_pixel_[r * grid_cols_u_.size() + c] =
             static_cast<std::uint8_t>(kProximitySectors + static_cast<int>(index));
@@ -461,9 +476,12 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
     bins[stream.index] = stream.sum;
     sector_obstacle[stream.sector] += stream.added;
   };
+  const float bin_limit = static_cast<float>(bin_count);
   auto add_obstacle = [&](OpenBin& stream, int sector, float range_m, float x_m, float y_m) {
-    const int bin = static_cast<int>(range_m * inv_bin);
-    if (bin >= bin_count) return;
+    // (Also false for NaN: the cast below is only defined for a bin in range.)
+    const float scaled = range_m * inv_bin;
+    if (!(scaled >= 0.0f && scaled < bin_limit)) return;
+    const int bin = static_cast<int>(scaled);
     const int index = sector * bin_count + bin;
     if (index != stream.index) {
       close(stream);
@@ -827,16 +845,25 @@ void DepthSectorProcessor::Process(const DepthFrame& frame, const CameraMount& m
   if (frame.width < 3 || frame.height < 3 || static_cast<long long>(frame.data.size()) != expected_pixels) {
     return RejectFrame(FrameError::kBadSize, frame.stamp_s, result);
   }
+  // Bounds, not only finiteness: the per-pixel loop works in float, where a focal length of
+  // 1e-37 px overflows the horizontal scale and a unit of 1e-50 m underflows to 0, and 0 · inf
+  // ranges then indexed the range bins out of bounds (a fuzzed frame crashed the service).
   const CameraIntrinsics& in = frame.intrinsics;
-  if (!Finite(in.fx_px) || !Finite(in.fy_px) || !Finite(in.cx_px) || !Finite(in.cy_px) ||
-      in.fx_px <= 0.0 || in.fy_px <= 0.0) {
+  auto within = [](double value, double lo, double hi) { return value >= lo && value <= hi; };  // false for NaN
+  if (!within(in.fx_px, kMinFocalPx, kMaxFocalPx) || !within(in.fy_px, kMinFocalPx, kMaxFocalPx) ||
+      !within(in.cx_px, -kMaxPrincipalPointPx, kMaxPrincipalPointPx) ||
+      !within(in.cy_px, -kMaxPrincipalPointPx, kMaxPrincipalPointPx)) {
     return RejectFrame(FrameError::kBadIntrinsics, frame.stamp_s, result);
   }
-  if (!Finite(frame.metres_per_unit) || frame.metres_per_unit <= 0.0) {
+  if (!within(frame.metres_per_unit, kMinMetresPerUnit, kMaxMetresPerUnit)) {
     return RejectFrame(FrameError::kBadScale, frame.stamp_s, result);
   }
-  if (!Finite(mount.x_m) || !Finite(mount.y_m) || !Finite(mount.z_m) || !Finite(mount.yaw_rad) ||
-      !Finite(mount.pitch_down_rad)) {
+  // A camera on the robot, looking no steeper than straight down or up (beyond, the image is
+  // upside down and the sectors' order flips).
+  if (!within(mount.x_m, -kMaxMountOffsetM, kMaxMountOffsetM) ||
+      !within(mount.y_m, -kMaxMountOffsetM, kMaxMountOffsetM) ||
+      !within(mount.z_m, -kMaxMountOffsetM, kMaxMountOffsetM) || !Finite(mount.yaw_rad) ||
+      !(std::abs(mount.pitch_down_rad) < 0.5 * std::numbers::pi)) {
     return RejectFrame(FrameError::kBadMount, frame.stamp_s, result);
   }
 

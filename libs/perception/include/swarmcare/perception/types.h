@@ -18,9 +18,9 @@ namespace swarmcare::perception {
 enum class FrameError : std::uint8_t {
   kNone = 0,
   kBadSize,                // width or height ≤ 0, or data.size() ≠ width × height
-  kBadIntrinsics,          // NaN/Inf or non-positive fx, fy; NaN/Inf cx, cy
-  kBadScale,               // metres_per_unit NaN/Inf or ≤ 0
-  kBadMount,               // camera mount NaN/Inf
+  kBadIntrinsics,          // fx, fy outside [1, 1e6] px, |cx|, |cy| above 1e6 px, or NaN
+  kBadScale,               // metres_per_unit outside [1e-6, 1] m, or NaN
+  kBadMount,               // camera mount beyond 100 m of the robot, NaN/Inf, |pitch| ≥ π/2
   kBadTimestamp,           // stamp NaN/Inf
   kNonMonotonicTimestamp,  // stamp ≤ the last stamp this processor accepted
   kAllInvalid,             // no valid pixel on the processing grid
