@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -731,16 +732,21 @@ TEST(DepthSectorProcessor, ReadsNoPixelOutsideItsFootprint) {
       const DepthSectorProcessor::GridFootprint footprint = part.FootprintFor(frame.width, frame.height);
       ASSERT_FALSE(footprint.rows.empty());
       ASSERT_FALSE(footprint.columns.empty());
-      // About 3/8 of the rows and of the columns at the default grid (every 8th ± 1).
-      EXPECT_LT(footprint.rows.size() * 2, static_cast<std::size_t>(frame.height));
+      ASSERT_FALSE(footprint.thin_rows.empty());
+      ASSERT_FALSE(footprint.thin_columns.empty());
+      std::vector<std::uint8_t> read(frame.data.size());
+      auto mark = [&](const std::vector<int>& rows, const std::vector<int>& columns) {
+        for (const int v : rows)
+          for (const int u : columns) read[static_cast<std::size_t>(v * frame.width + u)] = 1;
+      };
+      mark(footprint.rows, footprint.columns);
+      mark(footprint.thin_rows, footprint.thin_columns);
+      // The grid pixels and their four neighbours: 5 of every 64 at the default grid (stride 8).
+      const auto read_count = static_cast<std::size_t>(std::count(read.begin(), read.end(), 1));
+      EXPECT_LT(read_count * 10, frame.data.size()) << read_count << " pixels read";
       DepthFrame garbled = frame;
-      std::vector<std::uint8_t> in_rows(static_cast<std::size_t>(frame.height)), in_cols(static_cast<std::size_t>(frame.width));
-      for (const int v : footprint.rows) in_rows[static_cast<std::size_t>(v)] = 1;
-      for (const int u : footprint.columns) in_cols[static_cast<std::size_t>(u)] = 1;
-      for (int v = 0; v < frame.height; ++v)
-        for (int u = 0; u < frame.width; ++u)
-          if (!in_rows[static_cast<std::size_t>(v)] || !in_cols[static_cast<std::size_t>(u)])
-            garbled.data[static_cast<std::size_t>(v * frame.width + u)] = static_cast<std::uint16_t>(rng());
+      for (std::size_t k = 0; k < read.size(); ++k)
+        if (!read[k]) garbled.data[k] = static_cast<std::uint16_t>(rng());
       ASSERT_NE(garbled.data, frame.data);
       const EgoMotion ego{0.2, 0.1, true};
       for (int k = 0; k < 2; ++k) {  // twice: the rates too

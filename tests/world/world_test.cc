@@ -359,14 +359,23 @@ TEST(DepthRenderer, APixelSubsetRendersThosePixelsExactlyAndZeroElsewhere) {
       if (subset.columns.empty()) subset.columns.push_back(0);
       return subset;
     };
-    DepthRenderer::PixelSubset grid;  // as perception reads a frame: every 8th (or 4th) ± 1
+    // As perception reads a frame: every 8th (or 4th) pixel and its four neighbours.
+    DepthRenderer::PixelSubset grid;
     const int stride = model.width / 80;
-    for (int v = stride / 2; v <= model.height - 2; v += stride)
-      for (int k = v - 1; k <= v + 1; ++k) grid.rows.push_back(k);
-    for (int u = stride / 2; u <= model.width - 2; u += stride)
+    for (int v = stride / 2; v <= model.height - 2; v += stride) {
+      grid.rows.push_back(v);
+      grid.thin_rows.push_back(v - 1);
+      grid.thin_rows.push_back(v + 1);
+    }
+    for (int u = stride / 2; u <= model.width - 2; u += stride) {
       for (int k = u - 1; k <= u + 1; ++k) grid.columns.push_back(k);
-    const std::vector<DepthRenderer::PixelSubset> subsets = {grid, random_subset(0.1), random_subset(0.5),
-                                                             random_subset(0.02)};
+      grid.thin_columns.push_back(u);
+    }
+    DepthRenderer::PixelSubset overlapping = random_subset(0.3);  // a thin block over the first
+    overlapping.thin_rows = random_subset(0.2).rows;
+    overlapping.thin_columns = random_subset(0.7).columns;
+    const std::vector<DepthRenderer::PixelSubset> subsets = {grid, random_subset(0.1), overlapping,
+                                                             random_subset(0.5), random_subset(0.02)};
     for (const Kernels kernels : {Kernels::kBaseline, Kernels::kAvx2, Kernels::kAvx512}) {
       DepthRenderer full(model, 9), part(model, 9);
       full.set_kernels(kernels);
@@ -385,12 +394,17 @@ TEST(DepthRenderer, APixelSubsetRendersThosePixelsExactlyAndZeroElsewhere) {
         }
         const DepthRenderer::PixelSubset& subset = subsets[static_cast<std::size_t>(i) % subsets.size()];
         part.set_pixel_subset(subset);
-        std::vector<std::uint8_t> in_rows(static_cast<std::size_t>(model.height)), in_cols(static_cast<std::size_t>(model.width));
-        for (const int v : subset.rows) in_rows[static_cast<std::size_t>(v)] = 1;
-        for (const int u : subset.columns) in_cols[static_cast<std::size_t>(u)] = 1;
+        std::vector<std::uint8_t> in_subset(static_cast<std::size_t>(model.width * model.height));
+        auto mark = [&](const std::vector<int>& rows, const std::vector<int>& columns) {
+          for (const int v : rows)
+            for (const int u : columns) in_subset[static_cast<std::size_t>(v * model.width + u)] = 1;
+        };
+        mark(subset.rows, subset.columns);
+        mark(subset.thin_rows, subset.thin_columns);
         for (const bool noisy : {true, false}) {
           DepthFrame a, b;
-          b.data.assign(static_cast<std::size_t>(model.width * model.height), 777);  // stale values must go
+          // A reused buffer's stale values must go (and a new one is zero-filled).
+          if (noisy) b.data.assign(static_cast<std::size_t>(model.width * model.height), 777);
           if (noisy) {
             full.Render(h.scene, pose, mount, 0.0, &a);
             part.Render(h.scene, pose, mount, 0.0, &b);
@@ -402,7 +416,7 @@ TEST(DepthRenderer, APixelSubsetRendersThosePixelsExactlyAndZeroElsewhere) {
           for (int v = 0; v < model.height; ++v)
             for (int u = 0; u < model.width; ++u) {
               const std::size_t k = static_cast<std::size_t>(v * model.width + u);
-              if (in_rows[static_cast<std::size_t>(v)] && in_cols[static_cast<std::size_t>(u)]) {
+              if (in_subset[k]) {
                 wrong += a.data[k] != b.data[k];
                 valid_inside += b.data[k] != 0;
               } else {
@@ -422,9 +436,11 @@ TEST(DepthRenderer, APixelSubsetRendersThosePixelsExactlyAndZeroElsewhere) {
 
 TEST(DepthRenderer, RejectsAPixelSubsetThatDoesNotFitTheImage) {
   DepthRenderer renderer(KinectModel{}, 1);
-  auto rejects = [&](std::vector<int> rows, std::vector<int> columns, const char* expected) {
+  auto rejects = [&](std::vector<int> rows, std::vector<int> columns, const char* expected,
+                     std::vector<int> thin_rows = {}, std::vector<int> thin_columns = {}) {
     try {
-      renderer.set_pixel_subset(DepthRenderer::PixelSubset{std::move(rows), std::move(columns)});
+      renderer.set_pixel_subset(DepthRenderer::PixelSubset{std::move(rows), std::move(columns), std::move(thin_rows),
+                                                           std::move(thin_columns)});
       ADD_FAILURE() << "accepted; expected an error naming " << expected;
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
@@ -437,8 +453,11 @@ TEST(DepthRenderer, RejectsAPixelSubsetThatDoesNotFitTheImage) {
   rejects({1}, {3, 2}, "columns");
   rejects({1}, {2, 2}, "columns");
   rejects({1}, {640}, "columns");
+  rejects({1}, {1}, "thin_rows", {480}, {1});
+  rejects({1}, {1}, "thin_columns", {2}, {5, 4});
+  rejects({1}, {1}, "both", {2}, {});
   EXPECT_FALSE(renderer.pixel_subset().has_value()) << "a rejected subset is not kept";
-  renderer.set_pixel_subset(DepthRenderer::PixelSubset{{0, 479}, {0, 639}});
+  renderer.set_pixel_subset(DepthRenderer::PixelSubset{{0, 479}, {0, 639}, {}, {}});
   EXPECT_TRUE(renderer.pixel_subset().has_value());
   renderer.set_pixel_subset(std::nullopt);
   EXPECT_FALSE(renderer.pixel_subset().has_value());

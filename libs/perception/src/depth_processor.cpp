@@ -267,19 +267,25 @@ std::vector<int> GridPositions(int stride, int size) {
   for (int p = std::max(1, stride / 2); p <= size - 2; p += stride) positions.push_back(p);
   return positions;
 }
-// The positions and their neighbours on both sides, increasing and without repeats.
-std::vector<int> WithNeighbours(const std::vector<int>& positions) {
+// The positions and (with_self) themselves and their neighbours on both sides, or (without) only
+// the neighbours that are no position; increasing and without repeats.
+std::vector<int> Neighbours(const std::vector<int>& positions, bool with_self) {
   std::vector<int> out;
   for (const int p : positions)
-    for (int q = p - 1; q <= p + 1; ++q)
+    for (int q = p - 1; q <= p + 1; ++q) {
+      if (!with_self && std::binary_search(positions.begin(), positions.end(), q)) continue;
       if (out.empty() || q > out.back()) out.push_back(q);
+    }
   return out;
 }
 }  // namespace
 
 DepthSectorProcessor::GridFootprint DepthSectorProcessor::FootprintFor(int width_px, int height_px) const {
   const int stride = StrideFor(width_px);
-  return {WithNeighbours(GridPositions(stride, height_px)), WithNeighbours(GridPositions(stride, width_px))};
+  const std::vector<int> grid_rows = GridPositions(stride, height_px);
+  const std::vector<int> grid_columns = GridPositions(stride, width_px);
+  if (grid_rows.empty() || grid_columns.empty()) return {};
+  return {grid_rows, Neighbours(grid_columns, true), Neighbours(grid_rows, false), grid_columns};
 }
 
 void DepthSectorProcessor::Reset() {

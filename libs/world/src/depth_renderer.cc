@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -740,6 +742,79 @@ SWARMCARE_TARGET_AVX512 void WriteTileRowsAvx512(const double* tile, int H, int 
     }
   }
 }
+// The row pass of a tile whose 8 columns are not consecutive (a pixel subset), for rendered rows
+// [0, rows8): the transpose of WriteTileRowsAvx512, then per row each pixel hashes its own pair
+// (u & ~1) and takes the pair's low 32 bits if u is even, the high ones if odd (the draw a full
+// frame gives it), the same arithmetic per lane, and one store per pixel.
+SWARMCARE_TARGET_AVX512 void WriteScatteredTileRowsAvx512(const double* tile, int H, int rows8, int W,
+                                                          const int* columns, bool noisy,
+                                                          std::uint64_t key, std::uint32_t drop_threshold,
+                                                          double sigma_coeff, const float* gauss,
+                                                          const int* image_row_of, std::uint16_t* data) {
+  constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
+  const __m512d zero = _mm512_setzero_pd(), sigma = _mm512_set1_pd(sigma_coeff);
+  const __m512d floor_m = _mm512_set1_pd(0.001), to_mm = _mm512_set1_pd(1000.0);
+  const __m512d half = _mm512_set1_pd(0.5), max_mm = _mm512_set1_pd(65535.0);
+  alignas(64) std::uint64_t pair_step[8], half_shift[8];
+  for (int k = 0; k < 8; ++k) {
+    pair_step[k] = static_cast<std::uint64_t>(columns[k] & ~1) * kGolden;
+    half_shift[k] = (columns[k] & 1) ? 32u : 0u;
+  }
+  const __m512i pair_offsets = _mm512_load_si512(pair_step);
+  const __m512i shifts = _mm512_load_si512(half_shift);
+  const __m256i low20 = _mm256_set1_epi32(0xFFFFF);
+  const __m256i threshold = _mm256_set1_epi32(static_cast<int>(drop_threshold));
+  const __m512i mix1 = _mm512_set1_epi64(static_cast<long long>(0xBF58476D1CE4E5B9ULL));
+  const __m512i mix2 = _mm512_set1_epi64(static_cast<long long>(0x94D049BB133111EBULL));
+  const __m512i even_lanes = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i odd_lanes = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  for (int v = 0; v < rows8; v += 8) {
+    __m512d col[8];
+    for (int j = 0; j < 8; ++j) col[j] = _mm512_loadu_pd(tile + static_cast<std::size_t>(j) * H + v);
+    __m512d t[8], q[8], rows[8];
+    for (int j = 0; j < 4; ++j) {
+      t[2 * j] = _mm512_unpacklo_pd(col[2 * j], col[2 * j + 1]);
+      t[2 * j + 1] = _mm512_unpackhi_pd(col[2 * j], col[2 * j + 1]);
+    }
+    for (int g = 0; g < 2; ++g) {
+      const __m512d* tg = t + 4 * g;
+      q[4 * g + 0] = _mm512_permutex2var_pd(tg[0], even_lanes, tg[2]);
+      q[4 * g + 1] = _mm512_permutex2var_pd(tg[0], odd_lanes, tg[2]);
+      q[4 * g + 2] = _mm512_permutex2var_pd(tg[1], even_lanes, tg[3]);
+      q[4 * g + 3] = _mm512_permutex2var_pd(tg[1], odd_lanes, tg[3]);
+    }
+    const int lane_row[4] = {0, 2, 1, 3};
+    for (int k = 0; k < 4; ++k) {
+      rows[lane_row[k]] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0x44);
+      rows[lane_row[k] + 4] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0xEE);
+    }
+    for (int r = 0; r < 8; ++r) {
+      const int image_row = image_row_of[v + r];
+      std::uint16_t* out = data + static_cast<std::size_t>(image_row) * W;
+      const __m512d z = rows[r];
+      __m512d mm;
+      if (noisy) {
+        const std::uint64_t row_base = key + (static_cast<std::uint64_t>(image_row) * W + 1) * kGolden;
+        __m512i bits = _mm512_add_epi64(_mm512_set1_epi64(static_cast<long long>(row_base)), pair_offsets);
+        bits = _mm512_mullo_epi64(_mm512_xor_si512(bits, _mm512_srli_epi64(bits, 30)), mix1);
+        bits = _mm512_mullo_epi64(_mm512_xor_si512(bits, _mm512_srli_epi64(bits, 27)), mix2);
+        bits = _mm512_xor_si512(bits, _mm512_srli_epi64(bits, 31));
+        const __m256i draw = _mm512_cvtepi64_epi32(_mm512_srlv_epi64(bits, shifts));
+        const __m512d g = _mm512_cvtps_pd(_mm256_i32gather_ps(gauss, _mm256_srli_epi32(draw, 20), 4));
+        const __mmask8 kept = _mm256_cmpge_epu32_mask(_mm256_and_si256(draw, low20), threshold) &
+                              _mm512_cmp_pd_mask(z, zero, _CMP_GT_OS);
+        const __m512d noisy_z = _mm512_max_pd(
+            _mm512_add_pd(z, _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(sigma, z), z), g)), floor_m);
+        mm = _mm512_maskz_min_pd(kept, _mm512_add_pd(_mm512_mul_pd(noisy_z, to_mm), half), max_mm);
+      } else {
+        mm = _mm512_min_pd(_mm512_add_pd(_mm512_mul_pd(z, to_mm), half), max_mm);
+      }
+      alignas(32) std::int32_t value[8];
+      _mm256_store_si256(reinterpret_cast<__m256i*>(value), _mm512_cvttpd_epi32(mm));
+      for (int k = 0; k < 8; ++k) out[columns[k]] = static_cast<std::uint16_t>(value[k]);
+    }
+  }
+}
 #pragma GCC diagnostic pop
 #endif  // SWARMCARE_WORLD_AVX2
 
@@ -751,6 +826,42 @@ void PrepareFrame(const KinectModel& model, const CameraIntrinsics& intr, DepthF
   out->metres_per_unit = 0.001;
   out->stamp_s = stamp_s;
   out->data.resize(static_cast<std::size_t>(model.width) * static_cast<std::size_t>(model.height));
+}
+
+// The row pass of a tile of n rendered columns that are not consecutive image columns (a pixel
+// subset): per pixel the arithmetic of the contiguous row passes, its noise drawn from its own
+// pair's hash (u & ~1; low half for even u, high for odd), as a full frame draws it.
+void WriteScatteredTile(const double* tile, int R, int n, int W, const int* columns, bool noisy,
+                        std::uint64_t key, std::uint32_t drop_threshold, double sigma_coeff,
+                        const float* gauss, const int* image_row_of, bool widest, std::uint16_t* data) {
+  int k_first = 0;
+#if defined(SWARMCARE_WORLD_AVX2)
+  if (widest && n == kTileColumns) {
+    k_first = R - R % 8;
+    WriteScatteredTileRowsAvx512(tile, R, k_first, W, columns, noisy, key, drop_threshold, sigma_coeff, gauss,
+                                 image_row_of, data);
+  }
+#else
+  (void)widest;
+#endif
+  for (int k_row = k_first; k_row < R; ++k_row) {
+    const int v = image_row_of[k_row];
+    std::uint16_t* row = data + static_cast<std::size_t>(v) * W;
+    for (int k = 0; k < n; ++k) {
+      const int u = columns[k];
+      const double z = tile[static_cast<std::size_t>(k) * R + k_row];
+      if (!noisy) {
+        row[u] = ToMillimetres(z);
+        continue;
+      }
+      const std::uint64_t pair_counter = static_cast<std::uint64_t>(v) * W + static_cast<std::uint64_t>(u & ~1) + 1;
+      const std::uint64_t bits = SplitMix64(key + pair_counter * 0x9E3779B97F4A7C15ULL);
+      const auto random = static_cast<std::uint32_t>((u & 1) ? bits >> 32 : bits);
+      row[u] = (!(z > 0.0) || (random & 0xFFFFFu) < drop_threshold)
+                   ? std::uint16_t{0}
+                   : ToMillimetres(std::max(z + sigma_coeff * z * z * gauss[random >> 20], 0.001));
+    }
+  }
 }
 
 }  // namespace
@@ -798,8 +909,9 @@ void DepthRenderer::set_kernels(Kernels requested) { kernels_ = AvailableKernels
 
 void DepthRenderer::set_pixel_subset(std::optional<PixelSubset> subset) {
   if (subset) {
-    auto check = [](const std::vector<int>& v, int size, const char* what) {
-      if (v.empty()) throw std::invalid_argument(std::string("DepthRenderer::set_pixel_subset: no ") + what);
+    auto check = [](const std::vector<int>& v, int size, const char* what, bool may_be_empty = false) {
+      if (v.empty() && !may_be_empty)
+        throw std::invalid_argument(std::string("DepthRenderer::set_pixel_subset: no ") + what);
       for (std::size_t i = 0; i < v.size(); ++i) {
         if (v[i] < 0 || v[i] >= size || (i > 0 && v[i] <= v[i - 1]))
           throw std::invalid_argument(std::string("DepthRenderer::set_pixel_subset: ") + what +
@@ -810,6 +922,10 @@ void DepthRenderer::set_pixel_subset(std::optional<PixelSubset> subset) {
     };
     check(subset->rows, model_.height, "rows");
     check(subset->columns, model_.width, "columns");
+    check(subset->thin_rows, model_.height, "thin_rows", true);
+    check(subset->thin_columns, model_.width, "thin_columns", true);
+    if (subset->thin_rows.empty() != subset->thin_columns.empty())
+      throw std::invalid_argument("DepthRenderer::set_pixel_subset: thin_rows and thin_columns must be both empty or both given");
   }
   subset_ = std::move(subset);
 }
@@ -834,6 +950,7 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
         std::isfinite(mount.pitch_down_rad))) {
     throw std::invalid_argument("swarmcare::world::DepthRenderer: non-finite robot pose or mount");
   }
+  const bool all_zero = out->data.empty();  // PrepareFrame's resize then zero-fills it
   PrepareFrame(model_, intrinsics_, out, stamp_s);
   const Camera cam = MakeCamera(robot_pose, mount);
   const double h = cam.origin.z;
@@ -841,49 +958,13 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   const double fx = intrinsics_.fx_px, fy = intrinsics_.fy_px;
   const double cx = intrinsics_.cx_px, cy = intrinsics_.cy_px;
 
-  // The rows rendered (every row, or the subset's) and, per image row, the first rendered row at
-  // or after it: a span of image rows [v_lo, v_hi] is the rendered rows
-  // [first(v_lo), first(v_hi + 1) − 1]. Everything per row below is indexed by rendered row.
-  rendered_rows_.clear();
-  if (subset_) {
-    rendered_rows_ = subset_->rows;
-  } else {
-    for (int v = 0; v < H; ++v) rendered_rows_.push_back(v);
-  }
-  const int R = static_cast<int>(rendered_rows_.size());
-  first_rendered_at_or_after_.resize(static_cast<std::size_t>(H) + 1);
-  for (int v = 0, k = 0; v <= H; ++v) {
-    while (k < R && rendered_rows_[k] < v) ++k;
-    first_rendered_at_or_after_[v] = k;
-  }
-  column_rendered_.assign(static_cast<std::size_t>(W), subset_ ? 0 : 1);
-  if (subset_)
-    for (const int u : subset_->columns) column_rendered_[u] = 1;
-  const int* first_at = first_rendered_at_or_after_.data();
-
-  // Per-row quantities: the ray's component along the horizontal heading (Df), its vertical
-  // component (Dz), and the floor's inverse depth.
-  row_yn_.resize(R);
-  row_df_.resize(R);
-  row_dz_.resize(R);
-  row_floor_inv_depth_.resize(R);
-  column_inv_depth_.resize(R);
-  auto row_df_of = [&](int v) { return cp - ((v - cy) / fy) * sp; };
-  for (int k = 0; k < R; ++k) {
-    const int v = rendered_rows_[k];
-    const double yn = (v - cy) / fy;
-    row_yn_[k] = yn;
-    row_df_[k] = cp - yn * sp;
-    row_dz_[k] = -sp - yn * cp;
-    row_floor_inv_depth_[k] = (h > 0.0 && row_dz_[k] < 0.0) ? -row_dz_[k] / h : 0.0;
-  }
-
   FrameGeometry geo;
   geo.cx = cx;
   geo.fx = fx;
   geo.width = W;
   geo.height = H;
   // The frame's geometry (culling bounds) is the whole image's whatever is rendered.
+  auto row_df_of = [&](int v) { return cp - ((v - cy) / fy) * sp; };
   const double df_top = row_df_of(0), df_bottom = row_df_of(H - 1);
   geo.df_min = std::min(df_top, df_bottom);
   geo.df_max = std::max(df_top, df_bottom);
@@ -905,206 +986,260 @@ void DepthRenderer::RenderInternal(const Scene& scene, const Pose2D& robot_pose,
   // Dropout if 20 random bits fall below p·2²⁰ (resolution 10⁻⁶; p = 1 drops every pixel).
   const std::uint32_t drop_threshold = static_cast<std::uint32_t>(p_drop * 1048576.0 + 0.5);
   const double sigma_coeff = model_.noise_at_1m_m;  // σ = coeff·z² (z in metres)
-  double* buf = column_inv_depth_.data();
-  const double* row_yn = row_yn_.data();
-  const double* row_df = row_df_.data();
-  const double* row_dz = row_dz_.data();
-  const double* row_floor = row_floor_inv_depth_.data();
-  const int* image_row_of = rendered_rows_.data();
-  // A column that is not rendered keeps zeros in its tile slot (depth 0 writes 0); a slot is
-  // zeroed once when it changes from rendered to not.
-  tile_depth_.assign(static_cast<std::size_t>(kTileColumns) * R, 0.0);
-  bool slot_dirty[kTileColumns] = {};
-  double* tile = tile_depth_.data();
   std::uint16_t* data = out->data.data();
-  if (subset_) {
-    // Rows outside the subset are not written below: they read 0.
-    int next = 0;
-    for (const int v : rendered_rows_) {
-      std::fill(data + static_cast<std::size_t>(next) * W, data + static_cast<std::size_t>(v) * W, std::uint16_t{0});
-      next = v + 1;
-    }
-    std::fill(data + static_cast<std::size_t>(next) * W, data + static_cast<std::size_t>(H) * W, std::uint16_t{0});
-  }
-
-  // The floor's depth per row (range-gated): a column's rows that no primitive can reach keep it,
-  // so only the rows a primitive may cover need the division. Bit-identical to dividing them.
-  row_floor_depth_.resize(R);
-  DepthFromInverse(row_floor, R, inv_min_range, inv_max_range, row_floor_depth_.data());
-  const double* row_floor_depth = row_floor_depth_.data();
+  // Pixels outside the subset are not written below: they read 0.
+  if (subset_ && !all_zero) std::fill(out->data.begin(), out->data.end(), std::uint16_t{0});
   const bool wide = kernels_ != Kernels::kBaseline;
   const bool widest = kernels_ == Kernels::kAvx512;
   (void)wide;
   (void)widest;
 
-  for (int u = 0; u < W; ++u) {
-    const int slot = u % kTileColumns;
-    double* column_depth = tile + static_cast<std::size_t>(slot) * R;
-    if (!column_rendered_[u]) {
-      if (slot_dirty[slot]) std::fill(column_depth, column_depth + R, 0.0);
-      slot_dirty[slot] = false;
-    } else {
-      slot_dirty[slot] = true;
-      const double xn = (u - cx) / fx;
-      // First the row span of every face and cylinder in this column, then the floor only over the
-      // rows [touched_lo, touched_hi] that some span covers (the rest keeps the floor depth below),
-      // then the spans in the same order as before. Spans are found in image rows and used in
-      // rendered rows.
-      int touched_lo = R, touched_hi = -1;
-      column_spans_.clear();
-      auto add_span = [&](int index, int v_lo, int v_hi) {
-        const int k_lo = first_at[v_lo], k_hi = first_at[v_hi + 1] - 1;
-        if (k_lo <= k_hi) column_spans_.push_back({index, k_lo, k_hi});
-      };
-      for (int i = 0; i < static_cast<int>(faces_.size()); ++i) {
-        const FaceRecord& f = faces_[i];
-        if (u < f.column_lo || u > f.column_hi) continue;
-        int v_lo = 0, v_hi = -1;
-        RowInterval(f.bounds, f.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
-        if (v_lo > v_hi) continue;
-        add_span(i, v_lo, v_hi);
-      }
-      const std::size_t face_span_count = column_spans_.size();
-      for (int i = 0; i < static_cast<int>(cylinders_.size()); ++i) {
-        const CylinderRecord& c = cylinders_[i];
-        if (u < c.column_lo || u > c.column_hi) continue;
-        int v_lo = 0, v_hi = H - 1;
-        if (c.bound_count > 0) {
-          RowInterval(c.bounds, c.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
-          if (c.slope_bounded) {
-            // Dz(yn) = −sin θ − yn·cos θ must lie in [slope_lo, slope_hi]·|D_h|, and |D_h| lies in
-            // [dh_lo, dh_hi] along the column; keep the loosest products.
-            const double dh_lo = std::hypot(geo.df_min, xn), dh_hi = std::hypot(geo.df_max, xn);
-            const double dz_min = c.slope_lo * (c.slope_lo < 0.0 ? dh_hi : dh_lo);
-            const double dz_max = c.slope_hi * (c.slope_hi > 0.0 ? dh_hi : dh_lo);
-            // Dz ≥ dz_min ⇔ yn ≤ (−sin θ − dz_min)/cos θ, Dz ≤ dz_max ⇔ yn ≥ (−sin θ − dz_max)/cos θ.
-            const double yn_hi = (-sp - dz_min) / cp, yn_lo = (-sp - dz_max) / cp;
-            v_hi = std::min(v_hi, static_cast<int>(std::floor(std::min(cy + fy * yn_hi, 1e7))));
-            v_lo = std::max(v_lo, static_cast<int>(std::ceil(std::max(cy + fy * yn_lo, -1e7))));
-          }
-          v_lo = std::max(0, v_lo - 1);
-          v_hi = std::min(H - 1, v_hi + 1);
-        }
-        if (v_lo > v_hi) continue;
-        add_span(i, v_lo, v_hi);
-      }
-      for (const detail::RowSpan& span : column_spans_) {
-        touched_lo = std::min(touched_lo, span.v_lo);
-        touched_hi = std::max(touched_hi, span.v_hi);
-      }
-      if (touched_lo <= touched_hi) {
-        std::copy(row_floor + touched_lo, row_floor + touched_hi + 1, buf + touched_lo);
-      }
-      for (std::size_t k = 0; k < face_span_count; ++k) {
-        const detail::RowSpan& span = column_spans_[k];
-        const FaceRecord& f = faces_[span.index];
-#if defined(SWARMCARE_WORLD_AVX2)
-        if (wide) {
-          FillFaceRowsAvx2(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
-          continue;
-        }
-#endif
-        FillFaceRows(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
-      }
-      for (std::size_t k = face_span_count; k < column_spans_.size(); ++k) {
-        const detail::RowSpan& span = column_spans_[k];
-        const CylinderRecord& c = cylinders_[span.index];
-#if defined(SWARMCARE_WORLD_AVX2)
-        if (widest) {
-          FillCylinderRowsAvx512(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
-          continue;
-        }
-        if (wide) {
-          FillCylinderRowsAvx2(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
-          continue;
-        }
-#endif
-        FillCylinderRows(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
-      }
+  const float* gauss_table = gauss.data();
+  auto render_block = [&] {
+    // The block's rows and, per image row, the first of them at or after it: a span of image rows
+    // [v_lo, v_hi] is the block's rows [first(v_lo), first(v_hi + 1) − 1]. Everything per row below
+    // is indexed by the block's row.
+    const int R = static_cast<int>(rendered_rows_.size());
+    first_rendered_at_or_after_.resize(static_cast<std::size_t>(H) + 1);
+    for (int v = 0, k = 0; v <= H; ++v) {
+      while (k < R && rendered_rows_[k] < v) ++k;
+      first_rendered_at_or_after_[v] = k;
+    }
+    const int* first_at = first_rendered_at_or_after_.data();
 
-      // Inverse depth → depth (0 outside the range gate) into this column's slot of the tile.
-      if (touched_lo > touched_hi) {
-        std::copy(row_floor_depth, row_floor_depth + R, column_depth);
-      } else {
-        std::copy(row_floor_depth, row_floor_depth + touched_lo, column_depth);
-        const int count = touched_hi - touched_lo + 1;
-#if defined(SWARMCARE_WORLD_AVX2)
-        if (wide) {
-          DepthFromInverseAvx2(buf + touched_lo, count, inv_min_range, inv_max_range,
-                               column_depth + touched_lo);
-        } else
-#endif
-        {
-          DepthFromInverse(buf + touched_lo, count, inv_min_range, inv_max_range,
-                           column_depth + touched_lo);
-        }
-        std::copy(row_floor_depth + touched_hi + 1, row_floor_depth + R, column_depth + touched_hi + 1);
-      }
+    // Per-row quantities: the ray's component along the horizontal heading (Df), its vertical
+    // component (Dz), and the floor's inverse depth.
+    row_yn_.resize(R);
+    row_df_.resize(R);
+    row_dz_.resize(R);
+    row_floor_inv_depth_.resize(R);
+    column_inv_depth_.resize(R);
+    for (int k = 0; k < R; ++k) {
+      const int v = rendered_rows_[k];
+      const double yn = (v - cy) / fy;
+      row_yn_[k] = yn;
+      row_df_[k] = cp - yn * sp;
+      row_dz_[k] = -sp - yn * cp;
+      row_floor_inv_depth_[k] = (h > 0.0 && row_dz_[k] < 0.0) ? -row_dz_[k] / h : 0.0;
     }
-    if (slot == kTileColumns - 1 || u == W - 1) {
-      // Write the tile's columns row by row (contiguous stores), with noise and dropouts.
-      const int u0 = u - slot, n = slot + 1;
-      int k_first = 0;  // rendered rows below it are done by the AVX2 row pass
-#if defined(SWARMCARE_WORLD_AVX2)
-      if (widest && n == kTileColumns) {
-        k_first = R - R % 8;
-        WriteTileRowsAvx512(tile, R, k_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
-                            gauss.data(), image_row_of, data);
-      } else if (wide && n == kTileColumns) {
-        k_first = R - R % 4;
-        WriteTileRowsAvx2(tile, R, k_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
-                          gauss.data(), image_row_of, data);
+    double* buf = column_inv_depth_.data();
+    const double* row_yn = row_yn_.data();
+    const double* row_df = row_df_.data();
+    const double* row_dz = row_dz_.data();
+    const double* row_floor = row_floor_inv_depth_.data();
+    const int* image_row_of = rendered_rows_.data();
+    // Tiles of kTileColumns of the block's columns (consecutive image columns without a subset).
+    tile_depth_.resize(static_cast<std::size_t>(kTileColumns) * R);
+    double* tile = tile_depth_.data();
+
+    // The floor's depth per row (range-gated): a column's rows that no primitive can reach keep it,
+    // so only the rows a primitive may cover need the division. Bit-identical to dividing them.
+    row_floor_depth_.resize(R);
+    DepthFromInverse(row_floor, R, inv_min_range, inv_max_range, row_floor_depth_.data());
+    const double* row_floor_depth = row_floor_depth_.data();
+
+    const int rendered_column_count = static_cast<int>(rendered_columns_.size());
+    const int* rendered_columns = rendered_columns_.data();
+    for (int j = 0; j < rendered_column_count; ++j) {
+      const int u = rendered_columns[j];
+      const int slot = j % kTileColumns;
+      double* column_depth = tile + static_cast<std::size_t>(slot) * R;
+      {
+        const double xn = (u - cx) / fx;
+        // First the row span of every face and cylinder in this column, then the floor only over the
+        // rows [touched_lo, touched_hi] that some span covers (the rest keeps the floor depth below),
+        // then the spans in the same order as before. Spans are found in image rows and used in
+        // rendered rows.
+        int touched_lo = R, touched_hi = -1;
+        column_spans_.clear();
+        auto add_span = [&](int index, int v_lo, int v_hi) {
+          const int k_lo = first_at[v_lo], k_hi = first_at[v_hi + 1] - 1;
+          if (k_lo <= k_hi) column_spans_.push_back({index, k_lo, k_hi});
+        };
+        for (int i = 0; i < static_cast<int>(faces_.size()); ++i) {
+          const FaceRecord& f = faces_[i];
+          if (u < f.column_lo || u > f.column_hi) continue;
+          int v_lo = 0, v_hi = -1;
+          RowInterval(f.bounds, f.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
+          if (v_lo > v_hi) continue;
+          add_span(i, v_lo, v_hi);
+        }
+        const std::size_t face_span_count = column_spans_.size();
+        // |D_h| at the column's extreme rows: the same for every cylinder (glibc's hypot is slow).
+        std::optional<std::pair<double, double>> column_dh;
+        for (int i = 0; i < static_cast<int>(cylinders_.size()); ++i) {
+          const CylinderRecord& c = cylinders_[i];
+          if (u < c.column_lo || u > c.column_hi) continue;
+          int v_lo = 0, v_hi = H - 1;
+          if (c.bound_count > 0) {
+            RowInterval(c.bounds, c.bound_count, xn, cy, fy, H, &v_lo, &v_hi);
+            if (c.slope_bounded) {
+              // Dz(yn) = −sin θ − yn·cos θ must lie in [slope_lo, slope_hi]·|D_h|, and |D_h| lies in
+              // [dh_lo, dh_hi] along the column; keep the loosest products.
+              if (!column_dh) column_dh = {std::hypot(geo.df_min, xn), std::hypot(geo.df_max, xn)};
+              const double dh_lo = column_dh->first, dh_hi = column_dh->second;
+              const double dz_min = c.slope_lo * (c.slope_lo < 0.0 ? dh_hi : dh_lo);
+              const double dz_max = c.slope_hi * (c.slope_hi > 0.0 ? dh_hi : dh_lo);
+              // Dz ≥ dz_min ⇔ yn ≤ (−sin θ − dz_min)/cos θ, Dz ≤ dz_max ⇔ yn ≥ (−sin θ − dz_max)/cos θ.
+              const double yn_hi = (-sp - dz_min) / cp, yn_lo = (-sp - dz_max) / cp;
+              v_hi = std::min(v_hi, static_cast<int>(std::floor(std::min(cy + fy * yn_hi, 1e7))));
+              v_lo = std::max(v_lo, static_cast<int>(std::ceil(std::max(cy + fy * yn_lo, -1e7))));
+            }
+            v_lo = std::max(0, v_lo - 1);
+            v_hi = std::min(H - 1, v_hi + 1);
+          }
+          if (v_lo > v_hi) continue;
+          add_span(i, v_lo, v_hi);
+        }
+        for (const detail::RowSpan& span : column_spans_) {
+          touched_lo = std::min(touched_lo, span.v_lo);
+          touched_hi = std::max(touched_hi, span.v_hi);
+        }
+        if (touched_lo <= touched_hi) {
+          std::copy(row_floor + touched_lo, row_floor + touched_hi + 1, buf + touched_lo);
+        }
+        for (std::size_t k = 0; k < face_span_count; ++k) {
+          const detail::RowSpan& span = column_spans_[k];
+          const FaceRecord& f = faces_[span.index];
+  #if defined(SWARMCARE_WORLD_AVX2)
+          if (wide) {
+            FillFaceRowsAvx2(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
+            continue;
+          }
+  #endif
+          FillFaceRows(f.alpha0 + f.alpha1 * xn, f.beta, row_yn, span.v_lo, span.v_hi, buf);
+        }
+        for (std::size_t k = face_span_count; k < column_spans_.size(); ++k) {
+          const detail::RowSpan& span = column_spans_[k];
+          const CylinderRecord& c = cylinders_[span.index];
+  #if defined(SWARMCARE_WORLD_AVX2)
+          if (widest) {
+            FillCylinderRowsAvx512(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
+            continue;
+          }
+          if (wide) {
+            FillCylinderRowsAvx2(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
+            continue;
+          }
+  #endif
+          FillCylinderRows(c, xn, row_df, row_dz, span.v_lo, span.v_hi, buf);
+        }
+
+        // Inverse depth → depth (0 outside the range gate) into this column's slot of the tile.
+        if (touched_lo > touched_hi) {
+          std::copy(row_floor_depth, row_floor_depth + R, column_depth);
+        } else {
+          std::copy(row_floor_depth, row_floor_depth + touched_lo, column_depth);
+          const int count = touched_hi - touched_lo + 1;
+  #if defined(SWARMCARE_WORLD_AVX2)
+          if (wide) {
+            DepthFromInverseAvx2(buf + touched_lo, count, inv_min_range, inv_max_range,
+                                 column_depth + touched_lo);
+          } else
+  #endif
+          {
+            DepthFromInverse(buf + touched_lo, count, inv_min_range, inv_max_range,
+                             column_depth + touched_lo);
+          }
+          std::copy(row_floor_depth + touched_hi + 1, row_floor_depth + R, column_depth + touched_hi + 1);
+        }
       }
-#endif
-      for (int k_row = k_first; k_row < R; ++k_row) {
-        const int v = image_row_of[k_row];
-        std::uint16_t* row = data + static_cast<std::size_t>(v) * W + u0;
-        const double* z_of = tile + k_row;
-        if (!noisy) {
-          for (int k = 0; k < n; ++k) row[k] = ToMillimetres(z_of[k * R]);
+      if (slot == kTileColumns - 1 || j == rendered_column_count - 1) {
+        const int n = slot + 1;
+        const int* tile_columns = rendered_columns + (j - slot);
+        const int u0 = tile_columns[0];
+        // The tile's columns are image columns u0 .. u0 + n − 1 from an even u0 (always without a
+        // subset): row by row with contiguous stores, each hash serving a pixel pair. Otherwise
+        // pixel by pixel, each hashing its own pair.
+        if (u - u0 != slot || u0 % 2 != 0) {
+          WriteScatteredTile(tile, R, n, W, tile_columns, noisy, key, drop_threshold, sigma_coeff, gauss_table,
+                             image_row_of, widest, data);
           continue;
         }
-        // One 64-bit hash per pixel pair (u even, u + 1) of row v, counter v·W + u + 1; each pixel
-        // takes 32 bits: 12 pick the Gaussian quantile, 20 decide the dropout. The noise depends on
-        // the pixel only, not on the traversal order.
-        const std::uint64_t counter0 = static_cast<std::uint64_t>(v) * W + u0 + 1;
-        auto noisy_value = [&](double z, std::uint32_t random) -> std::uint16_t {
-          if (!(z > 0.0) || (random & 0xFFFFFu) < drop_threshold) return 0;
-          return ToMillimetres(std::max(z + sigma_coeff * z * z * gauss[random >> 20], 0.001));
-        };
-        int k = 0;
-#if defined(__SSE2__)
-        // The same arithmetic as noisy_value, for both pixels of a pair at once.
-        const __m128d zero = _mm_setzero_pd(), sigma = _mm_set1_pd(sigma_coeff);
-        const __m128d floor_m = _mm_set1_pd(0.001), to_mm = _mm_set1_pd(1000.0);
-        const __m128d half = _mm_set1_pd(0.5), max_mm = _mm_set1_pd(65535.0);
-        for (; k + 1 < n; k += 2) {
-          const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
-          const auto r0 = static_cast<std::uint32_t>(bits), r1 = static_cast<std::uint32_t>(bits >> 32);
-          const __m128d z = _mm_set_pd(z_of[(k + 1) * R], z_of[k * R]);
-          const __m128d g = _mm_set_pd(gauss[r1 >> 20], gauss[r0 >> 20]);
-          const __m128i kept = _mm_set_epi64x(-static_cast<long long>((r1 & 0xFFFFFu) >= drop_threshold),
-                                              -static_cast<long long>((r0 & 0xFFFFFu) >= drop_threshold));
-          const __m128d keep = _mm_and_pd(_mm_cmpgt_pd(z, zero), _mm_castsi128_pd(kept));
-          const __m128d noisy_z =
-              _mm_max_pd(_mm_add_pd(z, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(sigma, z), z), g)), floor_m);
-          const __m128d mm = _mm_and_pd(keep, _mm_min_pd(_mm_add_pd(_mm_mul_pd(noisy_z, to_mm), half), max_mm));
-          const __m128i ints = _mm_cvttpd_epi32(mm);
-          row[k] = static_cast<std::uint16_t>(_mm_cvtsi128_si32(ints));
-          row[k + 1] = static_cast<std::uint16_t>(_mm_cvtsi128_si32(_mm_srli_si128(ints, 4)));
+        // Write the tile's columns row by row (contiguous stores), with noise and dropouts.
+        int k_first = 0;  // rendered rows below it are done by the AVX2 row pass
+  #if defined(SWARMCARE_WORLD_AVX2)
+        if (widest && n == kTileColumns) {
+          k_first = R - R % 8;
+          WriteTileRowsAvx512(tile, R, k_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
+                              gauss_table, image_row_of, data);
+        } else if (wide && n == kTileColumns) {
+          k_first = R - R % 4;
+          WriteTileRowsAvx2(tile, R, k_first, W, u0, noisy, key, drop_threshold, sigma_coeff,
+                            gauss_table, image_row_of, data);
         }
-#endif
-        for (; k + 1 < n; k += 2) {
-          const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
-          row[k] = noisy_value(z_of[k * R], static_cast<std::uint32_t>(bits));
-          row[k + 1] = noisy_value(z_of[(k + 1) * R], static_cast<std::uint32_t>(bits >> 32));
-        }
-        if (k < n) {
-          const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
-          row[k] = noisy_value(z_of[k * R], static_cast<std::uint32_t>(bits));
+  #endif
+        for (int k_row = k_first; k_row < R; ++k_row) {
+          const int v = image_row_of[k_row];
+          std::uint16_t* row = data + static_cast<std::size_t>(v) * W + u0;
+          const double* z_of = tile + k_row;
+          if (!noisy) {
+            for (int k = 0; k < n; ++k) row[k] = ToMillimetres(z_of[k * R]);
+            continue;
+          }
+          // One 64-bit hash per pixel pair (u even, u + 1) of row v, counter v·W + u + 1; each pixel
+          // takes 32 bits: 12 pick the Gaussian quantile, 20 decide the dropout. The noise depends on
+          // the pixel only, not on the traversal order.
+          const std::uint64_t counter0 = static_cast<std::uint64_t>(v) * W + u0 + 1;
+          auto noisy_value = [&](double z, std::uint32_t random) -> std::uint16_t {
+            if (!(z > 0.0) || (random & 0xFFFFFu) < drop_threshold) return 0;
+            return ToMillimetres(std::max(z + sigma_coeff * z * z * gauss[random >> 20], 0.001));
+          };
+          int k = 0;
+  #if defined(__SSE2__)
+          // The same arithmetic as noisy_value, for both pixels of a pair at once.
+          const __m128d zero = _mm_setzero_pd(), sigma = _mm_set1_pd(sigma_coeff);
+          const __m128d floor_m = _mm_set1_pd(0.001), to_mm = _mm_set1_pd(1000.0);
+          const __m128d half = _mm_set1_pd(0.5), max_mm = _mm_set1_pd(65535.0);
+          for (; k + 1 < n; k += 2) {
+            const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
+            const auto r0 = static_cast<std::uint32_t>(bits), r1 = static_cast<std::uint32_t>(bits >> 32);
+            const __m128d z = _mm_set_pd(z_of[(k + 1) * R], z_of[k * R]);
+            const __m128d g = _mm_set_pd(gauss[r1 >> 20], gauss[r0 >> 20]);
+            const __m128i kept = _mm_set_epi64x(-static_cast<long long>((r1 & 0xFFFFFu) >= drop_threshold),
+                                                -static_cast<long long>((r0 & 0xFFFFFu) >= drop_threshold));
+            const __m128d keep = _mm_and_pd(_mm_cmpgt_pd(z, zero), _mm_castsi128_pd(kept));
+            const __m128d noisy_z =
+                _mm_max_pd(_mm_add_pd(z, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(sigma, z), z), g)), floor_m);
+            const __m128d mm = _mm_and_pd(keep, _mm_min_pd(_mm_add_pd(_mm_mul_pd(noisy_z, to_mm), half), max_mm));
+            const __m128i ints = _mm_cvttpd_epi32(mm);
+            row[k] = static_cast<std::uint16_t>(_mm_cvtsi128_si32(ints));
+            row[k + 1] = static_cast<std::uint16_t>(_mm_cvtsi128_si32(_mm_srli_si128(ints, 4)));
+          }
+  #endif
+          for (; k + 1 < n; k += 2) {
+            const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
+            row[k] = noisy_value(z_of[k * R], static_cast<std::uint32_t>(bits));
+            row[k + 1] = noisy_value(z_of[(k + 1) * R], static_cast<std::uint32_t>(bits >> 32));
+          }
+          if (k < n) {
+            const std::uint64_t bits = SplitMix64(key + (counter0 + k) * 0x9E3779B97F4A7C15ULL);
+            row[k] = noisy_value(z_of[k * R], static_cast<std::uint32_t>(bits));
+          }
         }
       }
     }
+  };
+
+  // One pass per block of rows × columns: the whole image, or the subset's block and its thin
+  // block. Each renders exactly its pixels; the arithmetic per pixel does not depend on the block.
+  std::vector<int>& pass_rows = rendered_rows_;
+  std::vector<int>& pass_columns = rendered_columns_;
+  const int pass_count = subset_ ? (subset_->thin_rows.empty() ? 1 : 2) : 1;
+  for (int pass = 0; pass < pass_count; ++pass) {
+    pass_rows.clear();
+    pass_columns.clear();
+    if (!subset_) {
+      for (int v = 0; v < H; ++v) pass_rows.push_back(v);
+      for (int u = 0; u < W; ++u) pass_columns.push_back(u);
+    } else if (pass == 0) {
+      pass_rows = subset_->rows;
+      pass_columns = subset_->columns;
+    } else {
+      pass_rows = subset_->thin_rows;
+      pass_columns = subset_->thin_columns;
+    }
+    render_block();
   }
 }
 

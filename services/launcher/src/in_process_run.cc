@@ -81,9 +81,12 @@ struct InProcessRun::Impl {
       std::set_union(into.begin(), into.end(), more.begin(), more.end(), std::back_inserter(merged));
       into = std::move(merged);
     };
+    if (f.rows.empty() || f.columns.empty()) return;  // a frame too small for a grid: nothing read
     if (!footprint) footprint.emplace();
     merge(footprint->rows, f.rows);
     merge(footprint->columns, f.columns);
+    merge(footprint->thin_rows, f.thin_rows);
+    merge(footprint->thin_columns, f.thin_columns);
   }
 
   simulator::RunResult Run() {

@@ -59,14 +59,17 @@ class DepthSectorProcessor {
   // Grid stride used for a frame of this width.
   int StrideFor(int width_px) const;
 
-  // The pixels Process reads of a width × height frame (width, height ≥ 3): the rows v − 1, v,
-  // v + 1 of every grid row v and the columns u − 1, u, u + 1 of every grid column u, increasing.
-  // Process reads no pixel outside rows × columns (the grid pixels and their four neighbours for
-  // the flying-pixel test), so a frame that is exact there gives the same result as a full one
+  // The pixels Process reads of a width × height frame (width, height ≥ 3): every grid pixel and
+  // its four neighbours (the flying-pixel test), as two blocks: rows × columns = the grid rows ×
+  // the columns u − 1, u, u + 1 of every grid column u, and thin_rows × thin_columns = the rows
+  // v − 1 and v + 1 of every grid row v × the grid columns; each list increasing. Process reads no
+  // other pixel, so a frame that is exact there gives the same result as a full one
   // (world::DepthRenderer::set_pixel_subset; tests/perception checks it).
   struct GridFootprint {
     std::vector<int> rows;
     std::vector<int> columns;
+    std::vector<int> thin_rows;
+    std::vector<int> thin_columns;
   };
   GridFootprint FootprintFor(int width_px, int height_px) const;
 

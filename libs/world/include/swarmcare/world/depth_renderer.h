@@ -128,15 +128,19 @@ class DepthRenderer {
   void set_kernels(Kernels requested);
   Kernels kernels() const { return kernels_; }
 
-  // Render only the pixels of these rows × columns (sorted, unique, inside the image); every other
-  // pixel reads 0. A pixel of the subset gets exactly the value a full frame gives it (the same
-  // arithmetic, the noise keyed by the pixel), so a consumer that reads only those pixels (the
-  // perception grid: perception::GridFootprint) sees the same frames at a fraction of the cost.
-  // An empty optional renders every pixel (the default). Throws std::invalid_argument for rows or
-  // columns that are unsorted, repeated, outside the model's image, or empty.
+  // Render only the pixels of rows × columns and of thin_rows × thin_columns (each list increasing,
+  // inside the image; the thin block may be empty); every other pixel reads 0. A pixel of the
+  // subset gets exactly the value a full frame gives it (the same arithmetic, the noise keyed by
+  // the pixel), so a consumer that reads only those pixels (the perception grid:
+  // perception::DepthSectorProcessor::FootprintFor) sees the same frames at a fraction of the cost.
+  // An empty optional renders every pixel (the default). Throws std::invalid_argument for a list
+  // that is unsorted, repeated or outside the model's image, empty rows or columns, or a thin
+  // block with rows but no columns (or columns but no rows).
   struct PixelSubset {
     std::vector<int> rows;
     std::vector<int> columns;
+    std::vector<int> thin_rows;
+    std::vector<int> thin_columns;
   };
   void set_pixel_subset(std::optional<PixelSubset> subset);
   const std::optional<PixelSubset>& pixel_subset() const { return subset_; }
@@ -153,10 +157,9 @@ class DepthRenderer {
   std::mt19937_64 rng_;
   Kernels kernels_ = Kernels::kBaseline;
   std::optional<PixelSubset> subset_;
-  // The rows rendered (all, or the subset's), the first of them at or after each image row (H + 1
-  // entries), and per column whether it is rendered.
-  std::vector<int> rendered_rows_, first_rendered_at_or_after_;
-  std::vector<std::uint8_t> column_rendered_;
+  // The rows and columns of the block being rendered (the whole image, or one of the subset's),
+  // and the first of its rows at or after each image row (H + 1 entries).
+  std::vector<int> rendered_rows_, rendered_columns_, first_rendered_at_or_after_;
   // Per-frame scratch, reused across frames (no allocation per frame once warmed up).
   std::vector<double> row_yn_, row_df_, row_dz_, row_floor_inv_depth_, row_floor_depth_,
       column_inv_depth_, tile_depth_;
