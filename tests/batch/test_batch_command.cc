@@ -4,7 +4,9 @@
 #include <google/protobuf/util/message_differencer.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -125,6 +127,34 @@ TEST(BatchCommand, PerceivedPixelsAndFullFramesGiveTheSameRuns) {
   for (const auto& r : perceived.json["runs"]) EXPECT_TRUE(r["ok"].get<bool>()) << r.dump();
   EXPECT_EQ(perceived.json["runs"], full.json["runs"]);
   EXPECT_EQ(perceived.json["summary"], full.json["summary"]);
+}
+
+// Command lines found by fuzzing: a duration under one tick (it simulated nothing and passed),
+// NaN, a negative first seed (it wrapped round to 2^64 - 5), and seeds past the largest.
+TEST(BatchCommand, BadDurationsAndSeedRangesAreRefused) {
+  auto parses = [](std::vector<std::string> args) {
+    CLI::App app;
+    BatchOptions options;
+    AddBatchOptions(&app, &options);
+    std::reverse(args.begin(), args.end());
+    try {
+      app.parse(args);
+      return true;
+    } catch (const CLI::ParseError&) {
+      return false;
+    }
+  };
+  EXPECT_TRUE(parses({"--scenario", "built-in:h", "--duration", "0.01"}));
+  EXPECT_FALSE(parses({"--scenario", "built-in:h", "--duration", "1e-9"}));
+  EXPECT_FALSE(parses({"--scenario", "built-in:h", "--duration", "nan"}));
+  EXPECT_FALSE(parses({"--scenario", "built-in:h", "--first-seed", "-5"}));
+  BatchOptions options;
+  options.scenario = "built-in:h";
+  options.first_seed = std::numeric_limits<std::uint64_t>::max();
+  options.seeds = 2;
+  const BatchOutput past = RunCommand(options, "seeds-past-the-largest");
+  EXPECT_EQ(past.exit_code, 2);
+  EXPECT_TRUE(past.json.is_null()) << "nothing ran";
 }
 
 TEST(BatchCommand, WorstSeedsComeWithAReplayableScenarioFile) {

@@ -44,10 +44,21 @@ TEST(RobotConfig, MissingFileIsAClearError) {
   }
 }
 
+// /dev/zero never ends: the read stops at the size cap with a clear error instead of taking all
+// the memory (found by fuzzing the command line).
+TEST(RobotConfig, AFileWithoutEndIsRefusedAtTheSizeCap) {
+  try {
+    LoadRobotConfig("/dev/zero");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/zero: larger than 64 MiB"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RobotConfig, EveryBrokenFileIsRejectedWithItsMessage) {
   const int files = testing::ExpectEveryFileRejected(
       SWARMCARE_BROKEN_CONFIG_DIR, [](const std::string& path) { LoadRobotConfig(path); });
-  EXPECT_GE(files, 15);
+  EXPECT_GE(files, 29);
 }
 
 TEST(RobotConfig, AllProblemsAreReportedAtOnce) {

@@ -157,6 +157,17 @@ TEST(Report, Figure10PanelOfTheEightSetups) {
   EXPECT_THROW(RenderPanel(std::span<const PanelEntry>{}, "empty"), std::invalid_argument);
 }
 
+// A name or path in another encoding than UTF-8 is written with U+FFFD in its place: nlohmann's
+// dump throws on it, which used to fail a run's summary after the run (found by fuzzing).
+TEST(Report, JsonTextReplacesBytesThatAreNotUtf8) {
+  const nlohmann::json j{{"name", std::string("caf\xe9 \xff")}, {"ok", true}};
+  EXPECT_THROW(static_cast<void>(j.dump()), nlohmann::json::exception);
+  const std::string text = JsonText(j);
+  EXPECT_NE(text.find("caf\xef\xbf\xbd \xef\xbf\xbd"), std::string::npos) << text;
+  EXPECT_EQ(nlohmann::json::parse(text)["ok"], true);
+  EXPECT_EQ(JsonText(nlohmann::json{{"a", 1}}, -1), "{\"a\":1}");
+}
+
 TEST(Report, JsonRoundTrips) {
   SyntheticRun run = Synthetic("h", 15.0);
   metrics::CollisionEvent contact;

@@ -22,6 +22,7 @@
 #include <tuple>
 #include <vector>
 
+#include "swarmcare/config/robot_config.h"
 #include "swarmcare/dynamics/plant.h"
 #include "swarmcare/services/lockstep.h"
 #include "swarmcare/simulator/app.h"
@@ -129,6 +130,30 @@ TEST(SimulatorSetup, SetupAIsValidAndPlacesTheTeamBehindThePerson) {
   EXPECT_TRUE(ValidateSetup(three).empty());
   EXPECT_EQ(three.teams.size(), 3u);
   EXPECT_EQ(three.teams[2].team_id, 3u);
+}
+
+// A robot configuration whose eq 5 decays faster than the 1 ms RK4 plant step can follow (the
+// damping rule's maximum) is refused by name before the run, not blown up during it.
+TEST(SimulatorSetup, ARobotTooStiffForThePlantStepIsRefusedNamingItsFile) {
+  const std::filesystem::path path = std::filesystem::path(testing::TempDir()) / "stiff_robot.pbtxt";
+  {
+    std::ifstream in(config::DefaultRobotConfigPath());
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string body = text.str();
+    const std::string from = "motor_damping_nms_per_rad: 0.05";
+    ASSERT_NE(body.find(from), std::string::npos);
+    body.replace(body.find(from), from.size(), "motor_damping_nms_per_rad: 100");
+    std::ofstream(path) << body;
+  }
+  transport::InProcessBus bus;
+  try {
+    Simulator sim(BuildSetupA(1, path.string()), bus);
+    FAIL() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string() + ": eq 5 is too stiff"), std::string::npos) << e.what();
+  }
+  Simulator fine(BuildSetupA(1), bus);  // the default is 3 1/s against 2500
 }
 
 TEST(SimulatorSetup, ProblemsNameTheField) {

@@ -218,13 +218,25 @@ void ParseText(const std::string& text, const std::string& origin,
   }
 }
 
-void ParseTextFile(const std::string& path, google::protobuf::Message* message) {
+std::string ReadTextFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError({path + ": cannot open file"});
-  std::ostringstream text;
-  text << in.rdbuf();
+  // In chunks, up to the cap: /dev/zero or a runaway pipe must not take all the memory.
+  std::string text;
+  std::vector<char> chunk(1 << 16);
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxTextFileBytes)
+      throw ConfigError({path + ": larger than " + std::to_string(kMaxTextFileBytes >> 20) +
+                         " MiB: not a configuration file"});
+  }
   if (in.bad()) throw ConfigError({path + ": cannot read file"});
-  ParseText(text.str(), path, message);
+  return text;
+}
+
+void ParseTextFile(const std::string& path, google::protobuf::Message* message) {
+  ParseText(ReadTextFile(path), path, message);
 }
 
 std::vector<std::string> CheckFieldRules(const google::protobuf::Message& message,

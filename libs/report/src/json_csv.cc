@@ -8,6 +8,11 @@
 
 namespace swarmcare::report {
 
+std::string JsonText(const nlohmann::json& json, int indent) {
+  return json.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+
 namespace {
 
 using nlohmann::json;
@@ -184,7 +189,7 @@ json ToJson(const metrics::BatchSummary& s) {
 void WriteJson(const std::string& path, const metrics::RunMetrics& run) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << ToJson(run).dump(2) << "\n";
+  out << JsonText(ToJson(run)) << "\n";
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 
@@ -308,7 +313,7 @@ metrics::Recording RecordingFromJson(const json& j) {
 void WriteRecordingJson(const std::string& path, const metrics::Recording& recording) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << ToJson(recording).dump() << "\n";
+  out << JsonText(ToJson(recording), -1) << "\n";
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 

@@ -16,8 +16,10 @@
 #include <mutex>
 #include <ostream>
 #include <sstream>
+#include <limits>
 #include <thread>
 
+#include "cli_checks.h"
 #include "swarmcare/config/text_config.h"
 #include "swarmcare/launcher/run.h"
 #include "swarmcare/metrics/batch.h"
@@ -36,13 +38,6 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw config::ConfigError({path + ": cannot read the file"});
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // "# proto-message: swarmcare.scenario.ScenarioFamily" (the shipped files' header) or nothing.
 std::optional<bool> HeaderSaysFamily(const std::string& text) {
@@ -160,7 +155,7 @@ ScenarioSource ScenarioSource::Load(const std::string& spec) {
     }
     return source;
   }
-  const std::string text = ReadFile(spec);
+  const std::string text = config::ReadTextFile(spec);
   const std::string base_dir = std::filesystem::path(spec).parent_path().string();
   const std::optional<bool> family = HeaderSaysFamily(text);
   if (family.has_value()) {
@@ -284,11 +279,12 @@ void AddBatchOptions(CLI::App* app, BatchOptions* o) {
       ->required();
   app->add_option("--seeds", o->seeds, "Number of seeds")->check(CLI::Range(1u, 1000000u))->capture_default_str();
   app->add_option("--first-seed", o->first_seed, "First seed (seeds first .. first + N - 1)")
+      ->check(CLI::NonNegativeNumber)  // else "-5" wraps round to 2^64 - 5
       ->capture_default_str();
   app->add_option("--jobs,-j", o->jobs, "Worker threads (default: the number of cores)")
       ->check(CLI::Range(1u, 1024u));
   app->add_option("--duration", o->duration_s, "Simulated seconds per run (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+      ->check(SimulatedSeconds());
   app->add_option("--out", o->out_dir, "Output folder for batch.json (default: out/batch-<time>)");
   app->add_option("--worst", o->worst, "How many worst seeds to list")->check(CLI::Range(0, 1000))->capture_default_str();
   app->add_option("--progress", o->progress, "Progress on stderr: auto (a bar on a terminal, else a line every 10 s), bar, lines, none")
@@ -314,6 +310,11 @@ int RunBatch(const BatchOptions& o, std::ostream& out, std::ostream& err) {
     if (!source->is_family()) simulator::FromScenario(source->ForSeed(o.first_seed));  // bad tick etc.
   } catch (const std::exception& e) {
     err << "swarmcare batch: " << e.what() << "\n";
+    return 2;
+  }
+  if (o.seeds > 0 && o.first_seed > std::numeric_limits<std::uint64_t>::max() - (o.seeds - 1)) {
+    err << "swarmcare batch: --first-seed " << o.first_seed << " with --seeds " << o.seeds
+        << " goes past the largest seed, " << std::numeric_limits<std::uint64_t>::max() << "\n";
     return 2;
   }
   std::vector<std::uint64_t> seeds;
@@ -410,7 +411,7 @@ int RunBatch(const BatchOptions& o, std::ostream& out, std::ostream& err) {
     json["replay"] = replays;
     const std::filesystem::path json_path = out_dir / "batch.json";
     std::ofstream file(json_path);
-    file << json.dump(2) << "\n";
+    file << report::JsonText(json) << "\n";
     if (!file) throw std::runtime_error("cannot write " + json_path.string());
     out << "per-run metrics and summary in " << json_path.string() << "\n";
   } catch (const std::exception& e) {

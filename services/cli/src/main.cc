@@ -50,9 +50,16 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
-  if (stability_cmd->parsed()) return swarmcare::cli::RunStability(stability, std::cout, std::cerr);
-  if (run_cmd->parsed()) return swarmcare::cli::RunRun(run, std::cout, std::cerr);
-  if (paper_cmd->parsed()) return swarmcare::cli::RunPaper(paper, std::cout, std::cerr);
-  if (batch_cmd->parsed()) return swarmcare::cli::RunBatch(batch, std::cout, std::cerr);
+  // The commands report bad input themselves (exit 2); whatever escapes them still ends as a
+  // message and exit 2, not an abort.
+  try {
+    if (stability_cmd->parsed()) return swarmcare::cli::RunStability(stability, std::cout, std::cerr);
+    if (run_cmd->parsed()) return swarmcare::cli::RunRun(run, std::cout, std::cerr);
+    if (paper_cmd->parsed()) return swarmcare::cli::RunPaper(paper, std::cout, std::cerr);
+    if (batch_cmd->parsed()) return swarmcare::cli::RunBatch(batch, std::cout, std::cerr);
+  } catch (const std::exception& e) {
+    std::cerr << "swarmcare: " << e.what() << "\n";
+    return 2;
+  }
   return 2;
 }

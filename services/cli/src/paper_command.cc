@@ -14,6 +14,7 @@
 #include <set>
 
 #include "run_command.h"
+#include "cli_checks.h"
 #include "swarmcare/launcher/run.h"
 #include "swarmcare/report/report.h"
 #include "swarmcare/scenario/scenario.h"
@@ -146,7 +147,7 @@ void AddPaperOptions(CLI::App* app, PaperOptions* o) {
   app->add_option("--duration", o->duration_s,
                   "Simulated seconds of every setup (default: each scenario's; a shorter run is "
                   "still measured against the full criteria)")
-      ->check(CLI::PositiveNumber);
+      ->check(SimulatedSeconds());
   app->footer(
       "Writes <out>/<id>/ (each run), <out>/trajectory-<id>.png, <out>/figure10.png, "
       "<out>/paper.json.\n"
@@ -170,8 +171,10 @@ int RunPaper(const PaperOptions& o, std::ostream& out, std::ostream& err) {
     std::string list;
     for (const std::string& id : ids) list += (list.empty() ? "" : ",") + id;
     return list;
-  }() << (o.in_process ? " in this process" : " as separate processes over DDS (lockstep)")
-      << "; output folder " << std::filesystem::absolute(out_dir).string() << "\n";
+  }() << (o.in_process ? " in this process" : " as separate processes over DDS (lockstep)");
+  std::error_code absolute_error;  // e.g. the working directory was deleted
+  const std::filesystem::path shown = std::filesystem::absolute(out_dir, absolute_error);
+  out << "; output folder " << (absolute_error ? out_dir : shown).string() << "\n";
 
   std::vector<SetupRun> runs(ids.size());
   services::InstallStopSignals();
@@ -284,7 +287,7 @@ int RunPaper(const PaperOptions& o, std::ostream& out, std::ostream& err) {
                             "The paper's setups (Figure 10 style), measured in lockstep", columns);
     }
     std::ofstream json_out(out_dir / "paper.json");
-    json_out << report_json.dump(2) << "\n";
+    json_out << report::JsonText(report_json) << "\n";
     if (!json_out) throw std::runtime_error((out_dir / "paper.json").string() + ": write failed");
   } catch (const std::exception& e) {
     err << "swarmcare paper: " << e.what() << "\n";

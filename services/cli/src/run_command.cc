@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <ostream>
 
+#include "cli_checks.h"
 #include "swarmcare/launcher/run.h"
 #include "swarmcare/report/report.h"
 #include "swarmcare/services/runtime.h"
@@ -92,7 +93,7 @@ void AddRunOptions(CLI::App* app, RunOptions* o) {
   app->add_option("--mode", o->mode, "lockstep or realtime (default: the scenario's)")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   app->add_option("--duration", o->duration_s, "Simulated seconds (default: the scenario's)")
-      ->check(CLI::PositiveNumber);
+      ->check(SimulatedSeconds());
   app->add_option("--seed", o->seed, "Seed (default: the scenario's)");
   app->add_option("--domain", o->domain_id, "DDS domain id")->check(CLI::Range(0u, 230u));
   app->add_option("--dds-config", o->dds_config,

@@ -8,6 +8,7 @@
 
 #include "swarmcare/config/robot_config.h"
 #include "swarmcare/stability/analysis.h"
+#include "swarmcare/report/report.h"
 
 namespace swarmcare::cli {
 
@@ -204,7 +205,7 @@ int RunStability(const StabilityOptions& o, std::ostream& out, std::ostream& err
     if (o.json) {
       json j = AnalysisJson(a);
       j["config"] = path;
-      out << j.dump(2) << "\n";
+      out << report::JsonText(j) << "\n";
     } else {
       out << "swarmcare stability: " << path << " (" << robot.name() << ")\n";
       PrintPoint(a, out);
@@ -248,7 +249,7 @@ int RunStability(const StabilityOptions& o, std::ostream& out, std::ostream& err
       j["cells"] = cells;
       j["counts"] = {{"stable", g.stable}, {"unstable", g.unstable}, {"neutral", g.neutral},
                      {"not_applicable", g.not_applicable}};
-      out << j.dump(2) << "\n";
+      out << report::JsonText(j) << "\n";
     } else {
       out << "swarmcare stability: " << path << " (" << robot.name() << "), D = ";
       if (wall_ahead) out << *wall_ahead << " m\n"; else out << "none\n";
@@ -299,7 +300,7 @@ int RunStability(const StabilityOptions& o, std::ostream& out, std::ostream& err
     j["counts"] = {{"stable", stable}, {"unstable", unstable}, {"no_verdict", other}};
     j["least_stable_point"] = AnalysisJson(worst);
     j["verdict"] = unstable > 0 ? "unstable" : "stable";
-    out << j.dump(2) << "\n";
+    out << report::JsonText(j) << "\n";
   } else {
     out << text.str();
   }

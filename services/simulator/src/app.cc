@@ -92,7 +92,7 @@ bool WriteEvaluation(const Simulator& simulator, bool run_completed,
   summary["teams"] = teams;
   summary["passed"] = passed;
   std::ofstream out(path);
-  out << summary.dump(2) << '\n';
+  out << report::JsonText(summary) << '\n';
   out.close();
   if (!out) throw std::runtime_error("cannot write " + path.string());
   return passed;

@@ -40,8 +40,10 @@ std::vector<std::string> ValidateSetup(const SimulationSetup& s) {
   auto add = [&](const std::string& field, const std::string& what) {
     problems.push_back(field + ": " + what);
   };
-  if (!std::isfinite(s.duration_s) || s.duration_s <= 0.0 || s.duration_s > 1e6) {
-    add("duration_s", "must be in (0, 1e6] s");
+  // At least one 10 ms tick: a shorter run simulates nothing and would pass every criterion.
+  if (!std::isfinite(s.duration_s) || s.duration_s < static_cast<double>(services::kTickPeriodNs) * 1e-9 ||
+      s.duration_s > 1e6) {
+    add("duration_s", "must be in [0.01, 1e6] s (one tick at least)");
   }
   const double tick_rate_hz = 1e9 / static_cast<double>(services::kTickPeriodNs);
   if (!std::isfinite(s.ground_truth_rate_hz) || s.ground_truth_rate_hz <= 0.0 ||

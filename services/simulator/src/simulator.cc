@@ -6,12 +6,14 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <thread>
 #include <utility>
 
 #include "swarmcare/services/lockstep.h"
+#include "swarmcare/report/report.h"
 
 namespace swarmcare::simulator {
 
@@ -24,6 +26,8 @@ using SteadyClock = std::chrono::steady_clock;
 // The plant runs at 1 kHz: ten RK4 steps per 10 ms tick.
 constexpr int kPlantStepsPerTick = 10;
 constexpr double kPlantStepS = 1e-3;
+// RK4's stability limit on the negative real axis is λ·h ≈ 2.785; kept a margin below it.
+constexpr double kMaxPoleTimesPlantStep = 2.5;
 constexpr double kTickPeriodS = static_cast<double>(services::kTickPeriodNs) * 1e-9;
 constexpr std::int64_t kPlantStepNs = 1'000'000;
 // Real time: Kinect at its nominal 30 Hz (lockstep uses every third tick instead).
@@ -69,6 +73,22 @@ struct Simulator::RobotWriters {  // robot-scoped topics (the robot's own partit
 
 Simulator::Simulator(const SimulationSetup& setup, transport::Bus& bus, SimulatorOptions options)
     : world_(setup), bus_(bus), options_(options) {
+  // RK4 is stable on a decaying mode e^(−λt) only while λ·h < 2.78: a robot configuration whose
+  // motor damping or gains make eq 5 stiffer than the 1 ms plant step would blow the wheel speeds
+  // up (a fuzzed configuration at the damping rule's maximum did). Refused here, naming the file.
+  for (std::size_t i = 0, k = 0; k < world_.setup().teams.size(); ++k) {
+    for (const RobotSetup& robot : world_.setup().teams[k].robots) {
+      const Eigen::Matrix3d a = dynamics::Eq5(world_.robot(i++).body).A;
+      const double fastest = std::max(std::abs(a(0, 0)), std::abs(a(2, 2)));  // the decay rates of v and φ̇
+      if (!(fastest * kPlantStepS <= kMaxPoleTimesPlantStep)) {
+        std::ostringstream what;
+        what << robot.config_path << ": eq 5 is too stiff for the simulator's 1 ms plant step (its fastest mode decays at "
+             << std::llround(fastest) << " 1/s, at most " << std::llround(kMaxPoleTimesPlantStep / kPlantStepS)
+             << " 1/s): lower body.motor_damping_nms_per_rad or raise the inertias";
+        throw std::invalid_argument(what.str());
+      }
+    }
+  }
   const bool lockstep = setup.mode == SimulationMode::kLockstep;
   transport::WriterOptions depth_options;
   // Lockstep: a depth frame of tick k must arrive (the node waits for its scan); reliable and
@@ -627,7 +647,7 @@ void Simulator::WriteResults(const std::filesystem::path& dir, const RunResult& 
   summary["robots"] = robots;
   const std::filesystem::path path = dir / "summary.json";
   std::ofstream out(path);
-  out << summary.dump(2) << '\n';
+  out << report::JsonText(summary) << '\n';
   out.close();
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }

@@ -10,6 +10,7 @@
 
 #include <google/protobuf/message.h>
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -29,6 +30,11 @@ class ConfigError : public std::runtime_error {
 // Parses `text` (named `origin` in messages) into `message`. Throws ConfigError.
 void ParseText(const std::string& text, const std::string& origin,
                google::protobuf::Message* message);
+
+// A configuration or scenario file's text. Throws ConfigError if it cannot be opened or read, or
+// is larger than kMaxTextFileBytes (the largest shipped file is a few kB).
+inline constexpr std::size_t kMaxTextFileBytes = std::size_t{64} << 20;
+std::string ReadTextFile(const std::string& path);
 
 // Reads and parses a file. Throws ConfigError (also when the file cannot be read).
 void ParseTextFile(const std::string& path, google::protobuf::Message* message);

@@ -57,6 +57,11 @@ nlohmann::json ToJson(const metrics::RunMetrics& run);
 // Inverse of ToJson. Throws nlohmann::json::exception on a missing or mistyped member.
 metrics::RunMetrics RunMetricsFromJson(const nlohmann::json& json);
 
+// JSON text for a file or the terminal: indented (indent < 0: one line); bytes that are not UTF-8
+// (a path or a name given in another encoding) become U+FFFD instead of failing the write after a
+// run (nlohmann's dump throws on them).
+std::string JsonText(const nlohmann::json& json, int indent = 2);
+
 // Writes ToJson(run) indented. Throws std::runtime_error if the file cannot be written.
 void WriteJson(const std::string& path, const metrics::RunMetrics& run);
 
