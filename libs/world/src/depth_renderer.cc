@@ -671,6 +671,51 @@ SWARMCARE_TARGET_AVX512 void FillCylinderRowsAvx512(const CylinderRecord& c, dou
   if (v <= v_hi) FillCylinderRowsAvx2(c, xn, row_df, row_dz, v, v_hi, buf);
 }
 
+// Rows v .. v + 7 of an 8-column tile (column-major with stride H) as 8 vectors of the 8 columns:
+// an 8×8 transpose of doubles.
+SWARMCARE_TARGET_AVX512 inline void TransposeTileRows8(const double* tile, int H, int v, __m512d rows[8]) {
+  // permutex2var indices: 128-bit lanes 0 and 2 (rows i, i + 4) or 1 and 3 of two vectors.
+  const __m512i even_lanes = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+  const __m512i odd_lanes = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+  __m512d col[8];
+  for (int j = 0; j < 8; ++j) col[j] = _mm512_loadu_pd(tile + static_cast<std::size_t>(j) * H + v);
+  __m512d t[8], q[8];
+  for (int j = 0; j < 4; ++j) {
+    t[2 * j] = _mm512_unpacklo_pd(col[2 * j], col[2 * j + 1]);      // rows 0, 2, 4, 6
+    t[2 * j + 1] = _mm512_unpackhi_pd(col[2 * j], col[2 * j + 1]);  // rows 1, 3, 5, 7
+  }
+  for (int g = 0; g < 2; ++g) {  // columns 0-3, 4-7
+    const __m512d* tg = t + 4 * g;
+    q[4 * g + 0] = _mm512_permutex2var_pd(tg[0], even_lanes, tg[2]);  // rows 0, 4
+    q[4 * g + 1] = _mm512_permutex2var_pd(tg[0], odd_lanes, tg[2]);   // rows 2, 6
+    q[4 * g + 2] = _mm512_permutex2var_pd(tg[1], even_lanes, tg[3]);  // rows 1, 5
+    q[4 * g + 3] = _mm512_permutex2var_pd(tg[1], odd_lanes, tg[3]);   // rows 3, 7
+  }
+  const int row_of[4] = {0, 2, 1, 3};
+  for (int k = 0; k < 4; ++k) {
+    rows[row_of[k]] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0x44);
+    rows[row_of[k] + 4] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0xEE);
+  }
+}
+
+// Eight depths [m] → millimetres with the noise and dropouts of their eight 32-bit draws (noisy),
+// or rounded only; the same operations per lane as the SSE2 and scalar row passes.
+SWARMCARE_TARGET_AVX512 inline __m256i MillimetresX8(__m512d z, bool noisy, __m256i draw,
+                                                     std::uint32_t drop_threshold, double sigma_coeff,
+                                                     const float* gauss) {
+  const __m512d to_mm = _mm512_set1_pd(1000.0), half = _mm512_set1_pd(0.5), max_mm = _mm512_set1_pd(65535.0);
+  if (!noisy) return _mm512_cvttpd_epi32(_mm512_min_pd(_mm512_add_pd(_mm512_mul_pd(z, to_mm), half), max_mm));
+  const __m512d g = _mm512_cvtps_pd(_mm256_i32gather_ps(gauss, _mm256_srli_epi32(draw, 20), 4));
+  const __mmask8 kept =
+      _mm256_cmpge_epu32_mask(_mm256_and_si256(draw, _mm256_set1_epi32(0xFFFFF)),
+                              _mm256_set1_epi32(static_cast<int>(drop_threshold))) &
+      _mm512_cmp_pd_mask(z, _mm512_setzero_pd(), _CMP_GT_OS);
+  const __m512d sigma = _mm512_set1_pd(sigma_coeff);
+  const __m512d noisy_z = _mm512_max_pd(
+      _mm512_add_pd(z, _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(sigma, z), z), g)), _mm512_set1_pd(0.001));
+  return _mm512_cvttpd_epi32(_mm512_maskz_min_pd(kept, _mm512_add_pd(_mm512_mul_pd(noisy_z, to_mm), half), max_mm));
+}
+
 // The row pass of WriteTileRowsAvx2 for rows [0, rows8), rows8 a multiple of 8: an 8×8 transpose
 // per block, then one row of the tile (8 pixels) per vector; the hashes use the native 64-bit
 // multiply.
@@ -681,67 +726,34 @@ SWARMCARE_TARGET_AVX512 void WriteTileRowsAvx512(const double* tile, int H, int 
                                                  std::uint16_t* data) {
   static_assert(kTileColumns == 8, "the AVX-512 row pass handles 8-column tiles");
   constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
-  const __m512d zero = _mm512_setzero_pd(), sigma = _mm512_set1_pd(sigma_coeff);
-  const __m512d floor_m = _mm512_set1_pd(0.001), to_mm = _mm512_set1_pd(1000.0);
-  const __m512d half = _mm512_set1_pd(0.5), max_mm = _mm512_set1_pd(65535.0);
   const __m256i pair_offsets = _mm256_set_epi64x(static_cast<long long>(6 * kGolden),
                                                  static_cast<long long>(4 * kGolden),
                                                  static_cast<long long>(2 * kGolden), 0);
-  const __m256i low20 = _mm256_set1_epi32(0xFFFFF);
-  const __m256i threshold = _mm256_set1_epi32(static_cast<int>(drop_threshold));
   const __m256i mix1 = _mm256_set1_epi64x(static_cast<long long>(0xBF58476D1CE4E5B9ULL));
   const __m256i mix2 = _mm256_set1_epi64x(static_cast<long long>(0x94D049BB133111EBULL));
-  // permutex2var indices: 128-bit lanes 0 and 2 (rows i, i + 4) or 1 and 3 of two vectors.
-  const __m512i even_lanes = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
-  const __m512i odd_lanes = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
   for (int v = 0; v < rows8; v += 8) {
-    __m512d col[8];
-    for (int j = 0; j < 8; ++j) col[j] = _mm512_loadu_pd(tile + static_cast<std::size_t>(j) * H + v);
-    __m512d t[8], q[8], rows[8];
-    for (int j = 0; j < 4; ++j) {
-      t[2 * j] = _mm512_unpacklo_pd(col[2 * j], col[2 * j + 1]);      // rows 0, 2, 4, 6
-      t[2 * j + 1] = _mm512_unpackhi_pd(col[2 * j], col[2 * j + 1]);  // rows 1, 3, 5, 7
-    }
-    for (int g = 0; g < 2; ++g) {  // columns 0-3, 4-7
-      const __m512d* tg = t + 4 * g;
-      q[4 * g + 0] = _mm512_permutex2var_pd(tg[0], even_lanes, tg[2]);  // rows 0, 4
-      q[4 * g + 1] = _mm512_permutex2var_pd(tg[0], odd_lanes, tg[2]);   // rows 2, 6
-      q[4 * g + 2] = _mm512_permutex2var_pd(tg[1], even_lanes, tg[3]);  // rows 1, 5
-      q[4 * g + 3] = _mm512_permutex2var_pd(tg[1], odd_lanes, tg[3]);   // rows 3, 7
-    }
-    const int row_of[4] = {0, 2, 1, 3};
-    for (int k = 0; k < 4; ++k) {
-      rows[row_of[k]] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0x44);
-      rows[row_of[k] + 4] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0xEE);
-    }
+    __m512d rows[8];
+    TransposeTileRows8(tile, H, v, rows);
     for (int r = 0; r < 8; ++r) {
       const int image_row = image_row_of[v + r];
       std::uint16_t* out = data + static_cast<std::size_t>(image_row) * W + u0;
-      const __m512d z = rows[r];
-      __m512d mm;
+      __m256i bits = _mm256_setzero_si256();
       if (noisy) {
+        // Lane j hashes the pair (u0 + 2j, u0 + 2j + 1); as eight 32-bit lanes the hashes are the
+        // draws of pixels 0..7 in order.
         const std::uint64_t counter0 = static_cast<std::uint64_t>(image_row) * W + u0 + 1;
-        __m256i bits = _mm256_add_epi64(
+        bits = _mm256_add_epi64(
             _mm256_set1_epi64x(static_cast<long long>(key + counter0 * kGolden)), pair_offsets);
         bits = _mm256_mullo_epi64(_mm256_xor_si256(bits, _mm256_srli_epi64(bits, 30)), mix1);
         bits = _mm256_mullo_epi64(_mm256_xor_si256(bits, _mm256_srli_epi64(bits, 27)), mix2);
         bits = _mm256_xor_si256(bits, _mm256_srli_epi64(bits, 31));
-        const __m512d g =
-            _mm512_cvtps_pd(_mm256_i32gather_ps(gauss, _mm256_srli_epi32(bits, 20), 4));
-        const __mmask8 kept =
-            _mm256_cmpge_epu32_mask(_mm256_and_si256(bits, low20), threshold) &
-            _mm512_cmp_pd_mask(z, zero, _CMP_GT_OS);
-        const __m512d noisy_z = _mm512_max_pd(
-            _mm512_add_pd(z, _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(sigma, z), z), g)), floor_m);
-        mm = _mm512_maskz_min_pd(kept, _mm512_add_pd(_mm512_mul_pd(noisy_z, to_mm), half), max_mm);
-      } else {
-        mm = _mm512_min_pd(_mm512_add_pd(_mm512_mul_pd(z, to_mm), half), max_mm);
       }
       _mm_storeu_si128(reinterpret_cast<__m128i*>(out),
-                       _mm256_cvtusepi32_epi16(_mm512_cvttpd_epi32(mm)));
+                       _mm256_cvtusepi32_epi16(MillimetresX8(rows[r], noisy, bits, drop_threshold, sigma_coeff, gauss)));
     }
   }
 }
+
 // The row pass of a tile whose 8 columns are not consecutive (a pixel subset), for rendered rows
 // [0, rows8): the transpose of WriteTileRowsAvx512, then per row each pixel hashes its own pair
 // (u & ~1) and takes the pair's low 32 bits if u is even, the high ones if odd (the draw a full
@@ -752,9 +764,6 @@ SWARMCARE_TARGET_AVX512 void WriteScatteredTileRowsAvx512(const double* tile, in
                                                           double sigma_coeff, const float* gauss,
                                                           const int* image_row_of, std::uint16_t* data) {
   constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;
-  const __m512d zero = _mm512_setzero_pd(), sigma = _mm512_set1_pd(sigma_coeff);
-  const __m512d floor_m = _mm512_set1_pd(0.001), to_mm = _mm512_set1_pd(1000.0);
-  const __m512d half = _mm512_set1_pd(0.5), max_mm = _mm512_set1_pd(65535.0);
   alignas(64) std::uint64_t pair_step[8], half_shift[8];
   for (int k = 0; k < 8; ++k) {
     pair_step[k] = static_cast<std::uint64_t>(columns[k] & ~1) * kGolden;
@@ -762,55 +771,26 @@ SWARMCARE_TARGET_AVX512 void WriteScatteredTileRowsAvx512(const double* tile, in
   }
   const __m512i pair_offsets = _mm512_load_si512(pair_step);
   const __m512i shifts = _mm512_load_si512(half_shift);
-  const __m256i low20 = _mm256_set1_epi32(0xFFFFF);
-  const __m256i threshold = _mm256_set1_epi32(static_cast<int>(drop_threshold));
   const __m512i mix1 = _mm512_set1_epi64(static_cast<long long>(0xBF58476D1CE4E5B9ULL));
   const __m512i mix2 = _mm512_set1_epi64(static_cast<long long>(0x94D049BB133111EBULL));
-  const __m512i even_lanes = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
-  const __m512i odd_lanes = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
   for (int v = 0; v < rows8; v += 8) {
-    __m512d col[8];
-    for (int j = 0; j < 8; ++j) col[j] = _mm512_loadu_pd(tile + static_cast<std::size_t>(j) * H + v);
-    __m512d t[8], q[8], rows[8];
-    for (int j = 0; j < 4; ++j) {
-      t[2 * j] = _mm512_unpacklo_pd(col[2 * j], col[2 * j + 1]);
-      t[2 * j + 1] = _mm512_unpackhi_pd(col[2 * j], col[2 * j + 1]);
-    }
-    for (int g = 0; g < 2; ++g) {
-      const __m512d* tg = t + 4 * g;
-      q[4 * g + 0] = _mm512_permutex2var_pd(tg[0], even_lanes, tg[2]);
-      q[4 * g + 1] = _mm512_permutex2var_pd(tg[0], odd_lanes, tg[2]);
-      q[4 * g + 2] = _mm512_permutex2var_pd(tg[1], even_lanes, tg[3]);
-      q[4 * g + 3] = _mm512_permutex2var_pd(tg[1], odd_lanes, tg[3]);
-    }
-    const int lane_row[4] = {0, 2, 1, 3};
-    for (int k = 0; k < 4; ++k) {
-      rows[lane_row[k]] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0x44);
-      rows[lane_row[k] + 4] = _mm512_shuffle_f64x2(q[k], q[4 + k], 0xEE);
-    }
+    __m512d rows[8];
+    TransposeTileRows8(tile, H, v, rows);
     for (int r = 0; r < 8; ++r) {
       const int image_row = image_row_of[v + r];
       std::uint16_t* out = data + static_cast<std::size_t>(image_row) * W;
-      const __m512d z = rows[r];
-      __m512d mm;
+      __m256i draw = _mm256_setzero_si256();
       if (noisy) {
         const std::uint64_t row_base = key + (static_cast<std::uint64_t>(image_row) * W + 1) * kGolden;
         __m512i bits = _mm512_add_epi64(_mm512_set1_epi64(static_cast<long long>(row_base)), pair_offsets);
         bits = _mm512_mullo_epi64(_mm512_xor_si512(bits, _mm512_srli_epi64(bits, 30)), mix1);
         bits = _mm512_mullo_epi64(_mm512_xor_si512(bits, _mm512_srli_epi64(bits, 27)), mix2);
         bits = _mm512_xor_si512(bits, _mm512_srli_epi64(bits, 31));
-        const __m256i draw = _mm512_cvtepi64_epi32(_mm512_srlv_epi64(bits, shifts));
-        const __m512d g = _mm512_cvtps_pd(_mm256_i32gather_ps(gauss, _mm256_srli_epi32(draw, 20), 4));
-        const __mmask8 kept = _mm256_cmpge_epu32_mask(_mm256_and_si256(draw, low20), threshold) &
-                              _mm512_cmp_pd_mask(z, zero, _CMP_GT_OS);
-        const __m512d noisy_z = _mm512_max_pd(
-            _mm512_add_pd(z, _mm512_mul_pd(_mm512_mul_pd(_mm512_mul_pd(sigma, z), z), g)), floor_m);
-        mm = _mm512_maskz_min_pd(kept, _mm512_add_pd(_mm512_mul_pd(noisy_z, to_mm), half), max_mm);
-      } else {
-        mm = _mm512_min_pd(_mm512_add_pd(_mm512_mul_pd(z, to_mm), half), max_mm);
+        draw = _mm512_cvtepi64_epi32(_mm512_srlv_epi64(bits, shifts));
       }
       alignas(32) std::int32_t value[8];
-      _mm256_store_si256(reinterpret_cast<__m256i*>(value), _mm512_cvttpd_epi32(mm));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(value),
+                         MillimetresX8(rows[r], noisy, draw, drop_threshold, sigma_coeff, gauss));
       for (int k = 0; k < 8; ++k) out[columns[k]] = static_cast<std::uint16_t>(value[k]);
     }
   }
