@@ -12,8 +12,8 @@
 #include <thread>
 #include <utility>
 
-#include "swarmcare/services/lockstep.h"
 #include "swarmcare/report/report.h"
+#include "swarmcare/services/lockstep.h"
 
 namespace swarmcare::simulator {
 
@@ -74,8 +74,9 @@ struct Simulator::RobotWriters {  // robot-scoped topics (the robot's own partit
 Simulator::Simulator(const SimulationSetup& setup, transport::Bus& bus, SimulatorOptions options)
     : world_(setup), bus_(bus), options_(options) {
   // RK4 is stable on a decaying mode e^(−λt) only while λ·h < 2.78: a robot configuration whose
-  // motor damping or gains make eq 5 stiffer than the 1 ms plant step would blow the wheel speeds
-  // up (a fuzzed configuration at the damping rule's maximum did). Refused here, naming the file.
+  // motor damping is large against its inertias makes eq 5 stiffer than the 1 ms plant step can
+  // follow, and the wheel speeds blow up (a fuzzed configuration at the damping rule's maximum
+  // did). Refused here, naming the file.
   for (std::size_t i = 0, k = 0; k < world_.setup().teams.size(); ++k) {
     for (const RobotSetup& robot : world_.setup().teams[k].robots) {
       const Eigen::Matrix3d a = dynamics::Eq5(world_.robot(i++).body).A;
