@@ -308,8 +308,8 @@ TEST(RobotNode, ThePasserByDistanceIsConfiguredAndCheckedAtStartUp) {
 // A front sector the camera cannot see into, its beam without an echo (f_family seed 35: a table
 // leg at the leader's front shoulder; it stood 43 s): a protective stop, in which the standing
 // robot may turn on the spot by the law towards its target, its forward speed held at 0, when
-// configured so (robot.proto BlindFront, off by default). With the camera dark (its scans not
-// taken, so stale), or the switch off, it stands still.
+// configured so (robot.proto BlindFront, off by default). With the camera dark (and the beams
+// silent, so nothing covers the front), or the switch off, it stands still.
 TEST(RobotNode, ABlindFrontSectorStopsTheRobotButLetsItTurnOnTheSpot) {
   auto run = [](bool camera_dark, double* turned_rad, double* fastest_mps, bool switched_on = true) {
     transport::InProcessBus bus;
@@ -344,6 +344,34 @@ TEST(RobotNode, ABlindFrontSectorStopsTheRobotButLetsItTurnOnTheSpot) {
   run(false, &turned_rad, &fastest_mps, false);
   EXPECT_LT(std::abs(turned_rad), 0.01) << "switched off (the default): it stands";
   EXPECT_LT(fastest_mps, 0.01);
+}
+
+// The leader follows her at ~0.5 m/s; then a wall 0.37 m ahead of its front beams fills the
+// camera's view (no valid pixel in any sector). Both beams see it inside the camera's blind zone,
+// so the node is not in a protective stop: it brakes to a stand and may turn on the spot, but does
+// not drive forward while the view stays dark (it might be a person standing close). Once a beam
+// loses its echo with the camera still dark, the front is not covered: a protective stop.
+TEST(RobotNode, AWallNearerThanTheCameraRangesIsNoStaleData) {
+  transport::InProcessBus bus;
+  NodeSettings s = Settings();
+  Simulator sim(bus, s, {0.0, 1.0, 0.0});
+  RobotNodeCore node(bus, s);
+  RunTicks(sim, node, 1, 600);
+  ASSERT_EQ(node.status().stop_reason, msgs::StopReason::kNone);
+  sim.camera_dark = true;
+  sim.proximity_range_m = {INFINITY, 0.37, 0.37, INFINITY};
+  double fastest_after_1_s = 0.0;
+  for (std::uint64_t k = 601; k <= 900; ++k) {
+    RunTicks(sim, node, k, k);
+    EXPECT_NE(node.status().stop_reason, msgs::StopReason::kObstacleDataStale) << "tick " << k;
+    if (k > 700) fastest_after_1_s = std::max(fastest_after_1_s, sim.Speed());
+  }
+  EXPECT_LT(fastest_after_1_s, 0.01) << "braked to a stand, and no forward drive while the view is dark";
+  EXPECT_EQ(node.status().mode, msgs::RobotMode::kAvoiding);
+  sim.proximity_range_m = {INFINITY, INFINITY, 0.37, INFINITY};
+  RunTicks(sim, node, 901, 920);
+  EXPECT_EQ(node.status().mode, msgs::RobotMode::kProtectiveStop);
+  EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kObstacleDataStale);
 }
 
 // The rehabilitee stands 0.25 m in front of the stopped leader (inside the allowed 0.35 m): she
@@ -1296,8 +1324,8 @@ TEST(ObstacleInputs, AReadingOnABodyTheRobotTracksCountsOnlyAtItsOwnDistance) {
 // A front sector without a valid pixel while the other front sector has data, and its beam
 // without an echo: something nearer than the camera ranges that the beam misses. The Kinect does
 // not cover the front (a protective stop), and the node may turn on the spot (front_blind). Not
-// when the camera sees nothing (OnScan does not take a scan without front data, so the last one
-// goes stale), nor when the beam's reading is stale.
+// when the camera sees nothing (a scan without front data does not refresh the scan's age), nor
+// when the beam's reading is stale.
 TEST(ObstacleInputs, AFrontSectorTheCameraCannotSeeIntoIsBlindNotStale) {
   const std::int64_t t = 1'000'000'000;
   auto fuse = [&](bool camera_sees_elsewhere, bool beam_fresh) {
@@ -1323,6 +1351,43 @@ TEST(ObstacleInputs, AFrontSectorTheCameraCannotSeeIntoIsBlindNotStale) {
   const FusedObstacles stale = fuse(true, false);
   EXPECT_FALSE(stale.all_valid);
   EXPECT_FALSE(stale.front_blind) << "the beam's reading is stale";
+}
+
+// A scan without data in either front sector: a wall nearer than the camera ranges fills its
+// view (h_family seed 28: the leader braked 0.37 m before a wall and stood there 85 s in a
+// protective stop, because such scans were dropped and the last one went stale). With both front
+// beams echoing inside the camera's blind zone (0.6 m) the front is covered, as SectorFusion
+// rules for a sector too close for the camera; with a beam silent, or only older scans, it is not:
+// a dead camera still stops the robot.
+TEST(ObstacleInputs, AScanWithoutFrontDataIsCoveredOnlyByNearBeams) {
+  const std::int64_t t = 1'000'000'000;
+  auto fuse = [&](double left_beam_m, double right_beam_m, std::int64_t scan_ns) {
+    ObstacleInputs inputs{fusion::SectorFusionSettings{}};
+    inputs.OnScan(FineScan(t - 1'000'000'000, {{5, 2.0}}));  // a second ago the camera saw 2 m ahead
+    inputs.OnProximity({3, 1, t, 0, {0.8, right_beam_m, left_beam_m, 0.8},
+                        {false, std::isfinite(right_beam_m), std::isfinite(left_beam_m), false}, 0.8});
+    msgs::ObstacleScan scan = FineScan(scan_ns, {});
+    scan.eq8_status[1] = scan.eq8_status[2] = msgs::SectorStatus::kNoData;
+    scan.status.assign(scan.status.size(), msgs::SectorStatus::kNoData);
+    inputs.OnScan(scan);
+    // The fine sectors stay the last front-data scan's, a second old: the passage reads open.
+    const bool fine_sectors_stale =
+        inputs.PassageWidth(t, 0.1, 3.0, std::nullopt, 0.0) == msgs::kOpenPassageWidthM;
+    return std::pair{inputs.Fuse(t, 0.0, 0.0), fine_sectors_stale};
+  };
+  const auto [wall, fine_sectors_stale] = fuse(0.37, 0.37, t);
+  EXPECT_TRUE(wall.all_valid);
+  EXPECT_TRUE(wall.kinect_fresh) << "both front sectors too close for the camera, seen by their beams";
+  EXPECT_FALSE(wall.front_blind);
+  EXPECT_TRUE(wall.front_dark) << "covered by the beams alone";
+  EXPECT_NEAR(wall.distance_m[1], 0.37, 1e-12);
+  EXPECT_NEAR(wall.distance_m[2], 0.37, 1e-12);
+  EXPECT_TRUE(fine_sectors_stale) << "nothing else is taken from a scan without front data";
+  EXPECT_FALSE(fuse(INFINITY, 0.37, t).first.kinect_fresh) << "the left beam sees nothing: not covered";
+  EXPECT_FALSE(fuse(INFINITY, 0.37, t).first.front_dark);
+  EXPECT_FALSE(fuse(0.7, 0.37, t).first.kinect_fresh) << "an echo beyond the camera's blind zone";
+  EXPECT_FALSE(fuse(INFINITY, INFINITY, t).first.kinect_fresh) << "a dead camera, nothing near";
+  EXPECT_FALSE(fuse(0.37, 0.37, t - 500'000'000).first.kinect_fresh) << "the blank scan is old too";
 }
 
 // The obstacle memory in the node's fusion: a table edge the Kinect saw 1.2 m ahead and no longer

@@ -45,6 +45,28 @@ void ObstacleInputs::OnProximity(const msgs::ProximityRanges& r) {
 }
 
 void ObstacleInputs::OnScan(const msgs::ObstacleScan& s, std::optional<Vec2> exclude_m, double exclude_radius_m) {
+  perception::PerceptionResult result;
+  result.stamp_s = static_cast<double>(s.stamp_ns) * 1e-9;
+  for (std::size_t i = 0; i < 4; ++i) {
+    perception::SectorReading& sector = result.proximity_sectors[i];
+    sector.status = ToPerception(s.eq8_status[i]);
+    sector.range_m = sector.status == perception::SectorStatus::kObstacle ? s.eq8_range_m[i]
+                                                                          : std::nan("");
+    sector.approach_rate_raw_mps = s.eq8_approach_rate_raw_mps[i];
+    sector.rate_valid = std::isfinite(sector.approach_rate_raw_mps);
+    sector.approach_rate_compensated_mps = s.eq8_approach_rate_compensated_mps[i];
+    sector.compensated_rate_valid = std::isfinite(sector.approach_rate_compensated_mps);
+  }
+  kinect_ = result;
+  kinect_front_dark_ = !HasData(s.eq8_status[1]) && !HasData(s.eq8_status[2]);
+  // A scan without data in either front sector: a wall or a table nearer than the camera ranges
+  // fills its view, or the camera has failed. The fusion takes it, and counts such a sector
+  // covered only while its beam has an echo inside the camera's blind zone
+  // (SectorFusionSettings::kinect_min_range_m); without the echo the sector is not covered and the
+  // robot stops, as for a dead camera. Until 2026-12-15 such a scan was dropped here, so a robot
+  // that had braked 0.3-0.5 m in front of a wall stood in a protective stop for good (h_family
+  // seed 28: 85 s of its 120). Nothing else is taken from it: the scan's age (ScanFresh, the
+  // status), the fine sectors and the memory stay those of the last scan with front data.
   if (!HasData(s.eq8_status[1]) && !HasData(s.eq8_status[2])) return;
   // (The sizes of range_m, status and the rates are equal: the node's CheckSample drops a scan
   // whose are not. A sector fan wider than a half turn is not a camera's: not remembered.)
@@ -63,19 +85,6 @@ void ObstacleInputs::OnScan(const msgs::ObstacleScan& s, std::optional<Vec2> exc
     memory_->Expire(stamp_s);
     memory_->Observe(stamp_s, memory_use_->kinect_origin_x_m, views, exclude_m, exclude_radius_m);
   }
-  perception::PerceptionResult result;
-  result.stamp_s = static_cast<double>(s.stamp_ns) * 1e-9;
-  for (std::size_t i = 0; i < 4; ++i) {
-    perception::SectorReading& sector = result.proximity_sectors[i];
-    sector.status = ToPerception(s.eq8_status[i]);
-    sector.range_m = sector.status == perception::SectorStatus::kObstacle ? s.eq8_range_m[i]
-                                                                          : std::nan("");
-    sector.approach_rate_raw_mps = s.eq8_approach_rate_raw_mps[i];
-    sector.rate_valid = std::isfinite(sector.approach_rate_raw_mps);
-    sector.approach_rate_compensated_mps = s.eq8_approach_rate_compensated_mps[i];
-    sector.compensated_rate_valid = std::isfinite(sector.approach_rate_compensated_mps);
-  }
-  kinect_ = result;
   scan_ = s;
   scan_stamp_ns_ = s.stamp_ns;
 }
@@ -111,7 +120,8 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   }
   // Front sectors seen by the Kinect, or too close for it and seen by their proximity sensor.
   out.kinect_fresh = fused[1].kinect_covered && fused[2].kinect_covered;
-  // (all_valid: every beam reading is fresh. The scan has data in a front sector: OnScan.)
+  out.front_dark = out.kinect_fresh && kinect_front_dark_;
+  // (all_valid: every beam reading is fresh. ScanFresh: the last scan with front data is recent.)
   if (out.all_valid && !out.kinect_fresh && ScanFresh(now_ns, fusion_.settings().kinect_max_age_s)) {
     auto blind_or_covered = [&](std::size_t i) { return fused[i].kinect_covered || fused[i].kinect_blind; };
     out.front_blind = blind_or_covered(1) && blind_or_covered(2);

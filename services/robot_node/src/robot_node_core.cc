@@ -862,7 +862,10 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   in.approach_rate_mps = obstacles.approach_rate_mps;
   if (target) in.target = *target;
   in.detour_allowed = !making_room_ && !turn_on_the_spot_only;
-  in.max_forward_speed_mps = turn_on_the_spot_only ? 0.0 : ForwardSpeedLimitForHer(now_ns);
+  // The camera's view filled by something nearer than it ranges, seen only by the two front beams
+  // (FusedObstacles::front_dark): turning on the spot sweeps no new ground and lets the camera see
+  // again; driving on would trust two rays with whatever fills the view, perhaps a person.
+  in.max_forward_speed_mps = turn_on_the_spot_only || obstacles.front_dark ? 0.0 : ForwardSpeedLimitForHer(now_ns);
   in.keep_ranges = started_;  // starting up, the swept-path memory keeps nothing (controller.h)
   const control::ControlMode mode = reason == msgs::StopReason::kNone || turn_on_the_spot_only
                                         ? control::ControlMode::kFollow

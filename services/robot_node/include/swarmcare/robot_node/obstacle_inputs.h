@@ -4,8 +4,10 @@
 //   - Proximity "no echo" (valid = false in ProximityRanges) is a fresh "nothing in range"
 //     (+inf), not a failed sensor (libs/fusion, ProximityRange).
 //   - A scan becomes a perception::PerceptionResult again (its eq-8 sectors; a NaN rate is "not
-//     yet estimated"); a scan without data in its front sectors (a rejected or blank frame) does
-//     not count as Kinect data.
+//     yet estimated"); a scan without data in either front sector (a wall nearer than the camera
+//     ranges, or a dead camera) goes to the fusion only, which counts such a sector covered while
+//     its beam has an echo inside the camera's blind zone; it does not refresh the scan's age, the
+//     fine sectors or the memory.
 //   - With the obstacle memory (libs/fusion obstacle_memory.h), its fine sectors' static points
 //     are kept, and each d_i is the nearer of the sensed and the remembered distance.
 #pragma once
@@ -32,8 +34,13 @@ struct FusedObstacles {
   // into: no valid pixel there in a recent scan, and its beam sees nothing within the camera's
   // blind zone (SectorFusionSettings::kinect_min_range_m). Something nearer than the camera ranges
   // that the beam misses (f_family seed 35: a table leg at the front shoulder), or a lens covered
-  // on one side. The other front sector has data: OnScan does not take a scan with neither.
+  // on one side. The other front sector has data: a scan with neither does not refresh ScanFresh.
   bool front_blind = false;
+  // kinect_fresh only because the latest scan has no data in either front sector and both front
+  // beams echo inside the camera's blind zone: a wall or a table fills the camera's view, or a
+  // person standing within ~0.45 m of it (the Figure-6 test has no Kinect data then). The node
+  // lets such a robot turn but not drive forward (RobotNodeCore::Step).
+  bool front_dark = false;
 };
 
 // The obstacle memory (libs/fusion obstacle_memory.h) as the node uses it: off when not given.
@@ -54,6 +61,7 @@ class ObstacleInputs {
                           std::optional<ObstacleMemoryUse> memory = std::nullopt);
 
   void OnProximity(const msgs::ProximityRanges& ranges);
+  // A scan without data in either front sector updates only what the fusion sees (above).
   // `exclude_m` (robot frame, radius exclude_radius_m): a body the memory must not remember (the
   // person a leader follows, a follower's leader).
   void OnScan(const msgs::ObstacleScan& scan, std::optional<Vec2> exclude_m = std::nullopt,
@@ -127,6 +135,7 @@ class ObstacleInputs {
   ProximityLayout layout_;  // the eq-8 sensor mounts (where remembered distances are taken from)
   std::optional<ObstacleMemoryUse> memory_use_;
   std::optional<fusion::ObstacleMemory> memory_;
+  bool kinect_front_dark_ = false;  // the latest scan has no data in either front sector
   fusion::ProximityRanges proximity_;
   std::optional<perception::PerceptionResult> kinect_;
   msgs::ObstacleScan scan_;  // for the fine sectors
