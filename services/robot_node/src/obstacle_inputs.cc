@@ -58,7 +58,6 @@ void ObstacleInputs::OnScan(const msgs::ObstacleScan& s, std::optional<Vec2> exc
     sector.compensated_rate_valid = std::isfinite(sector.approach_rate_compensated_mps);
   }
   kinect_ = result;
-  kinect_front_dark_ = !HasData(s.eq8_status[1]) && !HasData(s.eq8_status[2]);
   // A scan without data in either front sector: a wall or a table nearer than the camera ranges
   // fills its view, or the camera has failed. The fusion takes it, and counts such a sector
   // covered only while its beam has an echo inside the camera's blind zone
@@ -120,7 +119,11 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   }
   // Front sectors seen by the Kinect, or too close for it and seen by their proximity sensor.
   out.kinect_fresh = fused[1].kinect_covered && fused[2].kinect_covered;
-  out.front_dark = out.kinect_fresh && kinect_front_dark_;
+  auto no_pixels = [&](std::size_t i) {
+    const perception::SectorStatus status = kinect_->proximity_sectors[i].status;
+    return status != perception::SectorStatus::kObstacle && status != perception::SectorStatus::kClear;
+  };
+  out.front_dark = out.kinect_fresh && kinect_ && no_pixels(1) && no_pixels(2);
   // (all_valid: every beam reading is fresh. ScanFresh: the last scan with front data is recent.)
   if (out.all_valid && !out.kinect_fresh && ScanFresh(now_ns, fusion_.settings().kinect_max_age_s)) {
     auto blind_or_covered = [&](std::size_t i) { return fused[i].kinect_covered || fused[i].kinect_blind; };

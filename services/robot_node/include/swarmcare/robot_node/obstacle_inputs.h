@@ -135,7 +135,6 @@ class ObstacleInputs {
   ProximityLayout layout_;  // the eq-8 sensor mounts (where remembered distances are taken from)
   std::optional<ObstacleMemoryUse> memory_use_;
   std::optional<fusion::ObstacleMemory> memory_;
-  bool kinect_front_dark_ = false;  // the latest scan has no data in either front sector
   fusion::ProximityRanges proximity_;
   std::optional<perception::PerceptionResult> kinect_;
   msgs::ObstacleScan scan_;  // for the fine sectors
