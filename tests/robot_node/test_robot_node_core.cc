@@ -1355,15 +1355,17 @@ TEST(ObstacleInputs, AFrontSectorTheCameraCannotSeeIntoIsBlindNotStale) {
 
 // A scan without data in either front sector: a wall nearer than the camera ranges fills its
 // view (h_family seed 28: the leader braked 0.37 m before a wall and stood there 85 s in a
-// protective stop, because such scans were dropped and the last one went stale). With both front
-// beams echoing inside the camera's blind zone (0.6 m) the front is covered, as SectorFusion
-// rules for a sector too close for the camera; with a beam silent, or only older scans, it is not:
-// a dead camera still stops the robot.
+// protective stop, because such scans were dropped and the last one went stale). Once the last
+// scan with front data is too old, with both front beams echoing inside the camera's blind zone
+// (0.6 m) the front is covered, as SectorFusion rules for a sector too close for the camera; with
+// a beam silent, or only older scans, it is not: a dead camera still stops the robot. One such
+// scan among good ones (a rejected frame) changes nothing.
 TEST(ObstacleInputs, AScanWithoutFrontDataIsCoveredOnlyByNearBeams) {
   const std::int64_t t = 1'000'000'000;
-  auto fuse = [&](double left_beam_m, double right_beam_m, std::int64_t scan_ns) {
+  auto fuse = [&](double left_beam_m, double right_beam_m, std::int64_t scan_ns,
+                  std::int64_t data_scan_ns = 0) {  // default: a second before t
     ObstacleInputs inputs{fusion::SectorFusionSettings{}};
-    inputs.OnScan(FineScan(t - 1'000'000'000, {{5, 2.0}}));  // a second ago the camera saw 2 m ahead
+    inputs.OnScan(FineScan(data_scan_ns, {{5, 2.0}}));  // the camera saw 2 m ahead
     inputs.OnProximity({3, 1, t, 0, {0.8, right_beam_m, left_beam_m, 0.8},
                         {false, std::isfinite(right_beam_m), std::isfinite(left_beam_m), false}, 0.8});
     msgs::ObstacleScan scan = FineScan(scan_ns, {});
@@ -1388,6 +1390,10 @@ TEST(ObstacleInputs, AScanWithoutFrontDataIsCoveredOnlyByNearBeams) {
   EXPECT_FALSE(fuse(0.7, 0.37, t).first.kinect_fresh) << "an echo beyond the camera's blind zone";
   EXPECT_FALSE(fuse(INFINITY, INFINITY, t).first.kinect_fresh) << "a dead camera, nothing near";
   EXPECT_FALSE(fuse(0.37, 0.37, t - 500'000'000).first.kinect_fresh) << "the blank scan is old too";
+  // One frame without front data (a rejected frame) 50 ms after a good scan changes nothing.
+  const FusedObstacles one_bad = fuse(INFINITY, INFINITY, t, t - 50'000'000).first;
+  EXPECT_TRUE(one_bad.kinect_fresh) << "the good scan is still fresh";
+  EXPECT_FALSE(one_bad.front_dark);
 }
 
 // The obstacle memory in the node's fusion: a table edge the Kinect saw 1.2 m ahead and no longer

@@ -57,16 +57,22 @@ void ObstacleInputs::OnScan(const msgs::ObstacleScan& s, std::optional<Vec2> exc
     sector.approach_rate_compensated_mps = s.eq8_approach_rate_compensated_mps[i];
     sector.compensated_rate_valid = std::isfinite(sector.approach_rate_compensated_mps);
   }
-  kinect_ = result;
   // A scan without data in either front sector: a wall or a table nearer than the camera ranges
-  // fills its view, or the camera has failed. The fusion takes it, and counts such a sector
-  // covered only while its beam has an echo inside the camera's blind zone
-  // (SectorFusionSettings::kinect_min_range_m); without the echo the sector is not covered and the
-  // robot stops, as for a dead camera. Until 2026-12-15 such a scan was dropped here, so a robot
-  // that had braked 0.3-0.5 m in front of a wall stood in a protective stop for good (h_family
-  // seed 28: 85 s of its 120). Nothing else is taken from it: the scan's age (ScanFresh, the
-  // status), the fine sectors and the memory stay those of the last scan with front data.
-  if (!HasData(s.eq8_status[1]) && !HasData(s.eq8_status[2])) return;
+  // fills its view, or the camera has failed, or the frame was rejected. It goes to the fusion
+  // once the last scan with front data is too old (kinect_max_age_s), so one bad frame among good
+  // ones changes nothing; the fusion counts such a sector covered only while its beam has an echo
+  // inside the camera's blind zone (SectorFusionSettings::kinect_min_range_m), and without the
+  // echo the robot stops, as for a dead camera. Until 2026-12-15 such a scan was dropped, so a
+  // robot that had braked 0.3-0.5 m in front of a wall stood in a protective stop for good
+  // (h_family seed 28: 85 s of its 120). Nothing else is taken from it: the scan's age
+  // (ScanFresh, the status), the fine sectors and the memory stay those of the last scan with
+  // front data.
+  if (!HasData(s.eq8_status[1]) && !HasData(s.eq8_status[2])) {
+    kinect_without_front_data_ = result;
+    return;
+  }
+  kinect_ = result;
+  kinect_without_front_data_.reset();
   // (The sizes of range_m, status and the rates are equal: the node's CheckSample drops a scan
   // whose are not. A sector fan wider than a half turn is not a camera's: not remembered.)
   const double fan_rad = s.sector_width_rad * static_cast<double>(s.range_m.size());
@@ -94,8 +100,11 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   ego.forward_speed_mps = forward_speed_mps;
   ego.yaw_rate_radps = yaw_rate_radps;
   ego.valid = std::isfinite(forward_speed_mps) && std::isfinite(yaw_rate_radps);
+  const bool dark = kinect_without_front_data_ && !ScanFresh(now_ns, fusion_.settings().kinect_max_age_s);
+  const perception::PerceptionResult* camera =
+      dark ? &*kinect_without_front_data_ : kinect_ ? &*kinect_ : nullptr;
   const fusion::FusedRanges fused =
-      fusion_.Fuse(static_cast<double>(now_ns) * 1e-9, proximity_, kinect_ ? &*kinect_ : nullptr, ego);
+      fusion_.Fuse(static_cast<double>(now_ns) * 1e-9, proximity_, camera, ego);
   last_fused_ = fused;
   RecordSideEchoes();
   FusedObstacles out;
@@ -119,11 +128,7 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   }
   // Front sectors seen by the Kinect, or too close for it and seen by their proximity sensor.
   out.kinect_fresh = fused[1].kinect_covered && fused[2].kinect_covered;
-  auto no_pixels = [&](std::size_t i) {
-    const perception::SectorStatus status = kinect_->proximity_sectors[i].status;
-    return status != perception::SectorStatus::kObstacle && status != perception::SectorStatus::kClear;
-  };
-  out.front_dark = out.kinect_fresh && kinect_ && no_pixels(1) && no_pixels(2);
+  out.front_dark = out.kinect_fresh && dark;
   // (all_valid: every beam reading is fresh. ScanFresh: the last scan with front data is recent.)
   if (out.all_valid && !out.kinect_fresh && ScanFresh(now_ns, fusion_.settings().kinect_max_age_s)) {
     auto blind_or_covered = [&](std::size_t i) { return fused[i].kinect_covered || fused[i].kinect_blind; };

@@ -5,9 +5,10 @@
 //     (+inf), not a failed sensor (libs/fusion, ProximityRange).
 //   - A scan becomes a perception::PerceptionResult again (its eq-8 sectors; a NaN rate is "not
 //     yet estimated"); a scan without data in either front sector (a wall nearer than the camera
-//     ranges, or a dead camera) goes to the fusion only, which counts such a sector covered while
-//     its beam has an echo inside the camera's blind zone; it does not refresh the scan's age, the
-//     fine sectors or the memory.
+//     ranges, a dead camera, a rejected frame) goes to the fusion only once the last scan with
+//     front data is too old; the fusion counts such a sector covered while its beam has an echo
+//     inside the camera's blind zone. It does not refresh the scan's age, the fine sectors or the
+//     memory.
 //   - With the obstacle memory (libs/fusion obstacle_memory.h), its fine sectors' static points
 //     are kept, and each d_i is the nearer of the sensed and the remembered distance.
 #pragma once
@@ -36,8 +37,8 @@ struct FusedObstacles {
   // that the beam misses (f_family seed 35: a table leg at the front shoulder), or a lens covered
   // on one side. The other front sector has data: a scan with neither does not refresh ScanFresh.
   bool front_blind = false;
-  // kinect_fresh only because the latest scan has no data in either front sector and both front
-  // beams echo inside the camera's blind zone: a wall or a table fills the camera's view, or a
+  // kinect_fresh only because the scans of the last kinect_max_age_s have no data in either front
+  // sector and both front beams echo inside the camera's blind zone: a wall or a table fills the camera's view, or a
   // person standing within ~0.45 m of it (the Figure-6 test has no Kinect data then). The node
   // lets such a robot turn but not drive forward (RobotNodeCore::Step).
   bool front_dark = false;
@@ -136,7 +137,9 @@ class ObstacleInputs {
   std::optional<ObstacleMemoryUse> memory_use_;
   std::optional<fusion::ObstacleMemory> memory_;
   fusion::ProximityRanges proximity_;
-  std::optional<perception::PerceptionResult> kinect_;
+  std::optional<perception::PerceptionResult> kinect_;  // the latest scan with front data
+  // The latest scan without, if newer (OnScan).
+  std::optional<perception::PerceptionResult> kinect_without_front_data_;
   msgs::ObstacleScan scan_;  // for the fine sectors
   fusion::FusedRanges last_fused_{};  // of the last Fuse()
   std::int64_t scan_stamp_ns_ = -1;
