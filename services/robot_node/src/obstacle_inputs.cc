@@ -100,7 +100,8 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   ego.forward_speed_mps = forward_speed_mps;
   ego.yaw_rate_radps = yaw_rate_radps;
   ego.valid = std::isfinite(forward_speed_mps) && std::isfinite(yaw_rate_radps);
-  const bool dark = kinect_without_front_data_ && !ScanFresh(now_ns, fusion_.settings().kinect_max_age_s);
+  const bool scan_fresh = ScanFresh(now_ns, fusion_.settings().kinect_max_age_s);  // the last with front data
+  const bool dark = kinect_without_front_data_ && !scan_fresh;
   const perception::PerceptionResult* camera =
       dark ? &*kinect_without_front_data_ : kinect_ ? &*kinect_ : nullptr;
   const fusion::FusedRanges fused =
@@ -130,7 +131,7 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
   out.kinect_fresh = fused[1].kinect_covered && fused[2].kinect_covered;
   out.front_dark = out.kinect_fresh && dark;
   // (all_valid: every beam reading is fresh. ScanFresh: the last scan with front data is recent.)
-  if (out.all_valid && !out.kinect_fresh && ScanFresh(now_ns, fusion_.settings().kinect_max_age_s)) {
+  if (out.all_valid && !out.kinect_fresh && scan_fresh) {
     auto blind_or_covered = [&](std::size_t i) { return fused[i].kinect_covered || fused[i].kinect_blind; };
     out.front_blind = blind_or_covered(1) && blind_or_covered(2);
   }

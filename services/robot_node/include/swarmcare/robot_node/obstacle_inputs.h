@@ -38,9 +38,9 @@ struct FusedObstacles {
   // on one side. The other front sector has data: a scan with neither does not refresh ScanFresh.
   bool front_blind = false;
   // kinect_fresh only because the scans of the last kinect_max_age_s have no data in either front
-  // sector and both front beams echo inside the camera's blind zone: a wall or a table fills the camera's view, or a
-  // person standing within ~0.45 m of it (the Figure-6 test has no Kinect data then). The node
-  // lets such a robot turn but not drive forward (RobotNodeCore::Step).
+  // sector and both front beams echo inside the camera's blind zone: a wall or a table fills the
+  // camera's view, or a person standing within ~0.45 m of it (the Figure-6 test has no Kinect
+  // data then). The node lets such a robot turn but not drive forward (RobotNodeCore::Step).
   bool front_dark = false;
 };
 
