@@ -326,9 +326,17 @@ TEST(Metrics, TimeInModeTargetLostAndFormationHealth) {
     }
     s.robots[0].mode = k < 200 ? RobotMode::kFollowing : (k < 300 ? RobotMode::kAvoiding : RobotMode::kStopped);
     s.robots[0].target_lost = k >= 360;
+    // Of the 5 s stopped, 3 s by a side beam, then 2 s by her; a cause outside a stop is not counted.
+    s.robots[0].stop_cause = k >= 300 ? (k < 360 ? StopCause::kSideBeam : StopCause::kRehabilitee)
+                                      : (k < 20 ? StopCause::kKinectSector : StopCause::kNone);
     if (t >= 5.0 - 1e-9 && t < 10.0 - 1e-9) s.robots[1].slot_m = {0.8, 0.0};
   });
   const RunMetrics m = ComputeMetrics(rec, Empty());
+  const auto& causes = m.robots[0].time_stopped_by_cause_s;
+  EXPECT_NEAR(causes[static_cast<int>(StopCause::kSideBeam)], 3.0, 1e-9);
+  EXPECT_NEAR(causes[static_cast<int>(StopCause::kRehabilitee)], 2.0, 1e-9);
+  EXPECT_EQ(causes[static_cast<int>(StopCause::kKinectSector)], 0.0);
+  EXPECT_EQ(causes[static_cast<int>(StopCause::kNone)], 0.0);
   const auto& modes = m.robots[0].time_in_mode_s;
   EXPECT_NEAR(modes[static_cast<int>(RobotMode::kFollowing)], 10.0, 1e-9);
   EXPECT_NEAR(modes[static_cast<int>(RobotMode::kAvoiding)], 5.0, 1e-9);

@@ -255,11 +255,14 @@ TEST(RobotNode, StopsWhileAPasserByApproachesInsideTheAllowedDistance) {
   ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1001, 1060));
   EXPECT_EQ(node.status().mode, msgs::RobotMode::kStopped);
   EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kPersonTooClose);
+  // A fine Kinect sector saw it (the test's scan puts it in every fine sector).
+  EXPECT_EQ(node.status().stop_cause, msgs::StopCause::kKinectSector);
   EXPECT_LT(std::abs(sim.Speed()), 0.01);
   // Gone again: after the hold time the robot moves on.
   sim.scan_range_m = INFINITY;
   ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1061, 1300));
   EXPECT_NE(node.status().mode, msgs::RobotMode::kStopped);
+  EXPECT_EQ(node.status().stop_cause, msgs::StopCause::kNone);
   EXPECT_GT(sim.Speed(), 0.2);
 }
 
@@ -390,6 +393,7 @@ TEST(RobotNode, LeaderMakesRoomForTheRehabiliteeStandingInItsWay) {
   RobotNodeCore node(bus, s);
   ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1, 100));
   EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kPersonTooClose);
+  EXPECT_EQ(node.status().stop_cause, msgs::StopCause::kRehabilitee);
   const double start_gap = GapToStandingPerson(sim, person);
   ASSERT_LT(start_gap, s.allowed_person_distance_m);
   double min_gap = start_gap;
@@ -1255,6 +1259,33 @@ TEST(ObstacleInputs, ASideSensorSeesSomeoneWalkingInButNotAWallAlongside) {
   EXPECT_FALSE(run(0.45, 1.0, 1.5)) << "turning at 1.5 rad/s sweeps up to 0.75 m/s";
 }
 
+// RobotStatus.stop_cause names the sensor whose reading fired the stop, so that a user can tell a
+// passer-by walking in from a wall's range noise on a side beam.
+TEST(ObstacleInputs, TheMovingObstacleCauseNamesTheSensorThatSawIt) {
+  ObstacleInputs::MovingObstacleTest test;
+  test.body_radius_m = 0.2;
+  const std::int64_t t0 = 1'000'000'000;
+  auto cause_after = [&](double side_range_start_m, double side_mps, double sector_range_m, double sector_rate_mps) {
+    ObstacleInputs inputs{fusion::SectorFusionSettings{}};
+    msgs::StopCause cause = msgs::StopCause::kNone;
+    for (int k = 0; k <= 10; ++k) {
+      const std::int64_t t = t0 + k * 20'000'000;
+      const double side = side_range_start_m - side_mps * 0.02 * k;
+      inputs.OnProximity({3, 1, t, 0, {0.8, 0.8, 0.8, side}, {false, false, false, true}, 0.8});
+      msgs::ObstacleScan scan = FineScan(t, {{4, sector_range_m}});
+      scan.approach_rate_compensated_mps[4] = sector_rate_mps;
+      inputs.OnScan(scan);
+      inputs.Fuse(t, 0.0, 0.0);
+      if (const msgs::StopCause c = inputs.MovingObstacleCause(t, 0.1, test); c != msgs::StopCause::kNone) cause = c;
+      EXPECT_EQ(inputs.MovingObstacleWithin(t, 0.1, test), inputs.MovingObstacleCause(t, 0.1, test) != msgs::StopCause::kNone);
+    }
+    return cause;
+  };
+  EXPECT_EQ(cause_after(0.45, 1.0, 2.0, 0.0), msgs::StopCause::kSideBeam) << "walking in from the right";
+  EXPECT_EQ(cause_after(0.8, 0.0, 0.5, -1.0), msgs::StopCause::kKinectSector) << "closing in ahead, 0.3 m from the edge";
+  EXPECT_EQ(cause_after(0.8, 0.0, 0.5, 0.0), msgs::StopCause::kNone) << "standing ahead";
+  EXPECT_EQ(cause_after(0.8, 0.0, 2.0, -1.0), msgs::StopCause::kNone) << "closing in, but beyond the distance";
+}
 
 // A passer-by's band (beyond the rehabilitee's 0.35 m, within 0.5 m of the edge): a side beam
 // counts an approach over its last 0.2 s of echoes, not its instantaneous rate, whose 3 % range

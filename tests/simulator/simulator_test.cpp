@@ -537,7 +537,12 @@ TEST(SimulatorLockstep, WritesGroundTruthAndSummary) {
   std::ifstream robots(dir / "robots.csv");
   std::string line;
   int lines = 0;
-  while (std::getline(robots, line)) ++lines;
+  while (std::getline(robots, line)) {
+    if (lines == 0) {
+      EXPECT_TRUE(line.ends_with(",mode,role,stop_reason,stop_cause")) << line;
+    }
+    ++lines;
+  }
   // Header + (frame 0 + 10 frames at 50 Hz) x 2 robots.
   EXPECT_EQ(lines, 1 + 11 * 2);
   std::ifstream summary(dir / "summary.json");
@@ -560,11 +565,24 @@ TEST(SimulatorLockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
     status.team_id = 1;
     status.robot_id = robot;
     status.sim_tick = 1;
-    status.mode = msgs::RobotMode::kFollowing;
+    status.mode = robot == 1 ? msgs::RobotMode::kStopped : msgs::RobotMode::kFollowing;
     status.role = robot == 1 ? msgs::RobotRole::kLeader : msgs::RobotRole::kFollower;
+    if (robot == 1) {
+      status.stop_reason = msgs::StopReason::kPersonTooClose;
+      status.stop_cause = msgs::StopCause::kSideBeam;
+    }
     status_writer->Write(status);
     nodes.Send(robot, 1, 1.0, 1.0);
   }
+  // A forged status of the same tick, written later, with enum values no node sends: dropped and
+  // counted, so it neither replaces robot 2's nor reaches the metrics' tables.
+  msgs::RobotStatus forged;
+  forged.team_id = 1;
+  forged.robot_id = 2;
+  forged.sim_tick = 1;
+  forged.mode = static_cast<msgs::RobotMode>(99);
+  forged.stop_cause = static_cast<msgs::StopCause>(7);
+  status_writer->Write(forged);
   ASSERT_TRUE(sim.AwaitReplies(1s).complete);
   for (std::uint64_t k = 2; k <= 11; ++k) {
     sim.AdvanceTick();
@@ -580,6 +598,8 @@ TEST(SimulatorLockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
   EXPECT_TRUE(frames[11].robots[0].status_known);
   EXPECT_EQ(frames[11].robots[0].role, msgs::RobotRole::kLeader);
   EXPECT_EQ(frames[11].robots[1].mode, msgs::RobotMode::kFollowing);
+  EXPECT_EQ(frames[11].robots[0].stop_cause, msgs::StopCause::kSideBeam);
+  EXPECT_EQ(sim.dropped_statuses(), 1u);
 
   const metrics::Recording recording = sim.MetricsRecording(0);
   EXPECT_EQ(recording.info.robot_count, 2);
@@ -588,6 +608,7 @@ TEST(SimulatorLockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
   EXPECT_EQ(recording.samples[11].robots[0].target, metrics::kTargetPerson);
   EXPECT_EQ(recording.samples[11].robots[1].target, 0);  // follows the leader, robot index 0
   EXPECT_EQ(recording.samples[11].robots[1].mode, metrics::RobotMode::kFollowing);
+  EXPECT_EQ(recording.samples[11].robots[0].stop_cause, metrics::StopCause::kSideBeam);
   EXPECT_EQ(recording.samples[10].robots[0].target, metrics::kNoTarget);
   EXPECT_EQ(recording.samples[11].person.x_m, frames[11].people[0].x_m);
   EXPECT_EQ(recording.samples[11].robots[0].pose.x_m, frames[11].robots[0].x_m);

@@ -760,6 +760,7 @@ msgs::RobotStatus Filled() {
                       msgs::RobotRole::kFollower,
                       12,
                       msgs::StopReason::kObstacleDataStale,
+                      msgs::StopCause::kSideBeam,  // (a round trip: no node sends it with this reason)
                       {1, 2, 3, 4, 5},
                       1000,
                       3};

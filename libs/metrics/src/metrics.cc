@@ -39,6 +39,8 @@ void CheckRecording(const Recording& recording) {
     for (const RobotSample& r : s.robots)
       if (static_cast<int>(r.mode) >= kRobotModeCount)
         throw std::invalid_argument("metrics: unknown robot mode " + std::to_string(static_cast<int>(r.mode)));
+      else if (static_cast<int>(r.stop_cause) >= kStopCauseCount)
+        throw std::invalid_argument("metrics: unknown stop cause " + std::to_string(static_cast<int>(r.stop_cause)));
   }
 }
 
@@ -172,6 +174,17 @@ const char* RobotModeName(RobotMode mode) {
   return "unknown";
 }
 
+const char* StopCauseName(StopCause cause) {
+  switch (cause) {
+    case StopCause::kNone: return "none";
+    case StopCause::kRehabilitee: return "rehabilitee";
+    case StopCause::kSideBeam: return "side_beam";
+    case StopCause::kFrontSector: return "front_sector";
+    case StopCause::kKinectSector: return "kinect_sector";
+  }
+  return "unknown";
+}
+
 const char* RobotRoleName(RobotRole role) {
   switch (role) {
     case RobotRole::kUnassigned: return "unassigned";
@@ -293,6 +306,8 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
       const Vec2 v = robot.speed_mps * HeadingOf(robot.pose);
 
       m.time_in_mode_s[static_cast<std::size_t>(robot.mode)] += weight[k];
+      if (robot.mode == RobotMode::kStopped)
+        m.time_stopped_by_cause_s[static_cast<std::size_t>(robot.stop_cause)] += weight[k];
       if (robot.target_lost) m.target_lost_s += weight[k];
 
       // Following error.

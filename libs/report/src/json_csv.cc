@@ -26,6 +26,10 @@ json RobotJson(const metrics::RobotMetrics& m) {
   json modes = json::object();
   for (int i = 0; i < metrics::kRobotModeCount; ++i)
     modes[metrics::RobotModeName(static_cast<metrics::RobotMode>(i))] = m.time_in_mode_s[static_cast<std::size_t>(i)];
+  json causes = json::object();
+  for (int i = 0; i < metrics::kStopCauseCount; ++i)
+    causes[metrics::StopCauseName(static_cast<metrics::StopCause>(i))] =
+        m.time_stopped_by_cause_s[static_cast<std::size_t>(i)];
   return {{"mean_following_error_m", m.mean_following_error_m},
           {"max_following_error_m", m.max_following_error_m},
           {"min_clearance_obstacles_m", Number(m.min_clearance_obstacles_m)},
@@ -35,6 +39,7 @@ json RobotJson(const metrics::RobotMetrics& m) {
           {"ripple_rms_m", m.ripple_rms_m},
           {"max_lateral_deviation_m", m.max_lateral_deviation_m},
           {"time_in_mode_s", modes},
+          {"time_stopped_by_cause_s", causes},
           {"target_lost_s", m.target_lost_s},
           {"robot_caused_collisions", m.robot_caused_collisions},
           {"passer_by_contacts", m.passer_by_contacts},
@@ -54,6 +59,11 @@ metrics::RobotMetrics RobotFromJson(const json& j) {
   for (int i = 0; i < metrics::kRobotModeCount; ++i)
     m.time_in_mode_s[static_cast<std::size_t>(i)] =
         j.at("time_in_mode_s").at(metrics::RobotModeName(static_cast<metrics::RobotMode>(i))).get<double>();
+  // Reports written before the stop cause existed have no such object.
+  if (const auto causes = j.find("time_stopped_by_cause_s"); causes != j.end())
+    for (int i = 0; i < metrics::kStopCauseCount; ++i)
+      m.time_stopped_by_cause_s[static_cast<std::size_t>(i)] =
+          causes->at(metrics::StopCauseName(static_cast<metrics::StopCause>(i))).get<double>();
   m.target_lost_s = j.at("target_lost_s").get<double>();
   m.robot_caused_collisions = j.at("robot_caused_collisions").get<int>();
   m.passer_by_contacts = j.at("passer_by_contacts").get<int>();

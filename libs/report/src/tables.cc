@@ -65,6 +65,17 @@ std::string FormatRunTable(const metrics::RunMetrics& run) {
   out += Table({"robot", "mean_err_m", "max_err_m", "clr_obst_m", "clr_person_m", "clr_passers_m",
                 "clr_robots_m", "ripple_m", "caused", "pb_contacts", "follow/avoid/stop_s", "lost_s"},
                rows);
+  // What held the robots in their Figure-6 stops (the stop_s column less the protective stops).
+  for (std::size_t r = 0; r < run.robots.size(); ++r) {
+    const metrics::RobotMetrics& m = run.robots[r];
+    if (m.time_in_mode_s[static_cast<std::size_t>(metrics::RobotMode::kStopped)] <= 0.0) continue;
+    out += "robot " + std::to_string(r) + " Figure-6 stops by what fired them:";
+    for (int c = 0; c < metrics::kStopCauseCount; ++c)
+      if (m.time_stopped_by_cause_s[static_cast<std::size_t>(c)] > 0.0)
+        out += std::string(" ") + metrics::StopCauseName(static_cast<metrics::StopCause>(c)) + " " +
+               Fixed(m.time_stopped_by_cause_s[static_cast<std::size_t>(c)], 1) + " s";
+    out += "\n";
+  }
   out += "formation health: " + Fixed(100.0 * run.team.formation_health, 1) + " %, " +
          std::to_string(run.collisions.size()) + " contact event(s), " +
          std::to_string(run.protective_stops.size()) + " protective-stop event(s), worst reaction " +

@@ -17,6 +17,8 @@ static_assert(swarmcare_ROBOT_HEALTH_FAULT == static_cast<int>(msgs::RobotHealth
 static_assert(swarmcare_STOP_REASON_OPERATOR == static_cast<int>(msgs::StopReason::kOperator));
 static_assert(swarmcare_STOP_REASON_PERSON_TOO_CLOSE ==
               static_cast<int>(msgs::StopReason::kPersonTooClose));
+static_assert(swarmcare_STOP_CAUSE_KINECT_SECTOR == static_cast<int>(msgs::StopCause::kKinectSector));
+static_assert(swarmcare_STOP_CAUSE_REHABILITEE == static_cast<int>(msgs::StopCause::kRehabilitee));
 static_assert(swarmcare_ROBOT_ROLE_FOLLOWER == static_cast<int>(msgs::RobotRole::kFollower));
 static_assert(swarmcare_TEAM_STATUS_LOST == static_cast<int>(msgs::TeamStatus::kLost));
 static_assert(swarmcare_SECTOR_OUTSIDE_FIELD_OF_VIEW ==
@@ -312,6 +314,7 @@ void ToDds(const msgs::RobotStatus& in, swarmcare_RobotStatus& out, WriteScratch
   out.role = ToCEnum<swarmcare_RobotRole>(in.role);
   out.role_epoch = in.role_epoch;
   out.stop_reason = ToCEnum<swarmcare_StopReason>(in.stop_reason);
+  out.stop_cause = ToCEnum<swarmcare_StopCause>(in.stop_cause);
   out.dropped.non_finite = in.dropped.non_finite;
   out.dropped.out_of_range = in.dropped.out_of_range;
   out.dropped.wrong_size = in.dropped.wrong_size;
@@ -340,6 +343,7 @@ void FromDds(const swarmcare_RobotStatus& in, msgs::RobotStatus& out) {
   out.role = FromCEnum<msgs::RobotRole>(in.role);
   out.role_epoch = in.role_epoch;
   out.stop_reason = FromCEnum<msgs::StopReason>(in.stop_reason);
+  out.stop_cause = FromCEnum<msgs::StopCause>(in.stop_cause);
   out.dropped.non_finite = in.dropped.non_finite;
   out.dropped.out_of_range = in.dropped.out_of_range;
   out.dropped.wrong_size = in.dropped.wrong_size;

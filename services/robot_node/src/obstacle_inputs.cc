@@ -193,8 +193,8 @@ Vec2 PointAlong(Vec2 origin, double bearing_rad, double range_m) {
 
 }  // namespace
 
-bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
-                                          const MovingObstacleTest& test) const {
+msgs::StopCause ObstacleInputs::MovingObstacleCause(std::int64_t now_ns, double max_age_s,
+                                                    const MovingObstacleTest& test) const {
   // What only the side sensors see (sectors 0 and 3, outside the camera's view): someone walking in
   // from the side. Ranges from the sensor on the body's edge. A side sensor sweeps along whatever
   // it sees as the robot turns, and its compensated rate is noisier than the camera's: it must see
@@ -208,7 +208,7 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
     const double sweep = std::abs(test.yaw_rate_radps) * (sector.range_m + test.body_radius_m);
     const double threshold = -(2.0 * test.speed_mps + sweep);
     if (sector.range_m < test.known_body_distance_m) {
-      if (sector.approach_rate_compensated_mps < threshold) return true;
+      if (sector.approach_rate_compensated_mps < threshold) return msgs::StopCause::kSideBeam;
       continue;
     }
     // Beyond the rehabilitee's distance (a passer-by's band): not on a body the robot tracks, and
@@ -222,9 +222,9 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
     // by r·tan φ·ω, beyond the sweep allowed above once φ > 45° (setup d, the follower turning at
     // 1.2 rad/s: -1.48 m/s at 0.497 m off the low table): twice it covers up to 63°.
     const double window_rate = SideWindowRate(i);
-    if (std::isfinite(window_rate) && window_rate < threshold - sweep) return true;
+    if (std::isfinite(window_rate) && window_rate < threshold - sweep) return msgs::StopCause::kSideBeam;
   }
-  if (!ScanFresh(now_ns, max_age_s)) return false;
+  if (!ScanFresh(now_ns, max_age_s)) return msgs::StopCause::kNone;
   auto moving_close = [&](msgs::SectorStatus status, double range, double rate, double from_edge, Vec2 point) {
     if (status != msgs::SectorStatus::kObstacle || !std::isfinite(rate) || range - from_edge >= test.distance_m)
       return false;
@@ -236,13 +236,13 @@ bool ObstacleInputs::MovingObstacleWithin(std::int64_t now_ns, double max_age_s,
     const ProximityMount& mount = layout_[i];
     if (moving_close(scan_.eq8_status[i], scan_.eq8_range_m[i], scan_.eq8_approach_rate_compensated_mps[i], 0.0,
                      PointAlong({mount.x_m, mount.y_m}, mount.heading_rad, scan_.eq8_range_m[i])))
-      return true;
+      return msgs::StopCause::kFrontSector;
   }
   for (std::size_t s = 0; s < scan_.range_m.size(); ++s)  // fine sectors start at the camera
     if (moving_close(scan_.status[s], scan_.range_m[s], scan_.approach_rate_compensated_mps[s], test.body_radius_m,
                      PointAlong({test.camera_x_m, 0.0}, SectorCentreRad(scan_, s), scan_.range_m[s])))
-      return true;
-  return false;
+      return msgs::StopCause::kKinectSector;
+  return msgs::StopCause::kNone;
 }
 
 namespace {

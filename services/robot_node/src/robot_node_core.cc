@@ -721,11 +721,11 @@ std::optional<control::FollowTarget> RobotNodeCore::MakeRoom(std::int64_t now_ns
   return control::FollowTarget{making_room_->goal_m, making_room_->heading_rad, 0.0};
 }
 
-bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const {
+msgs::StopCause RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const {
   if (const std::optional<double> gap = RehabiliteeGap(now_ns)) {
     const GapAhead ahead = RehabiliteeGapAhead(now_ns, *gap, own);
     if (!making_room_) {
-      if (std::min(*gap, ahead.both_move_m) < settings_.allowed_person_distance_m) return true;
+      if (std::min(*gap, ahead.both_move_m) < settings_.allowed_person_distance_m) return msgs::StopCause::kRehabilitee;
     } else if (ahead.both_move_m < settings_.allowed_person_distance_m) {
       // Making room starts inside the allowed distance of her, so only closing in counts: the
       // robot's own motion towards her (an obstacle behind it turned it her way: g_family seed 65
@@ -736,7 +736,8 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelo
       // spot the robot has no forward speed (the following law): kRobotClosesM (6.7 mm/s at 0.3 s)
       // is above the wheel-speed noise.
       constexpr double kRobotClosesM = 0.002, kSheClosesM = 0.05;
-      if (ahead.robot_moves_m < *gap - kRobotClosesM || ahead.both_move_m < *gap - kSheClosesM) return true;
+      if (ahead.robot_moves_m < *gap - kRobotClosesM || ahead.both_move_m < *gap - kSheClosesM)
+        return msgs::StopCause::kRehabilitee;
     }
   }
   // Turning away on the spot in a local-minimum detour, the robot's disc sweeps no new ground, so
@@ -745,7 +746,7 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelo
   // turned from the low table). The moving-obstacle test waits until the robot drives again; the
   // rehabilitee's gap above still counts.
   if (last_control_.escape.phase == control::EscapePhase::kTurnAway && std::abs(own.speed_mps) < kOnTheSpotMps)
-    return false;
+    return msgs::StopCause::kNone;
   ObstacleInputs::MovingObstacleTest test;
   // A passer-by's allowed distance (robot_node.proto moving_obstacle_distance_m). By default it is
   // her 0.35 m, and then the rules for the band beyond hers (the two below, and the side beams' in
@@ -778,7 +779,7 @@ bool RobotNodeCore::PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelo
   test.ego_motion_share = making_room_ ? std::max(settings_.moving_obstacle_ego_motion_share, 1.0)
                                        : settings_.moving_obstacle_ego_motion_share;
   test.yaw_rate_radps = own.turn_rate_radps;
-  return obstacles_.MovingObstacleWithin(now_ns, settings_.max_obstacle_age_s, test);
+  return obstacles_.MovingObstacleCause(now_ns, settings_.max_obstacle_age_s, test);
 }
 
 void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
@@ -849,7 +850,10 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
       target = room;
       last_person_close_ns_ = std::numeric_limits<std::int64_t>::min();
     }
-    if (PersonTooClose(now_ns, own)) last_person_close_ns_ = now_ns;
+    if (const msgs::StopCause cause = PersonTooClose(now_ns, own); cause != msgs::StopCause::kNone) {
+      last_person_close_ns_ = now_ns;
+      last_stop_cause_ = cause;
+    }
     person_close = last_person_close_ns_ != std::numeric_limits<std::int64_t>::min() &&
                    Seconds(now_ns - last_person_close_ns_) < settings_.stop_hold_s;
     if (person_close) reason = msgs::StopReason::kPersonTooClose;
@@ -880,6 +884,8 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   }
 
   status_.stop_reason = reason;
+  // The stop is held stop_hold_s after its last firing: the cause is that firing's.
+  status_.stop_cause = reason == msgs::StopReason::kPersonTooClose ? last_stop_cause_ : msgs::StopCause::kNone;
   // Until every input has been there once the robot is starting up (and held still), not in a
   // protective stop.
   if (reason == msgs::StopReason::kNone || reason == msgs::StopReason::kPersonTooClose) started_ = true;

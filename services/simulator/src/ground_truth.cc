@@ -31,7 +31,7 @@ void WriteGroundTruthCsv(const GroundTruthRecord& record, const std::filesystem:
   std::ofstream robots = OpenForWriting(robots_path);
   robots << "sim_tick,time_s,team_id,robot_id,x_m,y_m,heading_rad,speed_mps,turn_rate_radps,"
             "right_voltage_v,left_voltage_v,clearance_m,closest_kind,people_clearance_m,"
-            "collision,approach_speed_mps,status_known,mode,role,stop_reason\n";
+            "collision,approach_speed_mps,status_known,mode,role,stop_reason,stop_cause\n";
   for (const GroundTruthFrame& frame : record.frames) {
     for (const RobotTruth& r : frame.robots) {
       robots << frame.sim_tick << ',' << frame.time_s << ',' << r.team_id << ',' << r.robot_id
@@ -41,7 +41,8 @@ void WriteGroundTruthCsv(const GroundTruthRecord& record, const std::filesystem:
              << (r.collision ? 1 : 0) << ',' << r.approach_speed_mps << ','
              << (r.status_known ? 1 : 0) << ',' << static_cast<std::uint32_t>(r.mode) << ','
              << static_cast<std::uint32_t>(r.role) << ','
-             << static_cast<std::uint32_t>(r.stop_reason) << '\n';
+             << static_cast<std::uint32_t>(r.stop_reason) << ','
+             << static_cast<std::uint32_t>(r.stop_cause) << '\n';
     }
   }
   Close(robots, robots_path);

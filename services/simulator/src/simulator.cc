@@ -248,6 +248,17 @@ void Simulator::Record(std::uint64_t tick, double time_s) {
   GroundTruthFrame frame = world_.Snapshot(tick, time_s);
   if (status_reader_) {
     for (const auto& sample : status_reader_->Take()) {
+      const msgs::RobotStatus& st = sample.data;
+      if (static_cast<std::uint32_t>(st.mode) > static_cast<std::uint32_t>(msgs::RobotMode::kProtectiveStop) ||
+          static_cast<std::uint32_t>(st.role) > static_cast<std::uint32_t>(msgs::RobotRole::kFollower) ||
+          static_cast<std::uint32_t>(st.stop_reason) > static_cast<std::uint32_t>(msgs::StopReason::kRoleUnconfirmed) ||
+          static_cast<std::uint32_t>(st.stop_cause) >= msgs::kStopCauseCount) {
+        if (IsPowerOfTen(++dropped_statuses_))
+          spdlog::warn("dropped RobotStatus from {} (sim_tick {}): an unknown mode, role, stop reason or "
+                       "stop cause [{} dropped]",
+                       RobotName(st.team_id, st.robot_id), st.sim_tick, dropped_statuses_);
+        continue;
+      }
       const int index = world_.RobotIndex(sample.data.team_id, sample.data.robot_id);
       if (index >= 0) pending_status_[static_cast<std::size_t>(index)].push_back(sample.data);
     }
@@ -273,6 +284,7 @@ void Simulator::Record(std::uint64_t tick, double time_s) {
       truth.mode = recorded_status_[i]->mode;
       truth.role = recorded_status_[i]->role;
       truth.stop_reason = recorded_status_[i]->stop_reason;
+      truth.stop_cause = recorded_status_[i]->stop_cause;
     }
   }
   ground_truth_.frames.push_back(std::move(frame));
@@ -583,6 +595,7 @@ metrics::Recording Simulator::MetricsRecording(std::size_t team_index) const {
       robot.speed_mps = r.speed_mps;
       robot.mode = static_cast<metrics::RobotMode>(static_cast<std::uint32_t>(r.mode));
       robot.role = static_cast<metrics::RobotRole>(static_cast<std::uint32_t>(r.role));
+      robot.stop_cause = static_cast<metrics::StopCause>(static_cast<std::uint32_t>(r.stop_cause));
       if (r.status_known && r.role == msgs::RobotRole::kLeader) {
         robot.target = metrics::kTargetPerson;
       } else if (r.status_known && r.role == msgs::RobotRole::kFollower) {
@@ -621,6 +634,7 @@ void Simulator::WriteResults(const std::filesystem::path& dir, const RunResult& 
                                {"dropped_out_of_range", counters_.out_of_range},
                                {"dropped_unknown_robot", counters_.unknown_robot},
                                {"dropped_out_of_order", counters_.out_of_order}};
+  summary["robot_statuses_dropped"] = dropped_statuses_;
   json robots = json::array();
   for (std::size_t i = 0; i < world_.robot_count(); ++i) {
     double min_clearance_m = std::numeric_limits<double>::infinity();

@@ -94,6 +94,8 @@ struct RobotMetrics {
   double ripple_rms_m = 0.0;
   double max_lateral_deviation_m = 0.0;
   std::array<double, kRobotModeCount> time_in_mode_s{};
+  // Time in mode kStopped by what fired the stop (index: StopCause; kNone: not reported).
+  std::array<double, kStopCauseCount> time_stopped_by_cause_s{};
   double target_lost_s = 0.0;
   int robot_caused_collisions = 0;
   int passer_by_contacts = 0;  // kPasserByWalkedIntoStoppedRobot

@@ -1,6 +1,6 @@
 // Ground truth of one run, sampled at a fixed rate by the simulator (or the batch runner): the
 // plain input of the metrics and of the plots. No transport types: the enums mirror msgs::RobotMode
-// and msgs::RobotRole value for value, so a recorder converts with a static_cast.
+// msgs::RobotRole and msgs::StopCause value for value, so a recorder converts with a static_cast.
 #pragma once
 
 #include <cstdint>
@@ -22,6 +22,17 @@ enum class RobotMode : std::uint8_t {
 inline constexpr int kRobotModeCount = 5;
 const char* RobotModeName(RobotMode mode);
 
+// Same numbering as msgs::StopCause: what fired the latest Figure-6 stop (mode kStopped).
+enum class StopCause : std::uint8_t {
+  kNone = 0,
+  kRehabilitee = 1,
+  kSideBeam = 2,
+  kFrontSector = 3,
+  kKinectSector = 4,
+};
+inline constexpr int kStopCauseCount = 5;
+const char* StopCauseName(StopCause cause);
+
 // Same numbering as msgs::RobotRole.
 enum class RobotRole : std::uint8_t { kUnassigned = 0, kLeader = 1, kFollower = 2 };
 const char* RobotRoleName(RobotRole role);
@@ -35,6 +46,7 @@ struct RobotSample {
   double speed_mps = 0.0;      // ground-truth forward speed (signed)
   RobotMode mode = RobotMode::kStarting;
   RobotRole role = RobotRole::kUnassigned;
+  StopCause stop_cause = StopCause::kNone;  // what the node reported for a stop (mode kStopped)
   int target = kNoTarget;      // kTargetPerson, a robot index, or kNoTarget
   bool has_slot = false;       // false: no slot assigned (no following error this sample)
   Vec2 slot_m;                 // the slot the robot is steering to, world frame

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -191,6 +192,16 @@ enum class StopReason : std::uint32_t {
   kRoleUnconfirmed = 8,
 };
 
+// What fired the latest Figure-6 stop (StopReason::kPersonTooClose), as in the IDL.
+enum class StopCause : std::uint32_t {
+  kNone = 0,
+  kRehabilitee = 1,   // her gap, tracked or predicted, inside her allowed distance
+  kSideBeam = 2,      // a side proximity beam (outside the camera's view) closing in
+  kFrontSector = 3,   // a front eq-8 sector (the Kinect, or its beam when too near) closing in
+  kKinectSector = 4,  // a fine Kinect sector closing in
+};
+inline constexpr std::size_t kStopCauseCount = 5;
+
 enum class RobotRole : std::uint32_t { kUnassigned = 0, kLeader = 1, kFollower = 2 };
 
 // Inputs dropped since start, per reason.
@@ -213,6 +224,7 @@ struct RobotStatus {
   RobotRole role = RobotRole::kUnassigned;
   std::uint64_t role_epoch = 0;  // epoch of the RoleAssignment acted on (0: from configuration)
   StopReason stop_reason = StopReason::kNone;
+  StopCause stop_cause = StopCause::kNone;  // kNone unless stop_reason is kPersonTooClose
   DroppedInputCounters dropped;
   std::uint64_t control_cycles = 0;
   std::uint64_t missed_control_deadlines = 0;

@@ -101,7 +101,12 @@ class ObstacleInputs {
   // older than max_age_s) that sees an approach on its own faster than the test's speed (plus the
   // turning share), or a side proximity sensor (sectors 0 and 3, as of the last Fuse()) that
   // sees one faster than twice that speed plus its turning sweep, |ω|·(range + body radius).
-  bool MovingObstacleWithin(std::int64_t now_ns, double max_age_s, const MovingObstacleTest& test) const;
+  // Which sensor saw it (the first found: side beams, front eq-8 sectors, fine sectors), kNone for
+  // nothing.
+  msgs::StopCause MovingObstacleCause(std::int64_t now_ns, double max_age_s, const MovingObstacleTest& test) const;
+  bool MovingObstacleWithin(std::int64_t now_ns, double max_age_s, const MovingObstacleTest& test) const {
+    return MovingObstacleCause(now_ns, max_age_s, test) != msgs::StopCause::kNone;
+  }
 
   // Of what the Kinect's fine sectors see up to `ahead_m` ahead on one side (left: y > 0), the
   // smallest lateral distance from the robot's centre line: the room a side slot has in a narrow

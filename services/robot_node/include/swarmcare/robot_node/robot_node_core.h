@@ -116,7 +116,8 @@ class RobotNodeCore {
   // (perception) inside the allowed distance, now or person_lookahead_s ahead. While the robot
   // makes room (below) she counts only when the gap closes: the robot driving towards her, or
   // she walking towards it.
-  bool PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const;
+  // What stops the robot for a person this step (Figure 6), kNone for nothing.
+  msgs::StopCause PersonTooClose(std::int64_t now_ns, const dynamics::BodyVelocity& own) const;
   // The body this robot follows (the person for a leader, the leader for a follower), world frame,
   // with a margin round it: it stands still at times and walks off, not an obstacle for the
   // obstacle memory to remember. None without a role or a fresh fix of it.
@@ -198,6 +199,7 @@ class RobotNodeCore {
   std::int64_t leader_stamp_ns_ = -1;
   std::int64_t person_fix_stamp_ns_ = -1;
   std::int64_t last_person_close_ns_ = std::numeric_limits<std::int64_t>::min();
+  msgs::StopCause last_stop_cause_ = msgs::StopCause::kNone;  // of the step at last_person_close_ns_
   std::int64_t stopped_for_her_since_ns_ = -1;  // making room: stopped by her standing inside
   Vec2 waiting_person_m_;                        // where she stood when that began
   struct RoomMaking {

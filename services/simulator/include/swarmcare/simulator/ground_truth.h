@@ -40,6 +40,7 @@ struct RobotTruth {
   msgs::RobotMode mode = msgs::RobotMode::kStarting;
   msgs::RobotRole role = msgs::RobotRole::kUnassigned;
   msgs::StopReason stop_reason = msgs::StopReason::kNone;
+  msgs::StopCause stop_cause = msgs::StopCause::kNone;  // what fired a Figure-6 stop
   bool operator==(const RobotTruth&) const = default;
 };
 
@@ -70,8 +71,8 @@ struct GroundTruthRecord {
 
 // Writes <dir>/robots.csv (sim_tick,time_s,team_id,robot_id,x_m,y_m,heading_rad,speed_mps,
 // turn_rate_radps,right_voltage_v,left_voltage_v,clearance_m,closest_kind,people_clearance_m,
-// collision,approach_speed_mps,status_known,mode,role,stop_reason; the last three as the
-// msgs enums' numeric values) and <dir>/people.csv (sim_tick,time_s,team_id,passer_by_index,
+// collision,approach_speed_mps,status_known,mode,role,stop_reason,stop_cause; the last four as
+// the msgs enums' numeric values) and <dir>/people.csv (sim_tick,time_s,team_id,passer_by_index,
 // x_m,y_m,heading_rad,vx_mps,vy_mps), numbers with 17 significant digits (round-trip exact).
 // Creates dir. Throws std::runtime_error when a file cannot be written.
 void WriteGroundTruthCsv(const GroundTruthRecord& record, const std::filesystem::path& dir);

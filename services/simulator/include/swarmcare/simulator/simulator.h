@@ -133,6 +133,7 @@ class Simulator {
   // ---- results ----
   std::uint64_t current_tick() const { return tick_; }
   const CommandCounters& command_counters() const { return counters_; }
+  std::uint64_t dropped_statuses() const { return dropped_statuses_; }
   const GroundTruthRecord& ground_truth() const { return ground_truth_; }
   const SimulatedWorld& world() const { return world_; }
   // Before the first tick: every Kinect renders only the pixels its perception reads (an
@@ -181,6 +182,9 @@ class Simulator {
   std::unique_ptr<transport::Reader<msgs::RobotStatus>> status_reader_;
   std::vector<std::vector<msgs::RobotStatus>> pending_status_;  // per robot, arrival order
   std::vector<std::optional<msgs::RobotStatus>> recorded_status_;  // per robot
+  // RobotStatus samples not recorded because an enum field had no known value (a forged or
+  // mismatched writer): the metrics index tables by them.
+  std::uint64_t dropped_statuses_ = 0;
   std::vector<std::size_t> team_index_of_robot_;
 
   std::uint64_t tick_ = 0;
