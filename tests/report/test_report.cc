@@ -223,6 +223,7 @@ TEST(Report, JsonRoundTrips) {
 TEST(Report, RecordingJsonRoundTripsAndRunReportWritesEveryFile) {
   SyntheticRun run = Synthetic("h", 8.0);
   run.recording.samples[3].robots[1].mode = metrics::RobotMode::kStopped;
+  run.recording.samples[3].robots[1].stop_cause = metrics::StopCause::kSideBeam;
   run.recording.samples[3].robots[1].target_lost = true;
   run.recording.samples[4].robots[0].has_slot = false;
   const metrics::Recording back = RecordingFromJson(nlohmann::json::parse(ToJson(run.recording).dump()));
@@ -230,6 +231,7 @@ TEST(Report, RecordingJsonRoundTripsAndRunReportWritesEveryFile) {
   ASSERT_EQ(back.samples.size(), run.recording.samples.size());
   EXPECT_EQ(back.info.passer_by_count, 3);
   EXPECT_EQ(back.samples[3].robots[1].mode, metrics::RobotMode::kStopped);
+  EXPECT_EQ(back.samples[3].robots[1].stop_cause, metrics::StopCause::kSideBeam);
   EXPECT_TRUE(back.samples[3].robots[1].target_lost);
   EXPECT_FALSE(back.samples[4].robots[0].has_slot);
   EXPECT_EQ(back.samples[7].robots[1].target, 0);
@@ -240,9 +242,25 @@ TEST(Report, RecordingJsonRoundTripsAndRunReportWritesEveryFile) {
       metrics::ComputeMetrics(back, world::Scene(run.setup.scene), run.setup.metrics_options);
   EXPECT_EQ(ToJson(again), ToJson(metrics::ComputeMetrics(run.recording, world::Scene(run.setup.scene),
                                                           run.setup.metrics_options)));
+  // The metrics of the copy keep the stop's cause, and read back from their own JSON.
+  const auto& causes = again.robots[1].time_stopped_by_cause_s;
+  EXPECT_GT(causes[static_cast<std::size_t>(metrics::StopCause::kSideBeam)], 0.0);
+  EXPECT_EQ(RunMetricsFromJson(ToJson(again)).robots[1].time_stopped_by_cause_s, causes);
   nlohmann::json bad = ToJson(run.recording);
   bad["samples"][0][7][0][4] = 9;  // no such mode
   EXPECT_THROW(RecordingFromJson(bad), std::invalid_argument);
+  nlohmann::json bad_cause = ToJson(run.recording);
+  bad_cause["samples"][0][7][0][11] = metrics::kStopCauseCount;  // one past the last cause
+  EXPECT_THROW(RecordingFromJson(bad_cause), std::invalid_argument);
+  // Written before the stop cause existed: 11 elements per robot, read as no cause; metrics JSON
+  // without time_stopped_by_cause_s, read as zeros.
+  nlohmann::json old = ToJson(run.recording);
+  for (auto& sample : old["samples"])
+    for (auto& robot : sample[7]) robot.erase(11);
+  EXPECT_EQ(RecordingFromJson(old).samples[3].robots[1].stop_cause, metrics::StopCause::kNone);
+  nlohmann::json old_metrics = ToJson(again);
+  for (auto& robot : old_metrics["robots"]) robot.erase("time_stopped_by_cause_s");
+  EXPECT_EQ(RunMetricsFromJson(old_metrics).robots[1].time_stopped_by_cause_s[2], 0.0);
 
   const std::filesystem::path dir = TempPath("report-dir");
   const RunReportFiles files = WriteRunReport(dir, "team1-", run.recording, run.setup.scene, run.metrics, true);

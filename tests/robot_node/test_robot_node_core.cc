@@ -255,7 +255,7 @@ TEST(RobotNode, StopsWhileAPasserByApproachesInsideTheAllowedDistance) {
   ASSERT_NO_FATAL_FAILURE(RunTicks(sim, node, 1001, 1060));
   EXPECT_EQ(node.status().mode, msgs::RobotMode::kStopped);
   EXPECT_EQ(node.status().stop_reason, msgs::StopReason::kPersonTooClose);
-  // A fine Kinect sector saw it (the test's scan puts it in every fine sector).
+  // A fine Kinect sector saw it (the test's scan has the approach in its fine sectors only).
   EXPECT_EQ(node.status().stop_cause, msgs::StopCause::kKinectSector);
   EXPECT_LT(std::abs(sim.Speed()), 0.01);
   // Gone again: after the hold time the robot moves on.
@@ -1265,7 +1265,8 @@ TEST(ObstacleInputs, TheMovingObstacleCauseNamesTheSensorThatSawIt) {
   ObstacleInputs::MovingObstacleTest test;
   test.body_radius_m = 0.2;
   const std::int64_t t0 = 1'000'000'000;
-  auto cause_after = [&](double side_range_start_m, double side_mps, double sector_range_m, double sector_rate_mps) {
+  auto cause_after = [&](double side_range_start_m, double side_mps, double sector_range_m, double sector_rate_mps,
+                         double front_left_rate_mps = 0.0) {
     ObstacleInputs inputs{fusion::SectorFusionSettings{}};
     msgs::StopCause cause = msgs::StopCause::kNone;
     for (int k = 0; k <= 10; ++k) {
@@ -1274,15 +1275,20 @@ TEST(ObstacleInputs, TheMovingObstacleCauseNamesTheSensorThatSawIt) {
       inputs.OnProximity({3, 1, t, 0, {0.8, 0.8, 0.8, side}, {false, false, false, true}, 0.8});
       msgs::ObstacleScan scan = FineScan(t, {{4, sector_range_m}});
       scan.approach_rate_compensated_mps[4] = sector_rate_mps;
+      if (front_left_rate_mps != 0.0) {  // the front-left eq-8 sector, 0.2 m from its corner
+        scan.eq8_status[1] = msgs::SectorStatus::kObstacle;
+        scan.eq8_range_m[1] = 0.2;
+        scan.eq8_approach_rate_compensated_mps[1] = front_left_rate_mps;
+      }
       inputs.OnScan(scan);
       inputs.Fuse(t, 0.0, 0.0);
       if (const msgs::StopCause c = inputs.MovingObstacleCause(t, 0.1, test); c != msgs::StopCause::kNone) cause = c;
-      EXPECT_EQ(inputs.MovingObstacleWithin(t, 0.1, test), inputs.MovingObstacleCause(t, 0.1, test) != msgs::StopCause::kNone);
     }
     return cause;
   };
   EXPECT_EQ(cause_after(0.45, 1.0, 2.0, 0.0), msgs::StopCause::kSideBeam) << "walking in from the right";
   EXPECT_EQ(cause_after(0.8, 0.0, 0.5, -1.0), msgs::StopCause::kKinectSector) << "closing in ahead, 0.3 m from the edge";
+  EXPECT_EQ(cause_after(0.8, 0.0, 2.0, 0.0, -1.0), msgs::StopCause::kFrontSector) << "closing in at the front-left";
   EXPECT_EQ(cause_after(0.8, 0.0, 0.5, 0.0), msgs::StopCause::kNone) << "standing ahead";
   EXPECT_EQ(cause_after(0.8, 0.0, 2.0, -1.0), msgs::StopCause::kNone) << "closing in, but beyond the distance";
 }

@@ -574,15 +574,19 @@ TEST(SimulatorLockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
     status_writer->Write(status);
     nodes.Send(robot, 1, 1.0, 1.0);
   }
-  // A forged status of the same tick, written later, with enum values no node sends: dropped and
-  // counted, so it neither replaces robot 2's nor reaches the metrics' tables.
-  msgs::RobotStatus forged;
-  forged.team_id = 1;
-  forged.robot_id = 2;
-  forged.sim_tick = 1;
-  forged.mode = static_cast<msgs::RobotMode>(99);
-  forged.stop_cause = static_cast<msgs::StopCause>(7);
-  status_writer->Write(forged);
+  // Forged statuses of the same tick, written later, each with one enum value one past its last:
+  // dropped and counted, so none replaces robot 2's or reaches the metrics' tables.
+  for (int field = 0; field < 4; ++field) {
+    msgs::RobotStatus forged;
+    forged.team_id = 1;
+    forged.robot_id = 2;
+    forged.sim_tick = 1;
+    if (field == 0) forged.mode = static_cast<msgs::RobotMode>(msgs::kRobotModeCount);
+    if (field == 1) forged.role = static_cast<msgs::RobotRole>(msgs::kRobotRoleCount);
+    if (field == 2) forged.stop_reason = static_cast<msgs::StopReason>(msgs::kStopReasonCount);
+    if (field == 3) forged.stop_cause = static_cast<msgs::StopCause>(msgs::kStopCauseCount);
+    status_writer->Write(forged);
+  }
   ASSERT_TRUE(sim.AwaitReplies(1s).complete);
   for (std::uint64_t k = 2; k <= 11; ++k) {
     sim.AdvanceTick();
@@ -599,7 +603,7 @@ TEST(SimulatorLockstep, RecordsReportedModesAndConvertsToAMetricsRecording) {
   EXPECT_EQ(frames[11].robots[0].role, msgs::RobotRole::kLeader);
   EXPECT_EQ(frames[11].robots[1].mode, msgs::RobotMode::kFollowing);
   EXPECT_EQ(frames[11].robots[0].stop_cause, msgs::StopCause::kSideBeam);
-  EXPECT_EQ(sim.dropped_statuses(), 1u);
+  EXPECT_EQ(sim.dropped_statuses(), 4u);
 
   const metrics::Recording recording = sim.MetricsRecording(0);
   EXPECT_EQ(recording.info.robot_count, 2);

@@ -261,7 +261,8 @@ json ToJson(const metrics::Recording& recording) {
     json robots = json::array();
     for (const metrics::RobotSample& r : s.robots)
       robots.push_back({r.pose.x_m, r.pose.y_m, r.pose.heading_rad, r.speed_mps, static_cast<int>(r.mode),
-                        static_cast<int>(r.role), r.target, r.has_slot, r.slot_m.x, r.slot_m.y, r.target_lost});
+                        static_cast<int>(r.role), r.target, r.has_slot, r.slot_m.x, r.slot_m.y, r.target_lost,
+                        static_cast<int>(r.stop_cause)});
     samples.push_back({s.time_s, s.person.x_m, s.person.y_m, s.person.heading_rad, s.person_velocity_mps.x,
                        s.person_velocity_mps.y, passers, robots});
   }
@@ -313,6 +314,14 @@ metrics::Recording RecordingFromJson(const json& j) {
       robot.has_slot = r.at(7).get<bool>();
       robot.slot_m = {r.at(8).get<double>(), r.at(9).get<double>()};
       robot.target_lost = r.at(10).get<bool>();
+      // Recordings written before the stop cause existed have 11 elements.
+      if (r.size() > 11) {
+        const int cause = r.at(11).get<int>();
+        if (cause < 0 || cause >= metrics::kStopCauseCount)
+          throw std::invalid_argument("report: recording sample at t = " + std::to_string(sample.time_s) +
+                                      " s has stop cause " + std::to_string(cause));
+        robot.stop_cause = static_cast<metrics::StopCause>(cause);
+      }
       sample.robots.push_back(robot);
     }
     recording.samples.push_back(std::move(sample));

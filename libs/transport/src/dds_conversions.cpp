@@ -18,6 +18,11 @@ static_assert(swarmcare_STOP_REASON_OPERATOR == static_cast<int>(msgs::StopReaso
 static_assert(swarmcare_STOP_REASON_PERSON_TOO_CLOSE ==
               static_cast<int>(msgs::StopReason::kPersonTooClose));
 static_assert(swarmcare_STOP_CAUSE_KINECT_SECTOR == static_cast<int>(msgs::StopCause::kKinectSector));
+// The counts receivers check values against (the simulator's recorder) end with the IDL's enums.
+static_assert(swarmcare_ROBOT_MODE_PROTECTIVE_STOP + 1 == msgs::kRobotModeCount);
+static_assert(swarmcare_ROBOT_ROLE_FOLLOWER + 1 == msgs::kRobotRoleCount);
+static_assert(swarmcare_STOP_REASON_ROLE_UNCONFIRMED + 1 == msgs::kStopReasonCount);
+static_assert(swarmcare_STOP_CAUSE_KINECT_SECTOR + 1 == msgs::kStopCauseCount);
 static_assert(swarmcare_STOP_CAUSE_REHABILITEE == static_cast<int>(msgs::StopCause::kRehabilitee));
 static_assert(swarmcare_ROBOT_ROLE_FOLLOWER == static_cast<int>(msgs::RobotRole::kFollower));
 static_assert(swarmcare_TEAM_STATUS_LOST == static_cast<int>(msgs::TeamStatus::kLost));

@@ -243,15 +243,20 @@ void Simulator::PublishDueSamples(std::uint64_t tick, std::int64_t stamp_ns, dou
   if (IsDue(LockstepInput::kPersonPose, tick)) PublishPersonPoses(tick, stamp_ns);
 }
 
+// MetricsRecording converts the recorded enums by number.
+static_assert(static_cast<int>(msgs::kRobotModeCount) == metrics::kRobotModeCount);
+static_assert(static_cast<int>(msgs::kStopCauseCount) == metrics::kStopCauseCount);
+static_assert(static_cast<int>(msgs::StopCause::kKinectSector) == static_cast<int>(metrics::StopCause::kKinectSector));
+
 void Simulator::Record(std::uint64_t tick, double time_s) {
   if (!options_.record_ground_truth) return;
   GroundTruthFrame frame = world_.Snapshot(tick, time_s);
   if (status_reader_) {
     for (const auto& sample : status_reader_->Take()) {
       const msgs::RobotStatus& st = sample.data;
-      if (static_cast<std::uint32_t>(st.mode) > static_cast<std::uint32_t>(msgs::RobotMode::kProtectiveStop) ||
-          static_cast<std::uint32_t>(st.role) > static_cast<std::uint32_t>(msgs::RobotRole::kFollower) ||
-          static_cast<std::uint32_t>(st.stop_reason) > static_cast<std::uint32_t>(msgs::StopReason::kRoleUnconfirmed) ||
+      if (static_cast<std::uint32_t>(st.mode) >= msgs::kRobotModeCount ||
+          static_cast<std::uint32_t>(st.role) >= msgs::kRobotRoleCount ||
+          static_cast<std::uint32_t>(st.stop_reason) >= msgs::kStopReasonCount ||
           static_cast<std::uint32_t>(st.stop_cause) >= msgs::kStopCauseCount) {
         if (IsPowerOfTen(++dropped_statuses_))
           spdlog::warn("dropped RobotStatus from {} (sim_tick {}): an unknown mode, role, stop reason or "

@@ -177,6 +177,7 @@ enum class RobotMode : std::uint32_t {
   kStopped = 3,         // on purpose (person inside the allowed distance, Figure 6)
   kProtectiveStop = 4,  // inputs went stale or invalid
 };
+inline constexpr std::uint32_t kRobotModeCount = 5;  // (a received value at or past it is unknown)
 
 enum class RobotHealth : std::uint32_t { kOk = 0, kDegraded = 1, kFault = 2 };
 
@@ -191,8 +192,10 @@ enum class StopReason : std::uint32_t {
   kAssignmentExpired = 7,
   kRoleUnconfirmed = 8,
 };
+inline constexpr std::uint32_t kStopReasonCount = 9;
 
-// What fired the latest Figure-6 stop (StopReason::kPersonTooClose), as in the IDL.
+// What fired the latest Figure-6 stop (StopReason::kPersonTooClose), as in the IDL: the first
+// rule that fires in the node's order (her gap, side beams, front eq-8 sectors, fine sectors).
 enum class StopCause : std::uint32_t {
   kNone = 0,
   kRehabilitee = 1,   // her gap, tracked or predicted, inside her allowed distance
@@ -200,9 +203,10 @@ enum class StopCause : std::uint32_t {
   kFrontSector = 3,   // a front eq-8 sector (the Kinect, or its beam when too near) closing in
   kKinectSector = 4,  // a fine Kinect sector closing in
 };
-inline constexpr std::size_t kStopCauseCount = 5;
+inline constexpr std::uint32_t kStopCauseCount = 5;
 
 enum class RobotRole : std::uint32_t { kUnassigned = 0, kLeader = 1, kFollower = 2 };
+inline constexpr std::uint32_t kRobotRoleCount = 3;
 
 // Inputs dropped since start, per reason.
 struct DroppedInputCounters {

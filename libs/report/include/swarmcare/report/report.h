@@ -80,11 +80,12 @@ void WriteTimeSeriesCsv(const std::string& path, const metrics::Recording& recor
 //    "samples": [[time_s, person_x_m, person_y_m, person_heading_rad, person_vx_mps, person_vy_mps,
 //                 [[passer x_m, y_m, vx_mps, vy_mps], ...],
 //                 [[robot x_m, y_m, heading_rad, speed_mps, mode, role, target, has_slot,
-//                   slot_x_m, slot_y_m, target_lost], ...]], ...]}
-// (mode, role: the enums' numbers; target: kTargetPerson, kNoTarget or a robot index).
+//                   slot_x_m, slot_y_m, target_lost, stop_cause], ...]], ...]}
+// (mode, role, stop_cause: the enums' numbers; target: kTargetPerson, kNoTarget or a robot index;
+// a robot array without stop_cause, as written before it existed, reads as StopCause::kNone).
 nlohmann::json ToJson(const metrics::Recording& recording);
 // Inverse of ToJson. Throws nlohmann::json::exception on a missing or mistyped member,
-// std::invalid_argument on a mode or role number outside its enum.
+// std::invalid_argument on a mode, role or stop-cause number outside its enum.
 metrics::Recording RecordingFromJson(const nlohmann::json& json);
 // Compact (one line). Throws std::runtime_error if the file cannot be written.
 void WriteRecordingJson(const std::string& path, const metrics::Recording& recording);

@@ -151,7 +151,8 @@ class Simulator {
   metrics::Recording MetricsRecording(std::size_t team_index) const;
 
   // Writes ground truth (WriteGroundTruthCsv) and <dir>/summary.json (setup name, mode, seed,
-  // outcome, ticks, command counters, per robot minimum clearance and collision count).
+  // outcome, ticks, command counters, robot_statuses_dropped, per robot minimum clearance and
+  // collision count).
   void WriteResults(const std::filesystem::path& dir, const RunResult& result) const;
 
  private:
