@@ -58,9 +58,12 @@ TEST(FormationHealthVerdict, EveryLiveRobotStoppedIsStopped) {
     r.mode = msgs::RobotMode::kStopped;
     r.stop_reason = msgs::StopReason::kPersonTooClose;
   }
+  team[1].stop_cause = msgs::StopCause::kSideBeam;
   const TeamVerdict v = AssessTeam(team, 1, 0.5, {});
   EXPECT_EQ(v.status, msgs::TeamStatus::kStopped);
-  EXPECT_NE(v.reason.find("robot 2 person too close"), std::string::npos) << v.reason;
+  // What fired each stop, where the robot reported it: a side beam is often a wall's range noise.
+  EXPECT_NE(v.reason.find("robot 1 person too close;"), std::string::npos) << v.reason;
+  EXPECT_NE(v.reason.find("robot 2 person too close (side beam)"), std::string::npos) << v.reason;
 }
 
 TEST(FormationHealthVerdict, SlotErrorInputAgeAndProtectiveStopsAreEachReported) {

@@ -48,6 +48,11 @@ struct Team {
         s.robot_id = id;
         s.stamp_ns = t;
         s.mode = msgs::RobotMode::kFollowing;
+        if (const auto cause = stopped_by.find(id); cause != stopped_by.end()) {
+          s.mode = msgs::RobotMode::kStopped;
+          s.stop_reason = msgs::StopReason::kPersonTooClose;
+          s.stop_cause = cause->second;
+        }
         s.role_epoch = acted_epoch[id];
         s.role_supervisor_id = acted_supervisor[id];
         statuses->Write(s);
@@ -69,6 +74,7 @@ struct Team {
 
   std::map<std::uint32_t, double> x_m{{1, 2.0}, {2, 1.0}, {3, 0.0}};  // robot 1 nearest the person
   std::set<std::uint32_t> alive{1, 2, 3};
+  std::map<std::uint32_t, msgs::StopCause> stopped_by;  // robots reporting a Figure-6 stop
   std::map<std::uint32_t, std::uint64_t> acted_epoch;
   std::map<std::uint32_t, std::uint32_t> acted_supervisor;
   double person_x_m = 3.0;
@@ -125,6 +131,27 @@ TEST(Supervisor, AssignsTheRobotClosestToThePersonAsLeaderAndSlotsTheOthersInThe
   EXPECT_EQ(health.back().data.epoch, 1u);
   EXPECT_EQ(health.back().data.robots.size(), 3u);
   EXPECT_NEAR(health.back().data.leader_to_person_m, 1.0, 1e-9);
+}
+
+// The health entries carry what fired a robot's stop, from its status.
+TEST(Supervisor, HealthEntriesCarryWhatFiredARobotsStop) {
+  transport::InProcessBus bus;
+  Team team(bus);
+  team.stopped_by[2] = msgs::StopCause::kSideBeam;
+  SupervisorCore sup(bus, Settings());
+  std::int64_t t = 0;
+  Advance(team, {&sup}, t, 1000);
+  auto health = team.health->Take();
+  ASSERT_FALSE(health.empty());
+  int seen = 0;
+  for (const msgs::RobotHealthEntry& e : health.back().data.robots) {
+    EXPECT_EQ(e.stop_cause, e.robot_id == 2 ? msgs::StopCause::kSideBeam : msgs::StopCause::kNone) << e.robot_id;
+    if (e.robot_id == 2) {
+      EXPECT_EQ(e.stop_reason, msgs::StopReason::kPersonTooClose);
+    }
+    ++seen;
+  }
+  EXPECT_EQ(seen, 3);
 }
 
 TEST(Supervisor, ADeadLeaderIsReplacedWithinTheLeaseAndRejoinsAsAFollower) {

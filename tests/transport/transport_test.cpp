@@ -815,6 +815,7 @@ msgs::FormationHealth Filled() {
   b.mode = msgs::RobotMode::kProtectiveStop;
   b.health = msgs::RobotHealth::kFault;
   b.stop_reason = msgs::StopReason::kObstacleDataStale;
+  b.stop_cause = msgs::StopCause::kFrontSector;  // (a round trip: no node sends it with this reason)
   b.alive = false;
   b.slot_error_m = 1.5;
   b.dropped = {5, 4, 3, 2, 1};

@@ -434,6 +434,7 @@ void ToDds(const msgs::FormationHealth& in, swarmcare_FormationHealth& out,
     c.mode = ToCEnum<swarmcare_RobotMode>(r.mode);
     c.health = ToCEnum<swarmcare_RobotHealth>(r.health);
     c.stop_reason = ToCEnum<swarmcare_StopReason>(r.stop_reason);
+    c.stop_cause = ToCEnum<swarmcare_StopCause>(r.stop_cause);
     c.alive = r.alive;
     c.role_epoch = r.role_epoch;
     c.slot_error_m = r.slot_error_m;
@@ -465,6 +466,7 @@ void FromDds(const swarmcare_FormationHealth& in, msgs::FormationHealth& out) {
     r.mode = FromCEnum<msgs::RobotMode>(c.mode);
     r.health = FromCEnum<msgs::RobotHealth>(c.health);
     r.stop_reason = FromCEnum<msgs::StopReason>(c.stop_reason);
+    r.stop_cause = FromCEnum<msgs::StopCause>(c.stop_cause);
     r.alive = c.alive;
     r.role_epoch = c.role_epoch;
     r.slot_error_m = c.slot_error_m;

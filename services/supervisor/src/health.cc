@@ -40,6 +40,17 @@ const char* StopReasonName(msgs::StopReason reason) {
   return "?";
 }
 
+const char* StopCauseName(msgs::StopCause cause) {
+  switch (cause) {
+    case msgs::StopCause::kNone: return "none";
+    case msgs::StopCause::kRehabilitee: return "her gap";
+    case msgs::StopCause::kSideBeam: return "side beam";
+    case msgs::StopCause::kFrontSector: return "front sector";
+    case msgs::StopCause::kKinectSector: return "Kinect sector";
+  }
+  return "?";
+}
+
 TeamVerdict AssessTeam(const std::vector<msgs::RobotHealthEntry>& robots,
                        std::uint32_t leader_robot_id, double leader_to_person_m,
                        const HealthThresholds& t) {
@@ -76,7 +87,10 @@ TeamVerdict AssessTeam(const std::vector<msgs::RobotHealthEntry>& robots,
     }
     any_live = true;
     if (Stopped(r.mode))
-      Append(&stopped_reasons, robot + " " + StopReasonName(r.stop_reason));
+      Append(&stopped_reasons, robot + " " + StopReasonName(r.stop_reason) +
+                                   (r.stop_cause == msgs::StopCause::kNone
+                                        ? std::string()
+                                        : std::string(" (") + StopCauseName(r.stop_cause) + ")"));
     else
       all_live_stopped = false;
     if (r.status_age_s < 0 || r.status_age_s > t.max_status_age_s)

@@ -275,6 +275,7 @@ void SupervisorCore::PublishHealth(std::int64_t now_ns) {
       e.mode = s.mode;
       e.health = s.health;
       e.stop_reason = s.stop_reason;
+      e.stop_cause = s.stop_cause;
       e.role_epoch = s.role_epoch;
       e.clearance_m = s.clearance_m;
       e.dropped = s.dropped;

@@ -273,6 +273,7 @@ struct RobotHealthEntry {
   RobotMode mode = RobotMode::kStarting;
   RobotHealth health = RobotHealth::kOk;
   StopReason stop_reason = StopReason::kNone;
+  StopCause stop_cause = StopCause::kNone;
   bool alive = false;
   std::uint64_t role_epoch = 0;
   double slot_error_m = -1.0;  // -1: unknown

@@ -37,5 +37,7 @@ TeamVerdict AssessTeam(const std::vector<msgs::RobotHealthEntry>& robots,
                        const HealthThresholds& thresholds);
 
 const char* StopReasonName(msgs::StopReason reason);
+// "her gap", "side beam", ... ("?" for a value outside the enum).
+const char* StopCauseName(msgs::StopCause cause);
 
 }  // namespace swarmcare::supervisor
