@@ -452,6 +452,18 @@ TEST(Batch, SummaryCountsRatesAndRanksTheWorstSeeds) {
   std::vector<RunMetrics> through = runs;
   through[1].person_inside_static_s = 0.05;
   EXPECT_EQ(Summarize(seeds, through, 3).runs_with_person_inside_static, 1);
+  // Time in Figure-6 stops by cause: summed over a run's robots, the mean over the runs.
+  EXPECT_EQ(s.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kSideBeam)], 0.0);
+  std::vector<RunMetrics> stopped = runs;
+  ASSERT_GE(stopped[0].robots.size(), 1u);
+  stopped[0].robots[0].time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kSideBeam)] = 6.0;
+  stopped.back().robots.back().time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kSideBeam)] = 3.0;
+  stopped.back().robots.back().time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kRehabilitee)] = 1.5;
+  const BatchSummary c = Summarize(seeds, stopped, 3);
+  const double n = static_cast<double>(stopped.size());
+  EXPECT_DOUBLE_EQ(c.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kSideBeam)], 9.0 / n);
+  EXPECT_DOUBLE_EQ(c.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kRehabilitee)], 1.5 / n);
+  EXPECT_EQ(c.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kKinectSector)], 0.0);
 }
 
 }  // namespace

@@ -59,6 +59,9 @@ BatchSummary Summarize(std::span<const std::uint64_t> seeds, std::span<const Run
     if (run.person_longest_standstill_s > kLongStandstillS) ++s.runs_with_long_person_standstill;
     if (run.person_inside_static_s > 0.0) ++s.runs_with_person_inside_static;
     s.worst_protective_stop_reaction_s = std::max(s.worst_protective_stop_reaction_s, run.WorstProtectiveStopReaction());
+    for (const RobotMetrics& robot : run.robots)
+      for (std::size_t c = 0; c < s.mean_time_stopped_by_cause_s.size(); ++c)
+        s.mean_time_stopped_by_cause_s[c] += robot.time_stopped_by_cause_s[c] / static_cast<double>(runs.size());
     std::string reason;
     if (collisions > 0) reason = std::to_string(collisions) + " robot-caused collision(s)";
     if (!run.passed) reason += (reason.empty() ? "" : "; ") + std::string("fails ") + run.FirstFailure();

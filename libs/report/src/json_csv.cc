@@ -178,6 +178,10 @@ json ToJson(const metrics::BatchSummary& s) {
   for (const metrics::WorstSeed& w : s.worst_seeds)
     worst.push_back({{"seed", w.seed}, {"reason", w.reason}, {"robot_caused_collisions", w.robot_caused_collisions},
                      {"min_clearance_to_people_m", Number(w.min_clearance_to_people_m)}});
+  json causes = json::object();
+  for (int c = 0; c < metrics::kStopCauseCount; ++c)
+    causes[metrics::StopCauseName(static_cast<metrics::StopCause>(c))] =
+        s.mean_time_stopped_by_cause_s[static_cast<std::size_t>(c)];
   return {{"runs", s.runs},
           {"collision_free_runs", s.collision_free_runs},
           {"collision_free_rate", s.collision_free_rate},
@@ -193,6 +197,7 @@ json ToJson(const metrics::BatchSummary& s) {
           {"runs_with_person_standstill_over_10_s", s.runs_with_long_person_standstill},
           {"runs_with_person_inside_static", s.runs_with_person_inside_static},
           {"worst_protective_stop_reaction_s", s.worst_protective_stop_reaction_s},
+          {"mean_time_stopped_by_cause_s", causes},
           {"worst_seeds", worst}};
 }
 

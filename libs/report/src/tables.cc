@@ -131,6 +131,11 @@ std::string FormatBatchSummary(const std::string& family, const metrics::BatchSu
   out += "runs in which her walk went through a wall or a table she cannot step over (a fault of the "
          "simulated walk): " + std::to_string(s.runs_with_person_inside_static) + "/" + std::to_string(s.runs) + "\n";
   out += "worst protective-stop reaction: " + Fixed(s.worst_protective_stop_reaction_s, 2) + " s\n";
+  out += "Figure-6 stops per run (all robots, mean) by what fired them:";
+  for (int c = 0; c < metrics::kStopCauseCount; ++c)
+    out += std::string(" ") + metrics::StopCauseName(static_cast<metrics::StopCause>(c)) + " " +
+           Fixed(s.mean_time_stopped_by_cause_s[static_cast<std::size_t>(c)], 1) + " s";
+  out += "\n";
   out += "worst seeds:";
   for (const metrics::WorstSeed& w : s.worst_seeds)
     out += "\n  seed " + std::to_string(w.seed) + ": " + w.reason + ", min clearance to people " +

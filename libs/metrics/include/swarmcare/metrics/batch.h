@@ -3,6 +3,7 @@
 // user can replay one. A pure function of its inputs: the same runs give the same summary.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -55,6 +56,9 @@ struct BatchSummary {
   // is at fault there, not the robots (RunMetrics::person_inside_static_s > 0).
   int runs_with_person_inside_static = 0;
   double worst_protective_stop_reaction_s = 0.0;
+  // Per run, summed over its robots, the mean over the runs: time in Figure-6 stops by what fired
+  // them (index: StopCause; RobotMetrics::time_stopped_by_cause_s).
+  std::array<double, kStopCauseCount> mean_time_stopped_by_cause_s{};
   // Failed or collided runs first (most robot-caused collisions, then failures, then the
   // smallest clearance to people), ties by seed; at most `worst_count` entries.
   std::vector<WorstSeed> worst_seeds;
