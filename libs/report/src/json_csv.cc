@@ -1,3 +1,4 @@
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -22,14 +23,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 json Number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 double NumberOf(const json& j) { return j.is_null() ? kInf : j.get<double>(); }
 
+// Seconds per stop cause, keyed by metrics::StopCauseName.
+json ByStopCause(const std::array<double, metrics::kStopCauseCount>& seconds) {
+  json out = json::object();
+  for (int i = 0; i < metrics::kStopCauseCount; ++i)
+    out[metrics::StopCauseName(static_cast<metrics::StopCause>(i))] = seconds[static_cast<std::size_t>(i)];
+  return out;
+}
+
 json RobotJson(const metrics::RobotMetrics& m) {
   json modes = json::object();
   for (int i = 0; i < metrics::kRobotModeCount; ++i)
     modes[metrics::RobotModeName(static_cast<metrics::RobotMode>(i))] = m.time_in_mode_s[static_cast<std::size_t>(i)];
-  json causes = json::object();
-  for (int i = 0; i < metrics::kStopCauseCount; ++i)
-    causes[metrics::StopCauseName(static_cast<metrics::StopCause>(i))] =
-        m.time_stopped_by_cause_s[static_cast<std::size_t>(i)];
   return {{"mean_following_error_m", m.mean_following_error_m},
           {"max_following_error_m", m.max_following_error_m},
           {"min_clearance_obstacles_m", Number(m.min_clearance_obstacles_m)},
@@ -39,7 +44,7 @@ json RobotJson(const metrics::RobotMetrics& m) {
           {"ripple_rms_m", m.ripple_rms_m},
           {"max_lateral_deviation_m", m.max_lateral_deviation_m},
           {"time_in_mode_s", modes},
-          {"time_stopped_by_cause_s", causes},
+          {"time_stopped_by_cause_s", ByStopCause(m.time_stopped_by_cause_s)},
           {"target_lost_s", m.target_lost_s},
           {"robot_caused_collisions", m.robot_caused_collisions},
           {"passer_by_contacts", m.passer_by_contacts},
@@ -178,10 +183,6 @@ json ToJson(const metrics::BatchSummary& s) {
   for (const metrics::WorstSeed& w : s.worst_seeds)
     worst.push_back({{"seed", w.seed}, {"reason", w.reason}, {"robot_caused_collisions", w.robot_caused_collisions},
                      {"min_clearance_to_people_m", Number(w.min_clearance_to_people_m)}});
-  json causes = json::object();
-  for (int c = 0; c < metrics::kStopCauseCount; ++c)
-    causes[metrics::StopCauseName(static_cast<metrics::StopCause>(c))] =
-        s.mean_time_stopped_by_cause_s[static_cast<std::size_t>(c)];
   return {{"runs", s.runs},
           {"collision_free_runs", s.collision_free_runs},
           {"collision_free_rate", s.collision_free_rate},
@@ -197,7 +198,7 @@ json ToJson(const metrics::BatchSummary& s) {
           {"runs_with_person_standstill_over_10_s", s.runs_with_long_person_standstill},
           {"runs_with_person_inside_static", s.runs_with_person_inside_static},
           {"worst_protective_stop_reaction_s", s.worst_protective_stop_reaction_s},
-          {"mean_time_stopped_by_cause_s", causes},
+          {"mean_time_stopped_by_cause_s", ByStopCause(s.mean_time_stopped_by_cause_s)},
           {"worst_seeds", worst}};
 }
 

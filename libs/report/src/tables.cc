@@ -1,3 +1,4 @@
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -14,6 +15,16 @@ std::string Fixed(double value, int decimals = 3) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
   return buffer;
+}
+
+// " side_beam 6.3 s kinect_sector 0.5 s": seconds per stop cause (with zeros, or only the others).
+std::string ByStopCause(const std::array<double, metrics::kStopCauseCount>& seconds, bool with_zeros) {
+  std::string out;
+  for (int c = 0; c < metrics::kStopCauseCount; ++c)
+    if (with_zeros || seconds[static_cast<std::size_t>(c)] > 0.0)
+      out += std::string(" ") + metrics::StopCauseName(static_cast<metrics::StopCause>(c)) + " " +
+             Fixed(seconds[static_cast<std::size_t>(c)], 1) + " s";
+  return out;
 }
 
 std::string Pad(const std::string& text, std::size_t width) {
@@ -69,12 +80,8 @@ std::string FormatRunTable(const metrics::RunMetrics& run) {
   for (std::size_t r = 0; r < run.robots.size(); ++r) {
     const metrics::RobotMetrics& m = run.robots[r];
     if (m.time_in_mode_s[static_cast<std::size_t>(metrics::RobotMode::kStopped)] <= 0.0) continue;
-    out += "robot " + std::to_string(r) + " Figure-6 stops by what fired them:";
-    for (int c = 0; c < metrics::kStopCauseCount; ++c)
-      if (m.time_stopped_by_cause_s[static_cast<std::size_t>(c)] > 0.0)
-        out += std::string(" ") + metrics::StopCauseName(static_cast<metrics::StopCause>(c)) + " " +
-               Fixed(m.time_stopped_by_cause_s[static_cast<std::size_t>(c)], 1) + " s";
-    out += "\n";
+    out += "robot " + std::to_string(r) + " Figure-6 stops by what fired them:" +
+           ByStopCause(m.time_stopped_by_cause_s, false) + "\n";
   }
   out += "formation health: " + Fixed(100.0 * run.team.formation_health, 1) + " %, " +
          std::to_string(run.collisions.size()) + " contact event(s), " +
@@ -131,11 +138,8 @@ std::string FormatBatchSummary(const std::string& family, const metrics::BatchSu
   out += "runs in which her walk went through a wall or a table she cannot step over (a fault of the "
          "simulated walk): " + std::to_string(s.runs_with_person_inside_static) + "/" + std::to_string(s.runs) + "\n";
   out += "worst protective-stop reaction: " + Fixed(s.worst_protective_stop_reaction_s, 2) + " s\n";
-  out += "Figure-6 stops per run (all robots, mean) by what fired them:";
-  for (int c = 0; c < metrics::kStopCauseCount; ++c)
-    out += std::string(" ") + metrics::StopCauseName(static_cast<metrics::StopCause>(c)) + " " +
-           Fixed(s.mean_time_stopped_by_cause_s[static_cast<std::size_t>(c)], 1) + " s";
-  out += "\n";
+  out += "Figure-6 stops per run (all robots, mean) by what fired them:" +
+         ByStopCause(s.mean_time_stopped_by_cause_s, true) + "\n";
   out += "worst seeds:";
   for (const metrics::WorstSeed& w : s.worst_seeds)
     out += "\n  seed " + std::to_string(w.seed) + ": " + w.reason + ", min clearance to people " +
