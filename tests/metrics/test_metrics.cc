@@ -1,6 +1,7 @@
 // Run metrics on hand-made trajectories with known answers: following error, clearances (walls,
 // table legs under a top the robot passes beneath, people, robots), ripple, collisions and who
 // caused them, protective-stop reaction times, time in mode, formation health, pass/fail.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -315,6 +316,37 @@ TEST(Metrics, ProtectiveStopReactionTime) {
   EXPECT_NEAR(m2.WorstProtectiveStopReaction(), 1.5, 1e-9);
 }
 
+// Where the mean following error accrued: the error integral per mode (and per stop cause while
+// stopped) over the same time as the mean, so that the parts add up to it.
+TEST(Metrics, TheFollowingErrorIsSplitByTheModeItAccruedIn) {
+  // 20 s at 20 Hz: following 10 s 0.1 m off the slot, avoiding 5 s 0.4 m off, stopped 5 s 1.0 m
+  // off (3 s for a side beam, then 2 s for her). Mean (1 + 2 + 5) / 20 = 0.4 m.
+  const Recording rec = Make(400, 1, 0, [](int k, double, Sample& s) {
+    RobotSample& r = s.robots[0];
+    r.has_slot = true;
+    r.mode = k < 200 ? RobotMode::kFollowing : (k < 300 ? RobotMode::kAvoiding : RobotMode::kStopped);
+    r.stop_cause = k < 300 ? StopCause::kNone : (k < 360 ? StopCause::kSideBeam : StopCause::kRehabilitee);
+    const double error = k < 200 ? 0.1 : (k < 300 ? 0.4 : 1.0);
+    r.slot_m = {r.pose.x_m + error, r.pose.y_m};
+  });
+  const RobotMetrics m = ComputeMetrics(rec, Empty()).robots[0];
+  const auto& by_mode = m.following_error_by_mode_m;
+  const auto& by_cause = m.following_error_stopped_by_cause_m;
+  EXPECT_NEAR(m.mean_following_error_m, 0.4, 0.01);
+  EXPECT_NEAR(by_mode[static_cast<std::size_t>(RobotMode::kFollowing)], 0.05, 0.005);
+  EXPECT_NEAR(by_mode[static_cast<std::size_t>(RobotMode::kAvoiding)], 0.1, 0.005);
+  EXPECT_NEAR(by_mode[static_cast<std::size_t>(RobotMode::kStopped)], 0.25, 0.005);
+  EXPECT_EQ(by_mode[static_cast<std::size_t>(RobotMode::kProtectiveStop)], 0.0);
+  EXPECT_NEAR(by_cause[static_cast<std::size_t>(StopCause::kSideBeam)], 0.15, 0.005);
+  EXPECT_NEAR(by_cause[static_cast<std::size_t>(StopCause::kRehabilitee)], 0.1, 0.005);
+  EXPECT_EQ(by_cause[static_cast<std::size_t>(StopCause::kKinectSector)], 0.0);
+  double modes = 0.0, causes = 0.0;
+  for (double part : by_mode) modes += part;
+  for (double part : by_cause) causes += part;
+  EXPECT_NEAR(modes, m.mean_following_error_m, 1e-12) << "the parts add up to the mean";
+  EXPECT_NEAR(causes, by_mode[static_cast<std::size_t>(RobotMode::kStopped)], 1e-12);
+}
+
 TEST(Metrics, TimeInModeTargetLostAndFormationHealth) {
   // 20 s at 20 Hz: following for 10 s, avoiding 5 s, stopped 5 s; target lost for 2 s. Robot 1 is
   // 0.8 m off its slot (threshold 0.5) during [5, 10): formation healthy 75 % of the time.
@@ -464,6 +496,30 @@ TEST(Batch, SummaryCountsRatesAndRanksTheWorstSeeds) {
   EXPECT_DOUBLE_EQ(c.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kSideBeam)], 9.0 / n);
   EXPECT_DOUBLE_EQ(c.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kRehabilitee)], 1.5 / n);
   EXPECT_EQ(c.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kKinectSector)], 0.0);
+  // Where the worst robot's mean error accrued: that robot's parts in each run, the mean over the
+  // runs; the parts add up to the mean of the worst robot's mean error.
+  std::vector<RunMetrics> split = runs;
+  for (RunMetrics& each : split)
+    for (RobotMetrics& robot : each.robots) {
+      robot.following_error_by_mode_m = {};
+      robot.following_error_by_mode_m[static_cast<std::size_t>(RobotMode::kFollowing)] = robot.mean_following_error_m;
+    }
+  ASSERT_GE(split[0].robots.size(), 1u);
+  RobotMetrics& worst = *std::max_element(split[0].robots.begin(), split[0].robots.end(),
+                                          [](const RobotMetrics& x, const RobotMetrics& y) {
+                                            return x.mean_following_error_m < y.mean_following_error_m;
+                                          });
+  const double stopped_part = 0.25 * worst.mean_following_error_m;
+  worst.following_error_by_mode_m[static_cast<std::size_t>(RobotMode::kFollowing)] -= stopped_part;
+  worst.following_error_by_mode_m[static_cast<std::size_t>(RobotMode::kStopped)] = stopped_part;
+  worst.following_error_stopped_by_cause_m[static_cast<std::size_t>(StopCause::kSideBeam)] = stopped_part;
+  const BatchSummary w = Summarize(seeds, split, 3);
+  const auto& parts = w.worst_following_error_by_mode_m;
+  EXPECT_NEAR(parts[static_cast<std::size_t>(RobotMode::kFollowing)] + parts[static_cast<std::size_t>(RobotMode::kStopped)],
+              w.worst_mean_following_error_m.mean, 1e-12);
+  EXPECT_DOUBLE_EQ(parts[static_cast<std::size_t>(RobotMode::kStopped)], stopped_part / n);
+  EXPECT_DOUBLE_EQ(w.worst_following_error_stopped_by_cause_m[static_cast<std::size_t>(StopCause::kSideBeam)],
+                   stopped_part / n);
 }
 
 }  // namespace

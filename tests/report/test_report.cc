@@ -224,6 +224,8 @@ TEST(Report, RecordingJsonRoundTripsAndRunReportWritesEveryFile) {
   SyntheticRun run = Synthetic("h", 8.0);
   run.recording.samples[3].robots[1].mode = metrics::RobotMode::kStopped;
   run.recording.samples[3].robots[1].stop_cause = metrics::StopCause::kSideBeam;
+  run.recording.samples[3].robots[1].has_slot = true;
+  run.recording.samples[3].robots[1].slot_m.x += 0.5;  // 0.5 m off its slot while stopped
   run.recording.samples[3].robots[1].target_lost = true;
   run.recording.samples[4].robots[0].has_slot = false;
   const metrics::Recording back = RecordingFromJson(nlohmann::json::parse(ToJson(run.recording).dump()));
@@ -246,6 +248,12 @@ TEST(Report, RecordingJsonRoundTripsAndRunReportWritesEveryFile) {
   const auto& causes = again.robots[1].time_stopped_by_cause_s;
   EXPECT_GT(causes[static_cast<std::size_t>(metrics::StopCause::kSideBeam)], 0.0);
   EXPECT_EQ(RunMetricsFromJson(ToJson(again)).robots[1].time_stopped_by_cause_s, causes);
+  // And where its following error accrued.
+  const auto& error_parts = again.robots[1].following_error_stopped_by_cause_m;
+  EXPECT_GT(error_parts[static_cast<std::size_t>(metrics::StopCause::kSideBeam)], 0.0);
+  EXPECT_EQ(RunMetricsFromJson(ToJson(again)).robots[1].following_error_stopped_by_cause_m, error_parts);
+  EXPECT_EQ(RunMetricsFromJson(ToJson(again)).robots[1].following_error_by_mode_m,
+            again.robots[1].following_error_by_mode_m);
   nlohmann::json bad = ToJson(run.recording);
   bad["samples"][0][7][0][4] = 9;  // no such mode
   EXPECT_THROW(RecordingFromJson(bad), std::invalid_argument);
@@ -259,8 +267,11 @@ TEST(Report, RecordingJsonRoundTripsAndRunReportWritesEveryFile) {
     for (auto& robot : sample[7]) robot.erase(11);
   EXPECT_EQ(RecordingFromJson(old).samples[3].robots[1].stop_cause, metrics::StopCause::kNone);
   nlohmann::json old_metrics = ToJson(again);
-  for (auto& robot : old_metrics["robots"]) robot.erase("time_stopped_by_cause_s");
+  for (auto& robot : old_metrics["robots"])
+    for (const char* key : {"time_stopped_by_cause_s", "following_error_by_mode_m", "following_error_stopped_by_cause_m"})
+      robot.erase(key);
   EXPECT_EQ(RunMetricsFromJson(old_metrics).robots[1].time_stopped_by_cause_s[2], 0.0);
+  EXPECT_EQ(RunMetricsFromJson(old_metrics).robots[1].following_error_stopped_by_cause_m[2], 0.0);
 
   const std::filesystem::path dir = TempPath("report-dir");
   const RunReportFiles files = WriteRunReport(dir, "team1-", run.recording, run.setup.scene, run.metrics, true);
@@ -287,8 +298,8 @@ TEST(Report, CsvHasOneRowPerSampleAndAColumnPerQuantity) {
   std::string header, line;
   std::getline(in, header);
   const auto columns = [](const std::string& s) { return std::count(s.begin(), s.end(), ',') + 1; };
-  // time + person (3) + 10 per robot + 2 per passer-by + formation.
-  EXPECT_EQ(columns(header), 1 + 3 + 10 * 2 + 2 * 2 + 1);
+  // time + person (3) + 11 per robot + 2 per passer-by + formation.
+  EXPECT_EQ(columns(header), 1 + 3 + 11 * 2 + 2 * 2 + 1);
   int rows = 0;
   while (std::getline(in, line)) {
     EXPECT_EQ(columns(line), columns(header));
@@ -296,6 +307,7 @@ TEST(Report, CsvHasOneRowPerSampleAndAColumnPerQuantity) {
   }
   EXPECT_EQ(rows, static_cast<int>(run.recording.samples.size()));
   EXPECT_NE(header.find("robot1_following_error_m"), std::string::npos);
+  EXPECT_NE(header.find("robot1_lateral_deviation_m,robot1_stop_cause"), std::string::npos) << header;
   metrics::RunMetrics without = run.metrics;
   without.series = {};
   EXPECT_THROW(WriteTimeSeriesCsv(out, run.recording, without), std::invalid_argument);
@@ -307,6 +319,16 @@ TEST(Report, TablesNameTheVerdict) {
   const std::string table = FormatRunTable(run.metrics);
   EXPECT_NE(table.find("verdict: PASS"), std::string::npos) << table;
   EXPECT_NE(table.find("max_robot_caused_collisions"), std::string::npos);
+  // Where each robot's mean following error accrued, one line per robot.
+  metrics::RunMetrics split = run.metrics;
+  split.robots[0].mean_following_error_m = 0.5;
+  split.robots[0].following_error_by_mode_m = {0.0, 0.1, 0.15, 0.25, 0.0};
+  split.robots[0].following_error_stopped_by_cause_m = {0.0, 0.05, 0.2, 0.0, 0.0};
+  EXPECT_NE(FormatRunTable(split).find("robot 0 mean following error 0.500 m, accrued while following 0.100 m "
+                                       "avoiding 0.150 m stopped 0.250 m (of which rehabilitee 0.050 m side_beam "
+                                       "0.200 m)"),
+            std::string::npos)
+      << FormatRunTable(split);
   metrics::RunMetrics failed = run.metrics;
   metrics::PassCriteria strict;
   strict.min_clearance_to_person_m = 5.0;
@@ -334,6 +356,10 @@ TEST(Report, BatchSummaryTableAndJson) {
   EXPECT_EQ(j["runs"], 2);
   EXPECT_EQ(j["worst_seeds"][0]["seed"], 2);
   EXPECT_DOUBLE_EQ(j["collision_free_rate"].get<double>(), 0.5);
+  EXPECT_NE(text.find("worst robot's mean following error (mean"), std::string::npos) << text;
+  double parts = 0.0;
+  for (const auto& [mode, part] : j["worst_following_error_by_mode_m"].items()) parts += part.get<double>();
+  EXPECT_NEAR(parts, j["worst_mean_following_error_m"]["mean"].get<double>(), 1e-12);
 }
 
 }  // namespace

@@ -274,6 +274,9 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
 
   std::vector<double> following_sum(static_cast<std::size_t>(robot_count), 0.0);
   std::vector<double> following_time(static_cast<std::size_t>(robot_count), 0.0);
+  // The error integral per robot by mode and by stop cause; divided by following_time at the end.
+  std::vector<std::array<double, kRobotModeCount>> error_by_mode(static_cast<std::size_t>(robot_count));
+  std::vector<std::array<double, kStopCauseCount>> error_by_cause(static_cast<std::size_t>(robot_count));
   std::vector<double> ripple_sq(static_cast<std::size_t>(robot_count), 0.0);
   std::vector<int> ripple_count(static_cast<std::size_t>(robot_count), 0);
   for (RobotMetrics& m : out.robots) {
@@ -315,6 +318,9 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
         const double e = Norm(c - robot.slot_m);
         following_sum[ri] += e * weight[k];
         following_time[ri] += weight[k];
+        error_by_mode[ri][static_cast<std::size_t>(robot.mode)] += e * weight[k];
+        if (robot.mode == RobotMode::kStopped)
+          error_by_cause[ri][static_cast<std::size_t>(robot.stop_cause)] += e * weight[k];
         m.max_following_error_m = std::max(m.max_following_error_m, e);
         if (e > options.formation_threshold_m) healthy = false;
         if (options.keep_time_series) series.following_error_m[ri][k] = e;
@@ -472,6 +478,12 @@ RunMetrics ComputeMetrics(const Recording& recording, const world::Scene& static
     const std::size_t ri = static_cast<std::size_t>(r);
     RobotMetrics& m = out.robots[ri];
     m.mean_following_error_m = following_time[ri] > 0.0 ? following_sum[ri] / following_time[ri] : 0.0;
+    if (following_time[ri] > 0.0) {
+      for (std::size_t i = 0; i < m.following_error_by_mode_m.size(); ++i)
+        m.following_error_by_mode_m[i] = error_by_mode[ri][i] / following_time[ri];
+      for (std::size_t i = 0; i < m.following_error_stopped_by_cause_m.size(); ++i)
+        m.following_error_stopped_by_cause_m[i] = error_by_cause[ri][i] / following_time[ri];
+    }
     m.ripple_rms_m = ripple_count[ri] > 0 ? std::sqrt(ripple_sq[ri] / ripple_count[ri]) : 0.0;
   }
   for (const CollisionEvent& e : out.collisions) {

@@ -31,10 +31,20 @@ json ByStopCause(const std::array<double, metrics::kStopCauseCount>& seconds) {
   return out;
 }
 
-json RobotJson(const metrics::RobotMetrics& m) {
-  json modes = json::object();
+// A value per robot mode, keyed by metrics::RobotModeName.
+json ByMode(const std::array<double, metrics::kRobotModeCount>& values) {
+  json out = json::object();
   for (int i = 0; i < metrics::kRobotModeCount; ++i)
-    modes[metrics::RobotModeName(static_cast<metrics::RobotMode>(i))] = m.time_in_mode_s[static_cast<std::size_t>(i)];
+    out[metrics::RobotModeName(static_cast<metrics::RobotMode>(i))] = values[static_cast<std::size_t>(i)];
+  return out;
+}
+
+template <typename Enum, std::size_t Count>
+void ReadByName(const json& object, const char* (*namer)(Enum), std::array<double, Count>* values) {
+  for (std::size_t i = 0; i < Count; ++i) (*values)[i] = object.at(namer(static_cast<Enum>(i))).template get<double>();
+}
+
+json RobotJson(const metrics::RobotMetrics& m) {
   return {{"mean_following_error_m", m.mean_following_error_m},
           {"max_following_error_m", m.max_following_error_m},
           {"min_clearance_obstacles_m", Number(m.min_clearance_obstacles_m)},
@@ -43,8 +53,10 @@ json RobotJson(const metrics::RobotMetrics& m) {
           {"min_clearance_robots_m", Number(m.min_clearance_robots_m)},
           {"ripple_rms_m", m.ripple_rms_m},
           {"max_lateral_deviation_m", m.max_lateral_deviation_m},
-          {"time_in_mode_s", modes},
+          {"time_in_mode_s", ByMode(m.time_in_mode_s)},
           {"time_stopped_by_cause_s", ByStopCause(m.time_stopped_by_cause_s)},
+          {"following_error_by_mode_m", ByMode(m.following_error_by_mode_m)},
+          {"following_error_stopped_by_cause_m", ByStopCause(m.following_error_stopped_by_cause_m)},
           {"target_lost_s", m.target_lost_s},
           {"robot_caused_collisions", m.robot_caused_collisions},
           {"passer_by_contacts", m.passer_by_contacts},
@@ -61,14 +73,14 @@ metrics::RobotMetrics RobotFromJson(const json& j) {
   m.min_clearance_robots_m = NumberOf(j.at("min_clearance_robots_m"));
   m.ripple_rms_m = j.at("ripple_rms_m").get<double>();
   m.max_lateral_deviation_m = j.at("max_lateral_deviation_m").get<double>();
-  for (int i = 0; i < metrics::kRobotModeCount; ++i)
-    m.time_in_mode_s[static_cast<std::size_t>(i)] =
-        j.at("time_in_mode_s").at(metrics::RobotModeName(static_cast<metrics::RobotMode>(i))).get<double>();
-  // Reports written before the stop cause existed have no such object.
+  ReadByName(j.at("time_in_mode_s"), metrics::RobotModeName, &m.time_in_mode_s);
+  // Reports written before the stop cause (or the error's breakdown) existed have no such object.
   if (const auto causes = j.find("time_stopped_by_cause_s"); causes != j.end())
-    for (int i = 0; i < metrics::kStopCauseCount; ++i)
-      m.time_stopped_by_cause_s[static_cast<std::size_t>(i)] =
-          causes->at(metrics::StopCauseName(static_cast<metrics::StopCause>(i))).get<double>();
+    ReadByName(*causes, metrics::StopCauseName, &m.time_stopped_by_cause_s);
+  if (const auto parts = j.find("following_error_by_mode_m"); parts != j.end())
+    ReadByName(*parts, metrics::RobotModeName, &m.following_error_by_mode_m);
+  if (const auto parts = j.find("following_error_stopped_by_cause_m"); parts != j.end())
+    ReadByName(*parts, metrics::StopCauseName, &m.following_error_stopped_by_cause_m);
   m.target_lost_s = j.at("target_lost_s").get<double>();
   m.robot_caused_collisions = j.at("robot_caused_collisions").get<int>();
   m.passer_by_contacts = j.at("passer_by_contacts").get<int>();
@@ -199,6 +211,8 @@ json ToJson(const metrics::BatchSummary& s) {
           {"runs_with_person_inside_static", s.runs_with_person_inside_static},
           {"worst_protective_stop_reaction_s", s.worst_protective_stop_reaction_s},
           {"mean_time_stopped_by_cause_s", ByStopCause(s.mean_time_stopped_by_cause_s)},
+          {"worst_following_error_by_mode_m", ByMode(s.worst_following_error_by_mode_m)},
+          {"worst_following_error_stopped_by_cause_m", ByStopCause(s.worst_following_error_stopped_by_cause_m)},
           {"worst_seeds", worst}};
 }
 
@@ -221,7 +235,7 @@ void WriteTimeSeriesCsv(std::ostream& out, const metrics::Recording& recording, 
     const std::string p = "robot" + std::to_string(r) + "_";
     out << ',' << p << "x_m," << p << "y_m," << p << "heading_rad," << p << "speed_mps," << p << "mode," << p
         << "role," << p << "following_error_m," << p << "clearance_obstacles_m," << p << "clearance_people_m,"
-        << p << "lateral_deviation_m";
+        << p << "lateral_deviation_m," << p << "stop_cause";
   }
   for (int p = 0; p < recording.info.passer_by_count; ++p)
     out << ",passer" << p << "_x_m,passer" << p << "_y_m";
@@ -244,6 +258,8 @@ void WriteTimeSeriesCsv(std::ostream& out, const metrics::Recording& recording, 
       value(s.clearance_people_m[r][k]);
       out << ',';
       value(s.lateral_deviation_m[r][k]);
+      // What held a Figure-6 stop (mode stopped); "none" otherwise.
+      out << ',' << metrics::StopCauseName(rs.mode == metrics::RobotMode::kStopped ? rs.stop_cause : metrics::StopCause::kNone);
     }
     for (const metrics::PasserBySample& p : sample.passers_by) out << ',' << p.position_m.x << ',' << p.position_m.y;
     out << ',' << (s.formation_healthy[k] ? 1 : 0) << '\n';

@@ -17,13 +17,28 @@ std::string Fixed(double value, int decimals = 3) {
   return buffer;
 }
 
-// " side_beam 6.3 s kinect_sector 0.5 s": seconds per stop cause (with zeros, or only the others).
-std::string ByStopCause(const std::array<double, metrics::kStopCauseCount>& seconds, bool with_zeros) {
+// " side_beam 6.3 s kinect_sector 0.5 s": a value per enum name (with zeros, or only the others).
+template <typename Enum, std::size_t Count>
+std::string ByName(const std::array<double, Count>& values, const char* (*namer)(Enum), bool with_zeros,
+                   int decimals, const char* unit) {
   std::string out;
-  for (int c = 0; c < metrics::kStopCauseCount; ++c)
-    if (with_zeros || seconds[static_cast<std::size_t>(c)] > 0.0)
-      out += std::string(" ") + metrics::StopCauseName(static_cast<metrics::StopCause>(c)) + " " +
-             Fixed(seconds[static_cast<std::size_t>(c)], 1) + " s";
+  for (std::size_t i = 0; i < Count; ++i)
+    if (with_zeros || values[i] >= 0.5 * std::pow(10.0, -decimals))  // nothing that prints as 0
+      out += std::string(" ") + namer(static_cast<Enum>(i)) + " " + Fixed(values[i], decimals) + " " + unit;
+  return out;
+}
+
+std::string ByStopCause(const std::array<double, metrics::kStopCauseCount>& seconds, bool with_zeros) {
+  return ByName(seconds, metrics::StopCauseName, with_zeros, 1, "s");
+}
+
+// " following 0.120 m avoiding 0.300 m stopped 0.410 m (of which side_beam 0.330 m ...)": where
+// a mean following error accrued.
+std::string ErrorByMode(const std::array<double, metrics::kRobotModeCount>& by_mode,
+                        const std::array<double, metrics::kStopCauseCount>& stopped_by_cause) {
+  std::string out = ByName(by_mode, metrics::RobotModeName, false, 3, "m");
+  if (by_mode[static_cast<std::size_t>(metrics::RobotMode::kStopped)] > 0.0)
+    out += " (of which" + ByName(stopped_by_cause, metrics::StopCauseName, false, 3, "m") + ")";
   return out;
 }
 
@@ -83,6 +98,13 @@ std::string FormatRunTable(const metrics::RunMetrics& run) {
     out += "robot " + std::to_string(r) + " Figure-6 stops by what fired them:" +
            ByStopCause(m.time_stopped_by_cause_s, false) + "\n";
   }
+  for (std::size_t r = 0; r < run.robots.size(); ++r) {
+    const metrics::RobotMetrics& m = run.robots[r];
+    if (m.mean_following_error_m <= 0.0) continue;
+    out += "robot " + std::to_string(r) + " mean following error " + Fixed(m.mean_following_error_m) +
+           " m, accrued while" + ErrorByMode(m.following_error_by_mode_m, m.following_error_stopped_by_cause_m) +
+           "\n";
+  }
   out += "formation health: " + Fixed(100.0 * run.team.formation_health, 1) + " %, " +
          std::to_string(run.collisions.size()) + " contact event(s), " +
          std::to_string(run.protective_stops.size()) + " protective-stop event(s), worst reaction " +
@@ -140,6 +162,9 @@ std::string FormatBatchSummary(const std::string& family, const metrics::BatchSu
   out += "worst protective-stop reaction: " + Fixed(s.worst_protective_stop_reaction_s, 2) + " s\n";
   out += "Figure-6 stops per run (all robots, mean) by what fired them:" +
          ByStopCause(s.mean_time_stopped_by_cause_s, true) + "\n";
+  out += "worst robot's mean following error (mean " + Fixed(s.worst_mean_following_error_m.mean) +
+         " m), accrued while" +
+         ErrorByMode(s.worst_following_error_by_mode_m, s.worst_following_error_stopped_by_cause_m) + "\n";
   out += "worst seeds:";
   for (const metrics::WorstSeed& w : s.worst_seeds)
     out += "\n  seed " + std::to_string(w.seed) + ": " + w.reason + ", min clearance to people " +

@@ -59,6 +59,11 @@ struct BatchSummary {
   // Per run, summed over its robots, the mean over the runs: time in Figure-6 stops by what fired
   // them (index: StopCause; RobotMetrics::time_stopped_by_cause_s).
   std::array<double, kStopCauseCount> mean_time_stopped_by_cause_s{};
+  // Where the worst robot's mean following error accrued (RobotMetrics::following_error_by_mode_m
+  // and following_error_stopped_by_cause_m of the robot with the largest mean error in each run),
+  // the mean over the runs: the parts sum to worst_mean_following_error_m.mean.
+  std::array<double, kRobotModeCount> worst_following_error_by_mode_m{};
+  std::array<double, kStopCauseCount> worst_following_error_stopped_by_cause_m{};
   // Failed or collided runs first (most robot-caused collisions, then failures, then the
   // smallest clearance to people), ties by seed; at most `worst_count` entries.
   std::vector<WorstSeed> worst_seeds;

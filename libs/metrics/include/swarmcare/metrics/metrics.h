@@ -96,6 +96,12 @@ struct RobotMetrics {
   std::array<double, kRobotModeCount> time_in_mode_s{};
   // Time in mode kStopped by what fired the stop (index: StopCause; kNone: not reported).
   std::array<double, kStopCauseCount> time_stopped_by_cause_s{};
+  // Where mean_following_error_m accrued: the error integral over the samples in each mode,
+  // divided by the same time as the mean, so the parts sum to it (index: RobotMode). A stop's
+  // cost shows partly here and partly in the following that catches up after it.
+  std::array<double, kRobotModeCount> following_error_by_mode_m{};
+  // The kStopped part of it by what fired the stop (index: StopCause).
+  std::array<double, kStopCauseCount> following_error_stopped_by_cause_m{};
   double target_lost_s = 0.0;
   int robot_caused_collisions = 0;
   int passer_by_contacts = 0;  // kPasserByWalkedIntoStoppedRobot
