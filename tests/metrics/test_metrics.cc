@@ -329,6 +329,17 @@ TEST(Metrics, TheFollowingErrorIsSplitByTheModeItAccruedIn) {
     const double error = k < 200 ? 0.1 : (k < 300 ? 0.4 : 1.0);
     r.slot_m = {r.pose.x_m + error, r.pose.y_m};
   });
+  // Without a slot a sample counts neither in the mean nor in a part: 2 more seconds of samples
+  // without one, in mode avoiding, change nothing.
+  Recording longer = rec;
+  for (int k = 0; k < 40; ++k) {
+    Sample s = longer.samples.back();
+    s.time_s += 0.05;
+    s.robots[0].has_slot = false;
+    s.robots[0].mode = RobotMode::kAvoiding;
+    longer.samples.push_back(s);
+  }
+  const RobotMetrics l = ComputeMetrics(longer, Empty()).robots[0];
   const RobotMetrics m = ComputeMetrics(rec, Empty()).robots[0];
   const auto& by_mode = m.following_error_by_mode_m;
   const auto& by_cause = m.following_error_stopped_by_cause_m;
@@ -345,6 +356,8 @@ TEST(Metrics, TheFollowingErrorIsSplitByTheModeItAccruedIn) {
   for (double part : by_cause) causes += part;
   EXPECT_NEAR(modes, m.mean_following_error_m, 1e-12) << "the parts add up to the mean";
   EXPECT_NEAR(causes, by_mode[static_cast<std::size_t>(RobotMode::kStopped)], 1e-12);
+  EXPECT_NEAR(l.mean_following_error_m, m.mean_following_error_m, 1e-12);
+  for (std::size_t i = 0; i < by_mode.size(); ++i) EXPECT_NEAR(l.following_error_by_mode_m[i], by_mode[i], 1e-12) << i;
 }
 
 TEST(Metrics, TimeInModeTargetLostAndFormationHealth) {
@@ -496,30 +509,31 @@ TEST(Batch, SummaryCountsRatesAndRanksTheWorstSeeds) {
   EXPECT_DOUBLE_EQ(c.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kSideBeam)], 9.0 / n);
   EXPECT_DOUBLE_EQ(c.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kRehabilitee)], 1.5 / n);
   EXPECT_EQ(c.mean_time_stopped_by_cause_s[static_cast<std::size_t>(StopCause::kKinectSector)], 0.0);
-  // Where the worst robot's mean error accrued: that robot's parts in each run, the mean over the
-  // runs; the parts add up to the mean of the worst robot's mean error.
-  std::vector<RunMetrics> split = runs;
-  for (RunMetrics& each : split)
-    for (RobotMetrics& robot : each.robots) {
-      robot.following_error_by_mode_m = {};
-      robot.following_error_by_mode_m[static_cast<std::size_t>(RobotMode::kFollowing)] = robot.mean_following_error_m;
+  // Where the worst robot's mean error accrued: that robot's parts in each run (three robots, the
+  // worst in the middle), the mean over the runs; they add up to the mean of the worst robot's mean.
+  auto three_robots = [](double first_m, double worst_m, double last_m, double worst_stopped_m) {
+    RunMetrics m;
+    m.robots.resize(3);
+    const double means[3] = {first_m, worst_m, last_m};
+    for (std::size_t r = 0; r < 3; ++r) {
+      m.robots[r].mean_following_error_m = means[r];
+      m.robots[r].following_error_by_mode_m[static_cast<std::size_t>(RobotMode::kFollowing)] = means[r];
     }
-  ASSERT_GE(split[0].robots.size(), 1u);
-  RobotMetrics& worst = *std::max_element(split[0].robots.begin(), split[0].robots.end(),
-                                          [](const RobotMetrics& x, const RobotMetrics& y) {
-                                            return x.mean_following_error_m < y.mean_following_error_m;
-                                          });
-  const double stopped_part = 0.25 * worst.mean_following_error_m;
-  worst.following_error_by_mode_m[static_cast<std::size_t>(RobotMode::kFollowing)] -= stopped_part;
-  worst.following_error_by_mode_m[static_cast<std::size_t>(RobotMode::kStopped)] = stopped_part;
-  worst.following_error_stopped_by_cause_m[static_cast<std::size_t>(StopCause::kSideBeam)] = stopped_part;
-  const BatchSummary w = Summarize(seeds, split, 3);
+    RobotMetrics& worst = m.robots[1];
+    worst.following_error_by_mode_m[static_cast<std::size_t>(RobotMode::kFollowing)] -= worst_stopped_m;
+    worst.following_error_by_mode_m[static_cast<std::size_t>(RobotMode::kStopped)] = worst_stopped_m;
+    worst.following_error_stopped_by_cause_m[static_cast<std::size_t>(StopCause::kSideBeam)] = worst_stopped_m;
+    return m;
+  };
+  const std::vector<RunMetrics> split{three_robots(0.2, 1.0, 0.4, 0.6), three_robots(0.1, 0.5, 0.3, 0.1)};
+  const BatchSummary w = Summarize(std::vector<std::uint64_t>{1, 2}, split, 2);
   const auto& parts = w.worst_following_error_by_mode_m;
-  EXPECT_NEAR(parts[static_cast<std::size_t>(RobotMode::kFollowing)] + parts[static_cast<std::size_t>(RobotMode::kStopped)],
-              w.worst_mean_following_error_m.mean, 1e-12);
-  EXPECT_DOUBLE_EQ(parts[static_cast<std::size_t>(RobotMode::kStopped)], stopped_part / n);
+  EXPECT_DOUBLE_EQ(w.worst_mean_following_error_m.mean, 0.75);
+  EXPECT_DOUBLE_EQ(parts[static_cast<std::size_t>(RobotMode::kFollowing)], (0.4 + 0.4) / 2);
+  EXPECT_DOUBLE_EQ(parts[static_cast<std::size_t>(RobotMode::kStopped)], (0.6 + 0.1) / 2);
   EXPECT_DOUBLE_EQ(w.worst_following_error_stopped_by_cause_m[static_cast<std::size_t>(StopCause::kSideBeam)],
-                   stopped_part / n);
+                   (0.6 + 0.1) / 2);
+  EXPECT_EQ(parts[static_cast<std::size_t>(RobotMode::kAvoiding)], 0.0);
 }
 
 }  // namespace

@@ -291,18 +291,31 @@ TEST(Report, RecordingJsonRoundTripsAndRunReportWritesEveryFile) {
 }
 
 TEST(Report, CsvHasOneRowPerSampleAndAColumnPerQuantity) {
-  const SyntheticRun run = Synthetic("g", 6.0);
+  SyntheticRun run = Synthetic("g", 6.0);
+  // Robot 1 stopped for a side beam at sample 5; at sample 6 a cause outside a stop is not one.
+  run.recording.samples[5].robots[1].mode = metrics::RobotMode::kStopped;
+  run.recording.samples[5].robots[1].stop_cause = metrics::StopCause::kSideBeam;
+  run.recording.samples[6].robots[1].stop_cause = metrics::StopCause::kKinectSector;
   std::ostringstream out;
   WriteTimeSeriesCsv(out, run.recording, run.metrics);
   std::istringstream in(out.str());
   std::string header, line;
   std::getline(in, header);
   const auto columns = [](const std::string& s) { return std::count(s.begin(), s.end(), ',') + 1; };
+  const auto cell = [](const std::string& row, long index) {
+    std::istringstream cells(row);
+    std::string value;
+    for (long i = 0; i <= index; ++i) std::getline(cells, value, ',');
+    return value;
+  };
   // time + person (3) + 11 per robot + 2 per passer-by + formation.
   EXPECT_EQ(columns(header), 1 + 3 + 11 * 2 + 2 * 2 + 1);
+  const long cause_column = 1 + 3 + 11 + 10;  // robot 1's last
+  EXPECT_EQ(cell(header, cause_column), "robot1_stop_cause");
   int rows = 0;
   while (std::getline(in, line)) {
     EXPECT_EQ(columns(line), columns(header));
+    EXPECT_EQ(cell(line, cause_column), rows == 5 ? "side_beam" : "none") << "row " << rows;
     ++rows;
   }
   EXPECT_EQ(rows, static_cast<int>(run.recording.samples.size()));
@@ -329,6 +342,14 @@ TEST(Report, TablesNameTheVerdict) {
                                        "0.200 m)"),
             std::string::npos)
       << FormatRunTable(split);
+  split.robots[0].following_error_by_mode_m = {0.0, 0.5, 0.0, 0.0001, 0.0};  // stopped 0.1 mm: prints as 0
+  split.robots[0].following_error_stopped_by_cause_m = {0.0, 0.0, 0.0001, 0.0, 0.0};
+  EXPECT_NE(FormatRunTable(split).find("robot 0 mean following error 0.500 m, accrued while following 0.500 m\n"),
+            std::string::npos)
+      << FormatRunTable(split);
+  split.robots[0].following_error_by_mode_m = {};  // read from a report written before the split
+  split.robots[0].following_error_stopped_by_cause_m = {};
+  EXPECT_EQ(FormatRunTable(split).find("robot 0 mean following error"), std::string::npos) << FormatRunTable(split);
   metrics::RunMetrics failed = run.metrics;
   metrics::PassCriteria strict;
   strict.min_clearance_to_person_m = 5.0;
@@ -348,6 +369,16 @@ TEST(Report, BatchSummaryTableAndJson) {
     seeds.push_back(runs.size());
   }
   runs[1].robots[0].robot_caused_collisions = 2;
+  // Robot 0 is the worst of each run: 0.2 m all in following, then 0.4 m of which 0.1 m stopped
+  // by a side beam.
+  const auto following = static_cast<std::size_t>(metrics::RobotMode::kFollowing);
+  const auto stopped = static_cast<std::size_t>(metrics::RobotMode::kStopped);
+  runs[0].robots[0].mean_following_error_m = 0.2;
+  runs[0].robots[0].following_error_by_mode_m[following] = 0.2;
+  runs[1].robots[0].mean_following_error_m = 0.4;
+  runs[1].robots[0].following_error_by_mode_m[following] = 0.3;
+  runs[1].robots[0].following_error_by_mode_m[stopped] = 0.1;
+  runs[1].robots[0].following_error_stopped_by_cause_m[static_cast<std::size_t>(metrics::StopCause::kSideBeam)] = 0.1;
   const metrics::BatchSummary summary = metrics::Summarize(seeds, runs);
   const std::string text = FormatBatchSummary("d_family", summary);
   EXPECT_NE(text.find("collision-free (robot-caused) 1/2 = 50.0 %"), std::string::npos) << text;
@@ -356,7 +387,10 @@ TEST(Report, BatchSummaryTableAndJson) {
   EXPECT_EQ(j["runs"], 2);
   EXPECT_EQ(j["worst_seeds"][0]["seed"], 2);
   EXPECT_DOUBLE_EQ(j["collision_free_rate"].get<double>(), 0.5);
-  EXPECT_NE(text.find("worst robot's mean following error (mean"), std::string::npos) << text;
+  EXPECT_NE(text.find("worst robot's mean following error (mean 0.300 m), accrued while following 0.250 m "
+                      "stopped 0.050 m (of which side_beam 0.050 m)"),
+            std::string::npos)
+      << text;
   double parts = 0.0;
   for (const auto& [mode, part] : j["worst_following_error_by_mode_m"].items()) parts += part.get<double>();
   EXPECT_NEAR(parts, j["worst_mean_following_error_m"]["mean"].get<double>(), 1e-12);

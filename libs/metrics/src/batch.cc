@@ -59,18 +59,15 @@ BatchSummary Summarize(std::span<const std::uint64_t> seeds, std::span<const Run
     if (run.person_longest_standstill_s > kLongStandstillS) ++s.runs_with_long_person_standstill;
     if (run.person_inside_static_s > 0.0) ++s.runs_with_person_inside_static;
     s.worst_protective_stop_reaction_s = std::max(s.worst_protective_stop_reaction_s, run.WorstProtectiveStopReaction());
-    const double share = 1.0 / static_cast<double>(runs.size());
+    const double run_count = static_cast<double>(runs.size());
     for (const RobotMetrics& robot : run.robots)
       for (std::size_t c = 0; c < s.mean_time_stopped_by_cause_s.size(); ++c)
-        s.mean_time_stopped_by_cause_s[c] += robot.time_stopped_by_cause_s[c] * share;
-    if (!run.robots.empty()) {
-      const RobotMetrics& worst = *std::max_element(
-          run.robots.begin(), run.robots.end(),
-          [](const RobotMetrics& a, const RobotMetrics& b) { return a.mean_following_error_m < b.mean_following_error_m; });
+        s.mean_time_stopped_by_cause_s[c] += robot.time_stopped_by_cause_s[c] / run_count;
+    if (const RobotMetrics* worst = run.WorstFollowingRobot()) {
       for (std::size_t m = 0; m < s.worst_following_error_by_mode_m.size(); ++m)
-        s.worst_following_error_by_mode_m[m] += worst.following_error_by_mode_m[m] * share;
+        s.worst_following_error_by_mode_m[m] += worst->following_error_by_mode_m[m] / run_count;
       for (std::size_t c = 0; c < s.worst_following_error_stopped_by_cause_m.size(); ++c)
-        s.worst_following_error_stopped_by_cause_m[c] += worst.following_error_stopped_by_cause_m[c] * share;
+        s.worst_following_error_stopped_by_cause_m[c] += worst->following_error_stopped_by_cause_m[c] / run_count;
     }
     std::string reason;
     if (collisions > 0) reason = std::to_string(collisions) + " robot-caused collision(s)";

@@ -567,10 +567,16 @@ double RunMetrics::MinClearanceToObstacles() const {
   return v;
 }
 
+const RobotMetrics* RunMetrics::WorstFollowingRobot() const {
+  const RobotMetrics* worst = nullptr;
+  for (const RobotMetrics& m : robots)
+    if (worst == nullptr || m.mean_following_error_m > worst->mean_following_error_m) worst = &m;
+  return worst;
+}
+
 double RunMetrics::WorstMeanFollowingError() const {
-  double v = 0.0;
-  for (const RobotMetrics& m : robots) v = std::max(v, m.mean_following_error_m);
-  return v;
+  const RobotMetrics* worst = WorstFollowingRobot();
+  return worst != nullptr ? std::max(0.0, worst->mean_following_error_m) : 0.0;
 }
 
 double RunMetrics::MaxFollowingError() const {

@@ -23,21 +23,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 json Number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 double NumberOf(const json& j) { return j.is_null() ? kInf : j.get<double>(); }
 
-// Seconds per stop cause, keyed by metrics::StopCauseName.
-json ByStopCause(const std::array<double, metrics::kStopCauseCount>& seconds) {
+// An enum-indexed array as an object keyed by the enum's names (metrics::StopCauseName, ...).
+template <typename Enum, std::size_t Count>
+json ByName(const std::array<double, Count>& values, const char* (*namer)(Enum)) {
   json out = json::object();
-  for (int i = 0; i < metrics::kStopCauseCount; ++i)
-    out[metrics::StopCauseName(static_cast<metrics::StopCause>(i))] = seconds[static_cast<std::size_t>(i)];
+  for (std::size_t i = 0; i < Count; ++i) out[namer(static_cast<Enum>(i))] = values[i];
   return out;
 }
-
-// A value per robot mode, keyed by metrics::RobotModeName.
-json ByMode(const std::array<double, metrics::kRobotModeCount>& values) {
-  json out = json::object();
-  for (int i = 0; i < metrics::kRobotModeCount; ++i)
-    out[metrics::RobotModeName(static_cast<metrics::RobotMode>(i))] = values[static_cast<std::size_t>(i)];
-  return out;
+json ByStopCause(const std::array<double, metrics::kStopCauseCount>& values) {
+  return ByName(values, metrics::StopCauseName);
 }
+json ByMode(const std::array<double, metrics::kRobotModeCount>& values) { return ByName(values, metrics::RobotModeName); }
 
 template <typename Enum, std::size_t Count>
 void ReadByName(const json& object, const char* (*namer)(Enum), std::array<double, Count>* values) {

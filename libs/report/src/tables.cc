@@ -1,6 +1,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "swarmcare/report/report.h"
@@ -8,6 +9,8 @@
 namespace swarmcare::report {
 
 namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 std::string Fixed(double value, int decimals = 3) {
   if (std::isinf(value)) return value > 0 ? "-" : "-inf";
@@ -17,28 +20,31 @@ std::string Fixed(double value, int decimals = 3) {
   return buffer;
 }
 
-// " side_beam 6.3 s kinect_sector 0.5 s": a value per enum name (with zeros, or only the others).
+// " side_beam 6.3 s kinect_sector 0.5 s": a value per enum name, those above `shown_above` only
+// (every one with -inf).
 template <typename Enum, std::size_t Count>
-std::string ByName(const std::array<double, Count>& values, const char* (*namer)(Enum), bool with_zeros,
+std::string ByName(const std::array<double, Count>& values, const char* (*namer)(Enum), double shown_above,
                    int decimals, const char* unit) {
   std::string out;
   for (std::size_t i = 0; i < Count; ++i)
-    if (with_zeros || values[i] >= 0.5 * std::pow(10.0, -decimals))  // nothing that prints as 0
+    if (values[i] > shown_above)
       out += std::string(" ") + namer(static_cast<Enum>(i)) + " " + Fixed(values[i], decimals) + " " + unit;
   return out;
 }
 
 std::string ByStopCause(const std::array<double, metrics::kStopCauseCount>& seconds, bool with_zeros) {
-  return ByName(seconds, metrics::StopCauseName, with_zeros, 1, "s");
+  return ByName(seconds, metrics::StopCauseName, with_zeros ? -kInfinity : 0.0, 1, "s");
 }
 
 // " following 0.120 m avoiding 0.300 m stopped 0.410 m (of which side_beam 0.330 m ...)": where
-// a mean following error accrued.
+// a mean following error accrued, the parts that print as more than 0.000 m; empty if none does.
 std::string ErrorByMode(const std::array<double, metrics::kRobotModeCount>& by_mode,
                         const std::array<double, metrics::kStopCauseCount>& stopped_by_cause) {
-  std::string out = ByName(by_mode, metrics::RobotModeName, false, 3, "m");
-  if (by_mode[static_cast<std::size_t>(metrics::RobotMode::kStopped)] > 0.0)
-    out += " (of which" + ByName(stopped_by_cause, metrics::StopCauseName, false, 3, "m") + ")";
+  constexpr double kPrintsAsZeroM = 0.0005;
+  std::string out = ByName(by_mode, metrics::RobotModeName, kPrintsAsZeroM, 3, "m");
+  if (const std::string causes = ByName(stopped_by_cause, metrics::StopCauseName, kPrintsAsZeroM, 3, "m");
+      !causes.empty())
+    out += " (of which" + causes + ")";
   return out;
 }
 
@@ -100,10 +106,10 @@ std::string FormatRunTable(const metrics::RunMetrics& run) {
   }
   for (std::size_t r = 0; r < run.robots.size(); ++r) {
     const metrics::RobotMetrics& m = run.robots[r];
-    if (m.mean_following_error_m <= 0.0) continue;
+    const std::string parts = ErrorByMode(m.following_error_by_mode_m, m.following_error_stopped_by_cause_m);
+    if (parts.empty()) continue;  // no error, or metrics read from a report written before the split
     out += "robot " + std::to_string(r) + " mean following error " + Fixed(m.mean_following_error_m) +
-           " m, accrued while" + ErrorByMode(m.following_error_by_mode_m, m.following_error_stopped_by_cause_m) +
-           "\n";
+           " m, accrued while" + parts + "\n";
   }
   out += "formation health: " + Fixed(100.0 * run.team.formation_health, 1) + " %, " +
          std::to_string(run.collisions.size()) + " contact event(s), " +
@@ -162,9 +168,10 @@ std::string FormatBatchSummary(const std::string& family, const metrics::BatchSu
   out += "worst protective-stop reaction: " + Fixed(s.worst_protective_stop_reaction_s, 2) + " s\n";
   out += "Figure-6 stops per run (all robots, mean) by what fired them:" +
          ByStopCause(s.mean_time_stopped_by_cause_s, true) + "\n";
-  out += "worst robot's mean following error (mean " + Fixed(s.worst_mean_following_error_m.mean) +
-         " m), accrued while" +
-         ErrorByMode(s.worst_following_error_by_mode_m, s.worst_following_error_stopped_by_cause_m) + "\n";
+  if (const std::string parts = ErrorByMode(s.worst_following_error_by_mode_m, s.worst_following_error_stopped_by_cause_m);
+      !parts.empty())
+    out += "worst robot's mean following error (mean " + Fixed(s.worst_mean_following_error_m.mean) +
+           " m), accrued while" + parts + "\n";
   out += "worst seeds:";
   for (const metrics::WorstSeed& w : s.worst_seeds)
     out += "\n  seed " + std::to_string(w.seed) + ": " + w.reason + ", min clearance to people " +

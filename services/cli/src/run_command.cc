@@ -116,7 +116,7 @@ void AddRunOptions(CLI::App* app, RunOptions* o) {
                 "wake-up latency (PM QoS); launcher/run.h)");
   app->add_flag("--time-series", o->time_series,
                 "Also write each team's time_series.csv (per sample: poses, modes, following "
-                "error, clearances, lateral deviation)");
+                "error, clearances, lateral deviation, stop cause)");
   app->footer(
       "Results in --out: robots.csv, people.csv (ground truth), summary.json (outcome, "
       "\"passed\"), per team metrics.json, trajectory.png, recording.json, logs/ and config/.\n"

@@ -139,7 +139,7 @@ int RunSimulatorApp(int argc, const char* const* argv, std::ostream& out, std::o
                "Do not wait for DepthFrame readers (runs without perception services)");
   app.add_flag("--time-series", o.time_series,
                "Also write each team's time series (time_series.csv: poses, modes, following "
-               "error, clearances, lateral deviation per sample) to --out");
+               "error, clearances, lateral deviation, stop cause per sample) to --out");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

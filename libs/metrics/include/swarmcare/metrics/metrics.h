@@ -174,6 +174,8 @@ struct RunMetrics {
   double MinClearanceToPeople() const;  // person and passers-by
   double MinClearanceToObstacles() const;
   double WorstMeanFollowingError() const;
+  // The robot with the largest mean following error (the first on ties), nullptr without robots.
+  const RobotMetrics* WorstFollowingRobot() const;
   double MaxFollowingError() const;
   double WorstRipple() const;
   // Longest reaction (an event without a stop counts its time inside); 0 without events.

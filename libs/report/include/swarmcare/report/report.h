@@ -66,7 +66,8 @@ std::string JsonText(const nlohmann::json& json, int indent = 2);
 void WriteJson(const std::string& path, const metrics::RunMetrics& run);
 
 // One row per sample: time, person pose, per robot pose/speed/mode/role/following error/
-// clearances/lateral deviation, per passer-by position, formation health. Needs the metrics'
+// clearances/lateral deviation/stop cause (by name; "none" outside a Figure-6 stop), per passer-by
+// position, formation health. Needs the metrics'
 // series (MetricsOptions::keep_time_series); throws std::invalid_argument if it does not match.
 void WriteTimeSeriesCsv(std::ostream& out, const metrics::Recording& recording,
                         const metrics::RunMetrics& run);
