@@ -44,6 +44,7 @@ BatchSummary Summarize(std::span<const std::uint64_t> seeds, std::span<const Run
     std::string reason;
   };
   std::vector<Ranked> ranked;
+  const double run_count = static_cast<double>(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const RunMetrics& run = runs[i];
     const int collisions = run.RobotCausedCollisions();
@@ -59,7 +60,6 @@ BatchSummary Summarize(std::span<const std::uint64_t> seeds, std::span<const Run
     if (run.person_longest_standstill_s > kLongStandstillS) ++s.runs_with_long_person_standstill;
     if (run.person_inside_static_s > 0.0) ++s.runs_with_person_inside_static;
     s.worst_protective_stop_reaction_s = std::max(s.worst_protective_stop_reaction_s, run.WorstProtectiveStopReaction());
-    const double run_count = static_cast<double>(runs.size());
     for (const RobotMetrics& robot : run.robots)
       for (std::size_t c = 0; c < s.mean_time_stopped_by_cause_s.size(); ++c)
         s.mean_time_stopped_by_cause_s[c] += robot.time_stopped_by_cause_s[c] / run_count;

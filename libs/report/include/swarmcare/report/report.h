@@ -67,8 +67,8 @@ void WriteJson(const std::string& path, const metrics::RunMetrics& run);
 
 // One row per sample: time, person pose, per robot pose/speed/mode/role/following error/
 // clearances/lateral deviation/stop cause (by name; "none" outside a Figure-6 stop), per passer-by
-// position, formation health. Needs the metrics'
-// series (MetricsOptions::keep_time_series); throws std::invalid_argument if it does not match.
+// position, formation health. Needs the metrics' series (MetricsOptions::keep_time_series);
+// throws std::invalid_argument if it does not match.
 void WriteTimeSeriesCsv(std::ostream& out, const metrics::Recording& recording,
                         const metrics::RunMetrics& run);
 void WriteTimeSeriesCsv(const std::string& path, const metrics::Recording& recording,
