@@ -123,7 +123,7 @@ struct WheelLoop {
 // - a ramp's end still undershoots, by up to 0.026 m/s (the integral holds the ramp's braking
 //   inside the band), and when the stop ends turning in place, that is the body backing up.
 // Without the two rules, straight cuts went down to −0.078 m/s; the worst undershoots are in
-// the README ("Safety").
+// the lab notebook (deploy/scenarios/EXPERIMENTS.md, "Safety").
 TEST(WheelPi, BrakingStraightToAStandNeverReversesAndOtherwiseUndershootsLittle) {
   double worst_undershoot_mps = 0.0;
   for (const double from_mps : {0.3, 0.53, 0.8})

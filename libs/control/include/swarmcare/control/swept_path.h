@@ -6,7 +6,7 @@
 // 16 N: the net 4 N lets v_d decay with the model's time constant M/C_v = 0.5 s, so a robot at
 // 0.6 m/s covers about 0.3 m more. A table leg seen 6 cm ahead, or 4 cm beside the front corner
 // by a side sensor (inside the disc's path: the side sensors sit at y = ±L = ±0.14 m, the body's
-// radius is 0.2 m), is run into. Legs are most of the families' contacts (README, "The randomized families").
+// radius is 0.2 m), is run into. Legs are most of the families' contacts (README, "Batch experiments").
 //
 // What. Each of the four eq-8 ranges is a point: its sensor mount plus the range along the beam
 // (robot frame; NaN counts as touching, at the mount). A point ahead of the axle (x > 0) whose

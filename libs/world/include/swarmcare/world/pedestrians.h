@@ -61,8 +61,8 @@ struct RobotAvoidanceParams {
   double max_detour_rad = 100.0 * std::numbers::pi / 180.0;
   double heading_step_rad = 5.0 * std::numbers::pi / 180.0;
   double brake_time_s = 0.5;
-  // Never, by default: at 5 s squeezing past made most of her contacts (README, "The
-  // rehabilitee and her escort"), and a contact with her should be the robots' doing.
+  // Never, by default: at 5 s squeezing past made most of her contacts (deploy/scenarios/
+  // EXPERIMENTS.md, "The rehabilitee and her escort"), and a contact with her should be the robots' doing.
   double patience_s = std::numeric_limits<double>::infinity();
   double squeeze_s = 2.0;
   double step_over_height_m = 0.3;
