@@ -762,7 +762,7 @@ TEST(RobotNode, CatchingUpWithHerTheRobotCanStopShouldSheStop) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const CatchingUp stop_only = FollowerCatchesUpWithHerAsSheStops(0.0, seed);
     ASSERT_FALSE(::testing::Test::HasFatalFailure());
-    const CatchingUp limited = FollowerCatchesUpWithHerAsSheStops(3.0, seed);  // the measured setting (README)
+    const CatchingUp limited = FollowerCatchesUpWithHerAsSheStops(3.0, seed);  // the measured setting (deploy/scenarios/EXPERIMENTS.md)
     ASSERT_FALSE(::testing::Test::HasFatalFailure());
     std::printf("seed %llu: stop only %.2f m/s when she stops, closest %.3f m; limited %.2f m/s, closest %.3f m\n",
                 static_cast<unsigned long long>(seed), stop_only.speed_when_she_stops_mps, stop_only.min_gap_m,

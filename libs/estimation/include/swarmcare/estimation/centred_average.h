@@ -3,8 +3,9 @@
 // Why. The leader's slot lies following_distance (1 m, about 2 s at a walking pace) behind the
 // person along her trail. A causal filter such as the TargetTracker has to extrapolate: at a
 // corner its estimate runs on outwards before it turns (in setup a the leader followed a bulge of
-// up to 0.22 m at the loop's first corner; 0.15 m with this average, README). The slot, though, is 2 s in the
-// past, so the trail there can be averaged over fixes on both sides of it. A fix's trail point is
+// up to 0.22 m at the loop's first corner; 0.15 m with this average, deploy/scenarios/
+// EXPERIMENTS.md). The slot, though, is 2 s in the past, so the trail there can be averaged over
+// fixes on both sides of it. A fix's trail point is
 // the mean of it and of the k fixes on each side, k as many as both sides have within
 // ±half_window_s (1 µs of slack for stamps such as 0.1·i): on a straight walk at a steady pace
 // with evenly spaced fixes that is exact. A missing fix makes the window uneven in time (one
