@@ -84,6 +84,19 @@ TEST(SweptPath, ADiscToKeepOffLimitsTheSpeedByTheGapToItsEdge) {
   EXPECT_EQ(SpeedLimitBeforeDisc({0.5, 0.82}, 0.6, On()), kFar);
 }
 
+// A range marked not to keep (the node's "something nearer than the camera ranges": how near is
+// unknown) holds the robot while it is read and not a step longer; the others are kept as ever.
+TEST(SweptPath, ARangeMarkedNotToKeepCountsOnlyWhileItIsRead) {
+  const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
+  SweptPathLimiter limiter(On(), layout, 0.01);
+  EXPECT_EQ(limiter.Step({kFar, kFar, 0.05, kFar}, 0.0, 0.0, true, {true, true, false, true}), 0.0);
+  EXPECT_EQ(limiter.remembered(), 0u);
+  EXPECT_EQ(limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), kFar);
+  EXPECT_EQ(limiter.Step({kFar, 0.05, 0.05, kFar}, 0.0, 0.0, true, {true, true, false, true}), 0.0);
+  EXPECT_EQ(limiter.remembered(), 1u);  // the front-right one
+  EXPECT_EQ(limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), 0.0);
+}
+
 TEST(SweptPath, TheLimiterRemembersWhatSlippedOutOfTheBeamsForMemorySOfMotion) {
   const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
   SweptPathLimiter limiter(On(), layout, 0.01);  // 1 s of motion, at most 5 s; nearer than 0.3 m; 10 ms steps

@@ -113,6 +113,61 @@ TEST(PerceptionOnRenderedScenes, DiningTableFoundByKinectMissedByProximity) {
   EXPECT_TRUE(std::isinf(proximity_only[1].range_m));
 }
 
+// A table leg (5 cm square, 0.7 m tall) 0.25 m ahead of the camera, nearer than it ranges: its
+// grid columns read 0 from top to bottom while the floor beside it is valid, so the fine sectors
+// it fills read kTooClose (and no others); 1 m ahead it is an obstacle at its range; with the
+// rule off it is not seen at all; a frame with nothing valid is rejected, not "too close".
+TEST(PerceptionOnRenderedScenes, ALegNearerThanTheCameraRangesReadsTooCloseInItsFineSectors) {
+  const CameraMount mount = world::PaperKinectMount();
+  auto leg_at = [&](double ahead_of_camera_m, PerceptionSettings settings) {
+    world::Scene scene;
+    world::BoxSpec leg;
+    leg.centre_m = {mount.x_m + ahead_of_camera_m, 0.0};
+    leg.length_m = leg.width_m = 0.05;
+    leg.z_max_m = 0.7;
+    scene.AddBox(leg);
+    world::DepthRenderer renderer(world::KinectModel{}, 11);
+    DepthFrame frame;
+    renderer.Render(scene, {}, mount, 0.0, &frame);
+    DepthSectorProcessor processor(settings);
+    return processor.Process(frame, mount);
+  };
+  const PerceptionResult near = leg_at(0.25, {});
+  ASSERT_TRUE(near.ok()) << ToString(near.error);
+  int too_close = 0;
+  for (const SectorReading& sector : near.fine_sectors) {
+    if (sector.status != SectorStatus::kTooClose) continue;
+    ++too_close;
+    EXPECT_LT(std::abs(sector.centre_bearing_rad), 0.15) << "only the sectors round the leg's bearing";
+    EXPECT_TRUE(std::isnan(sector.range_m));
+    EXPECT_FALSE(sector.rate_valid);
+  }
+  EXPECT_GE(too_close, 1);
+  EXPECT_LE(too_close, 2);  // the leg subtends ±5.7°, a sector 7.1°
+
+  const PerceptionResult far = leg_at(1.0, {});
+  ASSERT_TRUE(far.ok());
+  double nearest_m = INFINITY;
+  for (const SectorReading& sector : far.fine_sectors) {
+    EXPECT_NE(sector.status, SectorStatus::kTooClose);
+    if (sector.status == SectorStatus::kObstacle) nearest_m = std::min(nearest_m, sector.range_m);
+  }
+  EXPECT_NEAR(nearest_m, 0.975, 0.03);  // its near face, from the camera's floor projection
+
+  PerceptionSettings off;
+  off.near_blank_sector_share = 0.0;
+  for (const SectorReading& sector : leg_at(0.25, off).fine_sectors) EXPECT_NE(sector.status, SectorStatus::kTooClose);
+
+  // A wall 0.3 m ahead fills the whole view: every pixel 0, the frame is rejected as a dead camera.
+  world::DepthRenderer renderer(world::KinectModel{}, 12);
+  DepthFrame frame;
+  renderer.Render(WallScene(mount.x_m + 0.3), {}, mount, 0.0, &frame);
+  DepthSectorProcessor processor;
+  const PerceptionResult wall = processor.Process(frame, mount);
+  EXPECT_EQ(wall.error, FrameError::kAllInvalid);
+  for (const SectorReading& sector : wall.fine_sectors) EXPECT_NE(sector.status, SectorStatus::kTooClose);
+}
+
 // A person walking at 1 m/s towards the robot: ḋ ≈ −1 m/s within 0.1 m/s after 0.3 s of frames.
 TEST(PerceptionOnRenderedScenes, PersonWalkingTowardsRobotGivesMinusOneMetrePerSecond) {
   world::Scene scene;
@@ -263,6 +318,10 @@ TurningRun TurnBeside(world::Scene& scene, double heading0_rad, double yaw_rate_
                       Vec2 person_velocity = {}) {
   PerceptionSettings settings;
   settings.fine_rate_against_previous_frame = against_previous_frame;
+  // (The rates are what is measured here. With the near-object rule the sectors the parked robot
+  // fills nearer than the camera ranges read kTooClose, without a rate, which removes the
+  // artefact as well: ALegNearerThanTheCameraRangesReadsTooCloseInItsFineSectors.)
+  settings.near_blank_sector_share = 0.0;
   DepthSectorProcessor processor(settings);
   world::DepthRenderer renderer(world::KinectModel{}, 23);
   const CameraMount mount = world::PaperKinectMount();

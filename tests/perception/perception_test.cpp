@@ -483,6 +483,8 @@ TEST(RealDepth, TumKinectFrameGivesValidSectorsDespiteHoles) {
   int obstacles = 0;
   for (const SectorReading& sector : result.fine_sectors) {
     EXPECT_NE(sector.status, SectorStatus::kNoData);
+    // Real holes (dark and shiny surfaces, edges, the left band) do not read as a near object.
+    EXPECT_NE(sector.status, SectorStatus::kTooClose);
     if (sector.status == SectorStatus::kObstacle) {
       ++obstacles;
       EXPECT_GT(sector.range_m, 0.4);
@@ -650,6 +652,8 @@ TEST(RealDepth, SequenceStaticSceneHasZeroCompensatedApproachRate) {
       }
       processor.Process(loaded.frame, mount, ego, &result);
       ASSERT_TRUE(result.ok());
+      for (const SectorReading& sector : result.fine_sectors)
+        EXPECT_NE(sector.status, SectorStatus::kTooClose) << "frame " << k << ": nothing is that near";
       if (k < 2) continue;
       for (const SectorReading& sector : result.fine_sectors) {
         if (!sector.compensated_rate_valid) continue;

@@ -1390,6 +1390,50 @@ TEST(ObstacleInputs, AFrontSectorTheCameraCannotSeeIntoIsBlindNotStale) {
   EXPECT_FALSE(stale.front_blind) << "the beam's reading is stale";
 }
 
+// Something nearer than the camera ranges in the path (a fine sector kTooClose: a table leg
+// 6-12 cm ahead of the body, between the two front beams, which see nothing): the front sensor on
+// its side reads touching, so eq 9 saturates, F1 brakes and the swept-path limit holds the robot.
+// A sector whose centre lies off the path, the rule off, or an old scan change nothing.
+TEST(ObstacleInputs, SomethingNearerThanTheCameraRangesInThePathReadsTouching) {
+  const std::int64_t t = 1'000'000'000;
+  auto fuse = [&](std::size_t sector, bool rule, std::int64_t scan_ns) {
+    ObstacleInputs inputs{fusion::SectorFusionSettings{}, std::nullopt,
+                          rule ? std::optional<NearObjectRule>{NearObjectRule{}} : std::nullopt};
+    inputs.OnProximity({3, 1, t, 0, {0.8, 0.8, 0.8, 0.8}, {false, false, false, false}, 0.8});  // no echo
+    msgs::ObstacleScan scan = FineScan(scan_ns, {{0, 2.0}});  // something 2 m off on the right
+    scan.status[sector] = msgs::SectorStatus::kTooClose;
+    scan.range_m[sector] = NAN;
+    inputs.OnScan(scan);
+    return inputs.Fuse(t, 0.0, 0.0);
+  };
+  // Sector 6 looks along +0.15 rad (left of the centre line), sector 3 along -0.15 rad.
+  const FusedObstacles left = fuse(6, true, t);
+  ASSERT_TRUE(left.all_valid);
+  EXPECT_DOUBLE_EQ(left.distance_m[2], NearObjectRule{}.touching_m);
+  EXPECT_TRUE(left.too_close[2]);
+  EXPECT_FALSE(left.too_close[1]);
+  EXPECT_GT(left.distance_m[1], 1.0);
+  const FusedObstacles right = fuse(3, true, t);
+  EXPECT_DOUBLE_EQ(right.distance_m[1], NearObjectRule{}.touching_m);
+  EXPECT_GT(right.distance_m[2], 1.0);
+  // Sector 9 looks along +0.45 rad: 0.15 m out from the camera that is 0.065 m to the left, in
+  // the path too; a camera 1 m ahead of a wide robot's axle would look off it.
+  NearObjectRule narrow;
+  narrow.path_half_width_m = 0.05;
+  {
+    ObstacleInputs inputs{fusion::SectorFusionSettings{}, std::nullopt, narrow};
+    inputs.OnProximity({3, 1, t, 0, {0.8, 0.8, 0.8, 0.8}, {false, false, false, false}, 0.8});
+    msgs::ObstacleScan scan = FineScan(t, {});
+    scan.status[9] = msgs::SectorStatus::kTooClose;
+    inputs.OnScan(scan);
+    const FusedObstacles off_path = inputs.Fuse(t, 0.0, 0.0);
+    EXPECT_FALSE(off_path.too_close[2]) << "0.065 m beside the centre line, outside a 0.05 m path";
+  }
+  EXPECT_FALSE(fuse(6, false, t).too_close[2]) << "the rule off";
+  EXPECT_GT(fuse(6, false, t).distance_m[2], 1.0);
+  EXPECT_FALSE(fuse(6, true, t - 500'000'000).too_close[2]) << "an old scan";
+}
+
 // A scan without data in either front sector: a wall nearer than the camera ranges fills its
 // view (h_family seed 28: the leader braked 0.37 m before a wall and stood there 85 s in a
 // protective stop, because such scans were dropped and the last one went stale). Once the last

@@ -353,6 +353,11 @@ void DepthSectorProcessor::RebuildGeometry(const DepthFrame& frame, const Camera
     return d - 2.0 * std::numbers::pi * std::floor(d / (2.0 * std::numbers::pi));
   };
   fine_width_rad_ = fine_count > 0 ? ccw_from_right_edge(left_edge_rad) / fine_count : 0.0;
+  fine_sector_of_column_.assign(grid_cols_u_.size(), static_cast<std::uint8_t>(kSectorNone));
+  for (std::size_t c = 0; c < grid_cols_u_.size() && fine_count > 0; ++c) {
+    const double index = std::floor(ccw_from_right_edge(bearing_of_column(grid_cols_u_[c])) / fine_width_rad_);
+    if (index >= 0.0 && index < fine_count) fine_sector_of_column_[c] = static_cast<std::uint8_t>(index);
+  }
   fine_sector_of_pixel_.assign(grid_cols_u_.size() * grid_rows_v_.size(),
                                static_cast<std::uint8_t>(kSectorNone));
   horizontal_scale_.assign(grid_cols_u_.size() * grid_rows_v_.size(), 0.0f);
@@ -465,6 +470,8 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
   int* sector_obstacle = sector_obstacle_.data();
   const float* column_term = column_term_.data();
 
+  column_zero_.assign(grid_cols_u_.size(), 0);
+  int* column_zero = column_zero_.data();
   int* bins_top = bins_top_.data();
   // Each stream of additions (one per cone slot, one for the fine sectors; no two share a sector)
   // keeps its latest bin open in a register and writes it back when a pixel of the stream falls
@@ -573,6 +580,7 @@ void DepthSectorProcessor::Accumulate(const DepthFrame& frame, FrameStats* stats
     std::uint8_t* label_row = nullptr;
     if constexpr (kWithLabels) label_row = labels->ptr<std::uint8_t>(r);
     int run_sector = fine_row[0], run_count = 0;
+    for (int c = 0; c < cols; ++c) column_zero[c] += depth_row[c] == 0;
     for (int c = 0; c < cols; ++c) {
       const int code = code_row[c];
       const int label = code & 7;
@@ -725,6 +733,39 @@ void DepthSectorProcessor::RejectFrame(FrameError error, double stamp_s, Percept
     rate_filters_[static_cast<std::size_t>(s)].Reset();
   }
   has_previous_columns_ = false;
+}
+
+void DepthSectorProcessor::MarkTooCloseFineSectors(PerceptionResult* result) {
+  const std::size_t fine_count = static_cast<std::size_t>(settings_.fine_sector_count);
+  if (settings_.near_blank_sector_share <= 0.0 || fine_count == 0 || grid_rows_v_.empty()) return;
+  const double rows = static_cast<double>(grid_rows_v_.size());
+  std::vector<int> blank(fine_count, 0), columns(fine_count, 0);
+  std::size_t seeing = 0;
+  for (std::size_t c = 0; c < column_zero_.size(); ++c) {
+    // (A real Kinect's invalid band at the image's left edge is a column or two of the grid: far
+    // less than a sector.)
+    const bool is_blank = column_zero_[c] >= settings_.near_blank_column_share * rows;
+    seeing += !is_blank;
+    const std::size_t k = fine_sector_of_column_[c];
+    if (k >= fine_count) continue;
+    ++columns[k];
+    blank[k] += is_blank;
+  }
+  if (static_cast<double>(seeing) < settings_.near_min_seeing_share * static_cast<double>(column_zero_.size())) return;
+  for (std::size_t k = 0; k < fine_count; ++k) {
+    if (columns[k] == 0 || blank[k] < settings_.near_blank_sector_share * columns[k]) continue;
+    SectorReading& reading = result->fine_sectors[k];
+    // Its nearest point (if any) is farther than what fills most of its columns: not kept.
+    reading.status = SectorStatus::kTooClose;
+    reading.range_m = std::nan("");
+    reading.nearest_point_m = {std::nan(""), std::nan("")};
+    reading.nearest_on_edge = false;
+    reading.rate_valid = false;
+    reading.approach_rate_raw_mps = std::nan("");
+    reading.compensated_rate_valid = false;
+    reading.approach_rate_compensated_mps = std::nan("");
+    rate_filters_[static_cast<std::size_t>(kProximitySectors) + k].Reset();
+  }
 }
 
 void DepthSectorProcessor::CompareFineSectorsWithPreviousFrame(double stamp_s, const EgoMotion& ego) {
@@ -900,6 +941,7 @@ void DepthSectorProcessor::Process(const DepthFrame& frame, const CameraMount& m
     Evaluate(kProximitySectors + k, frame.stamp_s, ego,
              &result->fine_sectors[static_cast<std::size_t>(k)]);
   }
+  MarkTooCloseFineSectors(result);
   if (settings_.fine_rate_against_previous_frame) {
     previous_column_point_.resize(grid_cols_u_.size());
     for (std::size_t c = 0; c < previous_column_point_.size(); ++c)

@@ -66,6 +66,12 @@ std::optional<std::string> PerceptionSettings::Validate() const {
     return e;
   if (auto e = CheckRange("depth_noise_at_1m_m", depth_noise_at_1m_m, 0.0, 0.05, false, false))
     return e;
+  if (auto e = CheckRange("near_blank_sector_share", near_blank_sector_share, 0.0, 1.0, false, false))
+    return e;
+  if (auto e = CheckRange("near_blank_column_share", near_blank_column_share, 0.0, 1.0, true, false))
+    return e;
+  if (auto e = CheckRange("near_min_seeing_share", near_min_seeing_share, 0.0, 1.0, true, false))
+    return e;
   return rate.Validate();
 }
 
@@ -89,6 +95,7 @@ std::string_view ToString(SectorStatus status) {
     case SectorStatus::kClear: return "clear";
     case SectorStatus::kNoData: return "no data";
     case SectorStatus::kOutsideFieldOfView: return "outside field of view";
+    case SectorStatus::kTooClose: return "too close";
   }
   return "unknown";
 }

@@ -28,6 +28,7 @@ static_assert(swarmcare_ROBOT_ROLE_FOLLOWER == static_cast<int>(msgs::RobotRole:
 static_assert(swarmcare_TEAM_STATUS_LOST == static_cast<int>(msgs::TeamStatus::kLost));
 static_assert(swarmcare_SECTOR_OUTSIDE_FIELD_OF_VIEW ==
               static_cast<int>(msgs::SectorStatus::kOutsideFieldOfView));
+static_assert(swarmcare_SECTOR_TOO_CLOSE == static_cast<int>(msgs::SectorStatus::kTooClose));
 
 swarmcare_SectorStatus* WriteScratch::SectorStatuses(std::size_t count) {
   sector_statuses.resize(count);

@@ -16,6 +16,7 @@ msgs::SectorStatus ToStatus(perception::SectorStatus s) {
     case perception::SectorStatus::kClear: return msgs::SectorStatus::kClear;
     case perception::SectorStatus::kNoData: return msgs::SectorStatus::kNoData;
     case perception::SectorStatus::kOutsideFieldOfView: return msgs::SectorStatus::kOutsideFieldOfView;
+    case perception::SectorStatus::kTooClose: return msgs::SectorStatus::kTooClose;
   }
   return msgs::SectorStatus::kNoData;
 }

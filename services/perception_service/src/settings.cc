@@ -21,6 +21,9 @@ ServiceSettings MakeServiceSettings(const config::PerceptionServiceConfig& c,
   s.perception.proximity_sector_half_angle_rad = c.proximity_sector_half_angle_deg() * kDeg;
   s.perception.processing_width_px = c.processing_width_px();
   s.perception.fine_rate_against_previous_frame = c.fine_rate_against_previous_frame();
+  s.perception.near_blank_sector_share = c.near_blank_sector_share();
+  s.perception.near_blank_column_share = c.near_blank_column_share();
+  s.perception.near_min_seeing_share = c.near_min_seeing_share();
   if (auto problem = s.perception.Validate())
     throw config::ConfigError({config::Problem(origin, "perception", *problem)});
   if (cam.z_m() > c.robot_height_m())

@@ -15,12 +15,18 @@ perception::SectorStatus ToPerception(msgs::SectorStatus s) {
     case msgs::SectorStatus::kClear: return perception::SectorStatus::kClear;
     case msgs::SectorStatus::kNoData: return perception::SectorStatus::kNoData;
     case msgs::SectorStatus::kOutsideFieldOfView: return perception::SectorStatus::kOutsideFieldOfView;
+    case msgs::SectorStatus::kTooClose: return perception::SectorStatus::kTooClose;
   }
   return perception::SectorStatus::kNoData;
 }
 
 bool HasData(msgs::SectorStatus s) {
   return s == msgs::SectorStatus::kObstacle || s == msgs::SectorStatus::kClear;
+}
+
+// Where a reading `range_m` along a beam from `origin` at `bearing_rad` lies (robot frame).
+Vec2 PointAlong(Vec2 origin, double bearing_rad, double range_m) {
+  return origin + range_m * Vec2{std::cos(bearing_rad), std::sin(bearing_rad)};
 }
 
 // The bearing of fine sector i's centre (robot frame).
@@ -30,8 +36,9 @@ double SectorCentreRad(const msgs::ObstacleScan& scan, std::size_t i) {
 
 }  // namespace
 
-ObstacleInputs::ObstacleInputs(const fusion::SectorFusionSettings& settings, std::optional<ObstacleMemoryUse> memory)
-    : fusion_(settings), layout_(settings.proximity_layout), memory_use_(memory) {
+ObstacleInputs::ObstacleInputs(const fusion::SectorFusionSettings& settings, std::optional<ObstacleMemoryUse> memory,
+                               std::optional<NearObjectRule> near_objects)
+    : fusion_(settings), layout_(settings.proximity_layout), memory_use_(memory), near_objects_(near_objects) {
   if (memory_use_) memory_.emplace(memory_use_->memory);
 }
 
@@ -127,6 +134,20 @@ FusedObstacles ObstacleInputs::Fuse(std::int64_t now_ns, double forward_speed_mp
       }
     }
   }
+  if (near_objects_ && scan_fresh) {
+    // Something nearer than the camera ranges, in the path (NearObjectRule): touching, on its side.
+    const NearObjectRule& rule = *near_objects_;
+    for (std::size_t i = 0; i < scan_.status.size(); ++i) {
+      if (scan_.status[i] != msgs::SectorStatus::kTooClose) continue;
+      const Vec2 p = PointAlong({rule.camera_x_m, 0.0}, SectorCentreRad(scan_, i), rule.probe_m);
+      if (!(p.x > 0.0) || !(std::abs(p.y) < rule.path_half_width_m)) continue;
+      const std::size_t side = p.y >= 0.0 ? 2 : 1;  // front-left, front-right
+      if (fused[side].valid && rule.touching_m < out.distance_m[side]) {
+        out.distance_m[side] = rule.touching_m;
+        out.too_close[side] = true;
+      }
+    }
+  }
   // Front sectors seen by the Kinect, or too close for it and seen by their proximity sensor.
   out.kinect_fresh = fused[1].kinect_covered && fused[2].kinect_covered;
   out.front_dark = out.kinect_fresh && dark;
@@ -186,10 +207,6 @@ bool OnKnownBody(const ObstacleInputs::MovingObstacleTest& test, Vec2 point) {
   return false;
 }
 
-// Where a reading `range_m` along a beam from `origin` at `bearing_rad` lies (robot frame).
-Vec2 PointAlong(Vec2 origin, double bearing_rad, double range_m) {
-  return origin + range_m * Vec2{std::cos(bearing_rad), std::sin(bearing_rad)};
-}
 
 }  // namespace
 

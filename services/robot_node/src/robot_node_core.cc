@@ -92,7 +92,7 @@ Check CheckSample(const msgs::ObstacleScan& m) {
   if (!(m.max_range_m > 0.0) || m.max_range_m > 100.0 || m.sector_width_rad < 0.0)
     return Problem{DropReason::kOutOfRange, "scan geometry out of range"};
   auto check_sector = [&](msgs::SectorStatus status, double range) -> Check {
-    if (static_cast<std::uint32_t>(status) > static_cast<std::uint32_t>(msgs::SectorStatus::kOutsideFieldOfView))
+    if (static_cast<std::uint32_t>(status) > static_cast<std::uint32_t>(msgs::SectorStatus::kTooClose))
       return Problem{DropReason::kOutOfRange, "unknown sector status"};
     if (status != msgs::SectorStatus::kObstacle) return std::nullopt;
     if (!Finite(range)) return Problem{DropReason::kNonFinite, "non-finite sector range"};
@@ -177,6 +177,12 @@ RobotNodeCore::RobotNodeCore(transport::Bus& bus, const NodeSettings& settings, 
                    use.kinect_origin_x_m = settings.kinect_origin_x_m;
                    use.path_half_width_m = settings.body_radius_m + 0.05;
                    return use;
+                 }(),
+                 [&] {
+                   NearObjectRule rule;
+                   rule.camera_x_m = settings.kinect_origin_x_m;
+                   rule.path_half_width_m = settings.body_radius_m + settings.controller.swept_path.lateral_margin_m;
+                   return rule;
                  }()) {
   encoders_.topic = TopicId::kWheelEncoders;
   rfid_self_.topic = TopicId::kRfidFix;
@@ -871,6 +877,7 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   // again; driving on would trust two rays with whatever fills the view, perhaps a person.
   in.max_forward_speed_mps = turn_on_the_spot_only || obstacles.front_dark ? 0.0 : ForwardSpeedLimitForHer(now_ns);
   in.keep_ranges = started_;  // starting up, the swept-path memory keeps nothing (controller.h)
+  for (std::size_t i = 0; i < 4; ++i) in.keep_range[i] = !obstacles.too_close[i];  // where, unknown
   const control::ControlMode mode = reason == msgs::StopReason::kNone || turn_on_the_spot_only
                                         ? control::ControlMode::kFollow
                                         : control::ControlMode::kProtectiveStop;

@@ -52,6 +52,10 @@ struct ControlInputs {
   // that body, which then walked off while the standing robot could not age the point (a leader
   // stood 5 s, max_memory_s, at the start of real-time runs).
   bool keep_ranges = true;
+  // Per range: false for a reading the limiter must not keep (the node's too-close rule says
+  // "something within the camera's blind range", not where; kept, a person who walked off
+  // held a standing robot for max_memory_s).
+  std::array<bool, 4> keep_range{true, true, true, true};
 };
 
 struct ControlOutputs {

@@ -141,6 +141,7 @@ enum class SectorStatus : std::uint32_t {
   kClear = 1,               // enough valid pixels, nothing within max_range_m
   kNoData = 2,              // too few valid pixels, or the frame was rejected
   kOutsideFieldOfView = 3,  // the camera cannot see this sector
+  kTooClose = 4,            // fine sectors: something nearer than the camera ranges fills it (no range)
 };
 
 // Obstacle distances from a perception service (robot frame); see the IDL comment.

@@ -104,6 +104,9 @@ class DepthSectorProcessor {
   // robot's motion as a static scene moves, per second; NaN where no ray has both.
   void CompareFineSectorsWithPreviousFrame(double stamp_s, const EgoMotion& ego);
   void RejectFrame(FrameError error, double stamp_s, PerceptionResult* result);
+  // Marks kTooClose the fine sectors that something nearer than the camera ranges fills
+  // (PerceptionSettings::near_blank_sector_share), from column_zero_.
+  void MarkTooCloseFineSectors(PerceptionResult* result);
 
   PerceptionSettings settings_;
   Kernels kernels_ = Kernels::kBaseline;
@@ -122,6 +125,7 @@ class DepthSectorProcessor {
   float column_dir_[3] = {0, 0, 0};        // R₀
   float camera_pos_[3] = {0, 0, 0};
   std::vector<std::uint8_t> fine_sector_of_pixel_;  // per grid pixel, kSectorNone if outside
+  std::vector<std::uint8_t> fine_sector_of_column_;  // per grid column at the principal row, or kSectorNone
   std::vector<float> horizontal_scale_;             // per grid pixel: |ray_xy| per metre of depth
   std::vector<std::uint16_t> gathered_;             // one grid row: depth and its 4 neighbours
   std::vector<float> scratch_;                      // one grid row: x, y, range
@@ -136,6 +140,7 @@ class DepthSectorProcessor {
   std::vector<int> bins_top_;           // per sector: highest bin written since the last clear
   std::vector<int> sector_valid_;       // valid grid pixels per sector (+ a kSectorNone slot)
   std::vector<int> sector_obstacle_;    // obstacle grid pixels per sector
+  std::vector<int> column_zero_;        // grid pixels reading 0 (no depth) per grid column
   std::vector<ApproachRateFilter> rate_filters_;
 
   // The fine sectors' rates against the previous frame (fine_rate_against_previous_frame).

@@ -106,6 +106,21 @@ struct PerceptionSettings {
   // robots stopped less but did not follow or avoid better (libs/perception/README.md).
   bool fine_rate_against_previous_frame = false;
 
+  // Something nearer than the camera ranges (this project's extension). A depth camera reads 0
+  // where the true depth is below its minimum range (≈ 0.5 m for the Kinect), so a table leg or a
+  // door jamb's end 5–30 cm ahead of the robot fills its grid columns with zeros from top to
+  // bottom while the floor beside it is valid. A grid column counts as blank when at least
+  // near_blank_column_share of its grid pixels are 0; a fine sector at least near_blank_sector_share
+  // of whose columns (at the principal row) are blank reads kTooClose, provided at least
+  // near_min_seeing_share of all columns are not blank (a camera that sees nothing, or a wall
+  // filling the view, is not a near object at a bearing). Shares in (0, 1];
+  // near_blank_sector_share = 0 turns it off. Why: replays of the randomized families' table
+  // contacts found the leg 6–12 cm ahead of the body, between the two front beams and nearer than
+  // the camera ranges, for a second or more before the robot drove into it (README "Safety").
+  double near_blank_sector_share = 0.5;
+  double near_blank_column_share = 0.95;
+  double near_min_seeing_share = 0.2;
+
   std::optional<std::string> Validate() const;
 };
 

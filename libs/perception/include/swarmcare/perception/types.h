@@ -34,6 +34,8 @@ enum class SectorStatus : std::uint8_t {
   kClear,               // enough valid pixels, no obstacle within max_range_m ("no obstacle")
   kNoData,              // too few valid pixels, or the frame was rejected ("no valid data")
   kOutsideFieldOfView,  // the camera cannot see this sector at all (e.g. side sensors 0 and 3)
+  kTooClose,            // fine sectors only: something nearer than the camera ranges fills it
+                        // (PerceptionSettings::near_blank_sector_share); no range, no rate
 };
 
 std::string_view ToString(SectorStatus status);

@@ -29,6 +29,7 @@ struct FusedObstacles {
   std::array<double, 4> distance_m{};
   std::array<double, 2> approach_rate_mps{};  // ḋ_1, ḋ_2
   std::array<bool, 4> remembered{};           // d_i is the obstacle memory's, nearer than sensed
+  std::array<bool, 4> too_close{};            // d_i is NearObjectRule's: a fine sector too close for the camera
   bool all_valid = false;                     // every d_i has a fresh source
   bool kinect_fresh = false;                  // the front sectors 1 and 2 have fresh Kinect data
   // Every d_i valid, and what keeps kinect_fresh false is one front sector the camera cannot see
@@ -42,6 +43,20 @@ struct FusedObstacles {
   // camera's view, or a person standing within ~0.45 m of it (the Figure-6 test has no Kinect
   // data then). The node lets such a robot turn but not drive forward (RobotNodeCore::Step).
   bool front_dark = false;
+};
+
+// Fine sectors the camera reports too close (msgs::SectorStatus::kTooClose: something nearer than
+// it ranges fills most of the sector, perception settings.h) in the robot's path: the front sensor
+// on that side reads touching_m, so the shape function (eq 9) saturates, F1 brakes, the swept-path
+// limit holds the robot and the local-minimum escape may start. Such an object is somewhere
+// between the body and the camera's minimum range; a thin table leg there lies between the two
+// front beams, which do not see it. `probe_m` (from the camera's floor projection along the
+// sector's centre) is where it is taken to be for the test whether it lies in the path.
+struct NearObjectRule {
+  double camera_x_m = 0.1;          // the fine sectors' origin ahead of the axle centre
+  double path_half_width_m = 0.25;  // body radius + the swept-path limit's lateral margin
+  double probe_m = 0.15;
+  double touching_m = 0.05;         // below d̄: s = 1
 };
 
 // The obstacle memory (libs/fusion obstacle_memory.h) as the node uses it: off when not given.
@@ -59,7 +74,8 @@ struct ObstacleMemoryUse {
 class ObstacleInputs {
  public:
   explicit ObstacleInputs(const fusion::SectorFusionSettings& settings,
-                          std::optional<ObstacleMemoryUse> memory = std::nullopt);
+                          std::optional<ObstacleMemoryUse> memory = std::nullopt,
+                          std::optional<NearObjectRule> near_objects = std::nullopt);
 
   void OnProximity(const msgs::ProximityRanges& ranges);
   // A scan without data in either front sector updates only what the fusion sees (above).
@@ -140,6 +156,7 @@ class ObstacleInputs {
   fusion::SectorFusion fusion_;
   ProximityLayout layout_;  // the eq-8 sensor mounts (where remembered distances are taken from)
   std::optional<ObstacleMemoryUse> memory_use_;
+  std::optional<NearObjectRule> near_objects_;
   std::optional<fusion::ObstacleMemory> memory_;
   fusion::ProximityRanges proximity_;
   std::optional<perception::PerceptionResult> kinect_;  // the latest scan with front data
