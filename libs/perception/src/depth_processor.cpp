@@ -1,6 +1,7 @@
 #include "swarmcare/perception/depth_processor.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -739,7 +740,7 @@ void DepthSectorProcessor::MarkTooCloseFineSectors(PerceptionResult* result) {
   const std::size_t fine_count = static_cast<std::size_t>(settings_.fine_sector_count);
   if (settings_.near_blank_sector_share <= 0.0 || fine_count == 0 || grid_rows_v_.empty()) return;
   const double rows = static_cast<double>(grid_rows_v_.size());
-  std::vector<int> blank(fine_count, 0), columns(fine_count, 0);
+  std::array<int, 64> blank{}, columns{};  // fine_sector_count ≤ 64 (settings.h): no allocation per frame
   std::size_t seeing = 0;
   for (std::size_t c = 0; c < column_zero_.size(); ++c) {
     // (A real Kinect's invalid band at the image's left edge is a column or two of the grid: far
@@ -755,7 +756,7 @@ void DepthSectorProcessor::MarkTooCloseFineSectors(PerceptionResult* result) {
   for (std::size_t k = 0; k < fine_count; ++k) {
     if (columns[k] == 0 || blank[k] < settings_.near_blank_sector_share * columns[k]) continue;
     SectorReading& reading = result->fine_sectors[k];
-    // Its nearest point (if any) is farther than what fills most of its columns: not kept.
+    // Whatever it saw beyond is farther than what fills most of its columns: dropped.
     reading.status = SectorStatus::kTooClose;
     reading.range_m = std::nan("");
     reading.nearest_point_m = {std::nan(""), std::nan("")};

@@ -207,7 +207,6 @@ bool OnKnownBody(const ObstacleInputs::MovingObstacleTest& test, Vec2 point) {
   return false;
 }
 
-
 }  // namespace
 
 msgs::StopCause ObstacleInputs::MovingObstacleCause(std::int64_t now_ns, double max_age_s,
