@@ -89,10 +89,10 @@ TEST(SweptPath, ADiscToKeepOffLimitsTheSpeedByTheGapToItsEdge) {
 TEST(SweptPath, ARangeMarkedNotToKeepCountsOnlyWhileItIsRead) {
   const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
   SweptPathLimiter limiter(On(), layout, 0.01);
-  EXPECT_EQ(limiter.Step({kFar, kFar, 0.05, kFar}, 0.0, 0.0, true, {true, true, false, true}), 0.0);
+  EXPECT_EQ(limiter.Step({kFar, kFar, 0.05, kFar}, 0.0, 0.0, {true, true, false, true}), 0.0);
   EXPECT_EQ(limiter.remembered(), 0u);
   EXPECT_EQ(limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), kFar);
-  EXPECT_EQ(limiter.Step({kFar, 0.05, 0.05, kFar}, 0.0, 0.0, true, {true, true, false, true}), 0.0);
+  EXPECT_EQ(limiter.Step({kFar, 0.05, 0.05, kFar}, 0.0, 0.0, {true, true, false, true}), 0.0);
   EXPECT_EQ(limiter.remembered(), 1u);  // the front-right one
   EXPECT_EQ(limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), 0.0);
 }
@@ -148,14 +148,14 @@ TEST(SweptPath, AStandingRobotForgetsAfterMaxMemoryS) {
   EXPECT_EQ(limiter.remembered(), 0u);
 }
 
-// A robot starting up keeps nothing (ControlInputs::keep_ranges, false until the node has had
+// A robot starting up keeps nothing (ControlInputs::keep_range, false until the node has had
 // every input once): what stands at its front then is often whom it is about to follow, and
 // standing it could not age the point, which held it max_memory_s after that body walked off.
 // What the rangers see counts all the same.
 TEST(SweptPath, WhatTheRangersSawWhileNotKeepingIsNotHeld) {
   const ProximityLayout layout = PaperProximityLayout(kHalfTrack);
   SweptPathLimiter limiter(On(), layout, 0.01);
-  EXPECT_EQ(limiter.Step({kFar, 0.05, 0.05, kFar}, 0.0, 0.0, false), 0.0);  // counted now
+  EXPECT_EQ(limiter.Step({kFar, 0.05, 0.05, kFar}, 0.0, 0.0, {false, false, false, false}), 0.0);  // counted now
   EXPECT_EQ(limiter.remembered(), 0u);
   EXPECT_EQ(limiter.Step({kFar, kFar, kFar, kFar}, 0.0, 0.0), kFar);  // walked off: free at once
   // Kept as before once keeping.

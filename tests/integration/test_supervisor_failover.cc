@@ -348,7 +348,7 @@ TEST(SupervisorFailover, KillingTheLeaderPromotesAFollowerWithinOneSecond) {
   // The team keeps following: the new leader drives and ends near the person; no collision.
   const GroundTruth truth = GroundTruth::Read(h.options.out_dir / "robots.csv");
   EXPECT_EQ(truth.Collisions(), 0);
-  // Every robot sets off soon after she does. (Before ControlInputs::keep_ranges, the leader stood
+  // Every robot sets off soon after she does. (Before ControlInputs::keep_range, the leader stood
   // 5 s in 11 of 12 runs under load: its swept-path memory kept her, seen at its front while it was
   // starting up, and standing it could not age the point.)
   for (int robot = 1; robot <= 3; ++robot) EXPECT_LT(truth.FirstDriving(1, robot, 0.1), 3.0) << "robot " << robot;

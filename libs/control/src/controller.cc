@@ -42,8 +42,7 @@ ControlOutputs Controller::Step(const ControlInputs& raw, ControlMode mode) {
   const dynamics::BodyVelocity own = dynamics::BodyVelocityFromWheels(
       in.measured_wheel_rates.right_radps, in.measured_wheel_rates.left_radps, params_.body);
   const double swept_limit_mps = swept_path_.Step(in.obstacle_distance_m, own.speed_mps * params_.control_period_s,
-                                                  own.turn_rate_radps * params_.control_period_s, in.keep_ranges,
-                                                  in.keep_range);
+                                                  own.turn_rate_radps * params_.control_period_s, in.keep_range);
   for (int i = 0; i < 4; ++i) out.shape_values[i] = shape_.Value(in.obstacle_distance_m[i]);
   out.virtual_forces = ComputeVirtualForces(out.shape_values, in.approach_rate_mps,
                                             reference_.speed_mps, params_.reference);

@@ -62,7 +62,7 @@ void SweptPathLimiter::Reset() {
 }
 
 double SweptPathLimiter::Step(const std::array<double, 4>& obstacle_distance_m, double forward_m, double turn_rad,
-                              bool keep, const std::array<bool, 4>& keep_range) {
+                              const std::array<bool, 4>& keep) {
   if (!(params_.deceleration_mps2 > 0.0)) return kNoLimit;
   ++step_;
   if (std::isfinite(forward_m) && std::isfinite(turn_rad)) {
@@ -86,7 +86,7 @@ double SweptPathLimiter::Step(const std::array<double, 4>& obstacle_distance_m, 
     // What the rangers could not measure (NaN: touching for now) is not kept: once they measure
     // again they say what is there. (Kept, it held a robot after every stale-data stop.)
     const double range = obstacle_distance_m[i];
-    if (keep && keep_range[i] && params_.memory_s > 0.0 && range < params_.remember_within_m)
+    if (keep[i] && params_.memory_s > 0.0 && range < params_.remember_within_m)
       points_.push_back({RobotToWorld(odom_, *point), step_, moving_steps_});
   }
   // WorldToRobot with the rotation computed once for all kept points (a few hundred per step).

@@ -876,8 +876,8 @@ void RobotNodeCore::Step(std::int64_t now_ns, std::uint64_t tick) {
   // (FusedObstacles::front_dark): turning on the spot sweeps no new ground and lets the camera see
   // again; driving on would trust two rays with whatever fills the view, perhaps a person.
   in.max_forward_speed_mps = turn_on_the_spot_only || obstacles.front_dark ? 0.0 : ForwardSpeedLimitForHer(now_ns);
-  in.keep_ranges = started_;  // starting up, the swept-path memory keeps nothing (controller.h)
-  for (std::size_t i = 0; i < 4; ++i) in.keep_range[i] = !obstacles.too_close[i];  // where, unknown
+  // Starting up, the swept-path memory keeps nothing; a too-close reading says not where (controller.h).
+  for (std::size_t i = 0; i < 4; ++i) in.keep_range[i] = started_ && !obstacles.too_close[i];
   const control::ControlMode mode = reason == msgs::StopReason::kNone || turn_on_the_spot_only
                                         ? control::ControlMode::kFollow
                                         : control::ControlMode::kProtectiveStop;

@@ -47,14 +47,11 @@ struct ControlInputs {
   // A cap on the forward reference speed v_d from what the node knows and the rangers may not see
   // (the rehabilitee's allowed distance: SpeedLimitBeforeDisc). +∞: none.
   double max_forward_speed_mps = std::numeric_limits<double>::infinity();
-  // false: the swept-path limit keeps nothing of this step's ranges (it still counts them). A
-  // robot starting up stands and does not know yet whom it follows: what it kept then was often
-  // that body, which then walked off while the standing robot could not age the point (a leader
-  // stood 5 s, max_memory_s, at the start of real-time runs).
-  bool keep_ranges = true;
-  // Per range: false for a reading the limiter must not keep (the node's too-close rule says
-  // "something within the camera's blind range", not where; kept, a person who walked off
-  // held a standing robot for max_memory_s).
+  // Per range, false: the swept-path limit keeps nothing of it this step (it still counts it).
+  // All four while the robot starts up: it stands and does not know yet whom it follows, what it
+  // kept then was often that body, which then walked off while the standing robot could not age
+  // the point (a leader stood 5 s, max_memory_s, at the start of real-time runs). One, for a
+  // reading that says "somewhere this near", not where (the node's too-close rule).
   std::array<bool, 4> keep_range{true, true, true, true};
 };
 

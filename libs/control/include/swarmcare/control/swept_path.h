@@ -62,10 +62,9 @@ class SweptPathLimiter {
   SweptPathLimiter(const SweptPathParams& params, const ProximityLayout& layout, double control_period_s)
       : params_(params), layout_(layout), period_s_(control_period_s) {}
   // One control step (control_period_s): the robot moved `forward_m` and turned `turn_rad` since
-  // the last. With `keep` false this step's ranges count but none is kept; `keep_range[i]` false
-  // does the same for range i alone (a reading that says "somewhere this near", not where).
-  double Step(const std::array<double, 4>& obstacle_distance_m, double forward_m, double turn_rad, bool keep = true,
-              const std::array<bool, 4>& keep_range = {true, true, true, true});
+  // the last. A range whose `keep` is false counts this step but is not kept.
+  double Step(const std::array<double, 4>& obstacle_distance_m, double forward_m, double turn_rad,
+              const std::array<bool, 4>& keep = {true, true, true, true});
   void Reset();
   std::size_t remembered() const { return points_.size(); }
 
